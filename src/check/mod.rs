@@ -1,0 +1,383 @@
+//! Stage 3: give the syntax meaning. Evaluates every item of every loaded module into
+//! the SI [`Model`], checking units, value ranges, names, kinds and the structure of
+//! assemblies. Errors are collected; an item with errors is left out of the model and
+//! everything that does not depend on it is still checked.
+
+mod assembly;
+mod eval;
+mod items;
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+pub use eval::{Env, Quantity};
+
+use crate::diag::{Code, Diagnostic, Diagnostics, closest};
+use crate::model::{AssemblyId, CellId, GraspId, Model, PartTypeId, RobotId, ToolId};
+use crate::resolve::{ItemKind, ItemRef, Lookup, ModuleId, Program};
+use crate::source::{Span, World};
+use crate::syntax::ast::{self, Block, DeclKind, Expr, Ident, Stmt};
+
+/// Checks a loaded program. The model holds every item that checked cleanly.
+pub fn check(program: &Program, world: &dyn World, diagnostics: &mut Diagnostics) -> Model {
+    let mut checker = Checker::new(program, world);
+    checker.check_all();
+    diagnostics.extend(checker.diagnostics);
+    checker.model
+}
+
+pub struct Checker<'p> {
+    pub program: &'p Program,
+    world: &'p dyn World,
+    diagnostics: Diagnostics,
+    model: Model,
+    consts: HashMap<ItemRef, Option<Quantity>>,
+    const_stack: Vec<ItemRef>,
+    parts: HashMap<ItemRef, Option<PartTypeId>>,
+    tools: HashMap<ItemRef, Option<ToolId>>,
+    grasps: HashMap<ItemRef, Option<GraspId>>,
+    robots: HashMap<ItemRef, Option<RobotId>>,
+    cells: HashMap<ItemRef, Option<CellId>>,
+    /// Assemblies by the span of their name (nested ones have no item of their own).
+    assemblies: HashMap<Span, Option<AssemblyId>>,
+    assembly_stack: Vec<Span>,
+}
+
+impl<'p> Checker<'p> {
+    fn new(program: &'p Program, world: &'p dyn World) -> Checker<'p> {
+        Checker {
+            program,
+            world,
+            diagnostics: Diagnostics::default(),
+            model: Model::default(),
+            consts: HashMap::new(),
+            const_stack: Vec::new(),
+            parts: HashMap::new(),
+            tools: HashMap::new(),
+            grasps: HashMap::new(),
+            robots: HashMap::new(),
+            cells: HashMap::new(),
+            assemblies: HashMap::new(),
+            assembly_stack: Vec::new(),
+        }
+    }
+
+    pub fn report(&mut self, diagnostic: Diagnostic) {
+        self.diagnostics.push(diagnostic);
+    }
+
+    fn check_all(&mut self) {
+        let program = self.program;
+        let mut plans = Vec::new();
+        let mut roots = Vec::new();
+        for (m, module) in program.modules.iter().enumerate() {
+            let module_id = ModuleId(m as u32);
+            for (i, item) in module.ast.items.iter().enumerate() {
+                let item_ref = ItemRef { module: module_id, index: i as u32 };
+                match item {
+                    ast::Item::Use(_) => {}
+                    ast::Item::Const(c) => {
+                        self.const_value(item_ref, c.name.span);
+                    }
+                    ast::Item::Decl(decl) => {
+                        if decl.name.is_none() && decl.kind != DeclKind::Plan {
+                            self.report(
+                                Diagnostic::new(Code::MisplacedStatement, decl.kind_span, format!("this {} has no name", decl.kind.keyword()))
+                                    .label("a name is needed here")
+                                    .help(format!("write `{} name {{ ... }}`", decl.kind.keyword())),
+                            );
+                            continue;
+                        }
+                        match decl.kind {
+                            DeclKind::Part => {
+                                self.part_type(item_ref);
+                            }
+                            DeclKind::Tool => {
+                                self.tool(item_ref);
+                            }
+                            DeclKind::Grasp => {
+                                self.grasp(item_ref);
+                            }
+                            DeclKind::Robot => {
+                                self.robot(item_ref);
+                            }
+                            DeclKind::Cell => {
+                                self.cell(item_ref);
+                            }
+                            DeclKind::Assembly => {
+                                let id = self.top_assembly(item_ref);
+                                if module_id == program.entry && decl.placement.is_some() {
+                                    roots.push((id, decl.span));
+                                }
+                            }
+                            DeclKind::Plan => {
+                                if module_id == program.entry {
+                                    plans.push(decl);
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        for (i, plan) in plans.iter().enumerate() {
+            if i == 0 {
+                if let Some(settings) = self.plan(program.entry, plan) {
+                    self.model.plan = settings;
+                }
+            } else {
+                self.report(
+                    Diagnostic::new(Code::DuplicateDefinition, plan.kind_span, "a second `plan` block")
+                        .label("defined again here")
+                        .with_secondary(plans[0].kind_span, "first defined here")
+                        .help("a file has at most one `plan`; merge them"),
+                );
+            }
+        }
+        if let [(Some(root), _)] = roots.as_slice() {
+            self.model.root = Some(*root);
+            self.grasp_fit_checks(*root);
+        }
+    }
+
+    /// Resolves `path` in `module` to an item that must be of `kind`.
+    pub fn resolve_decl(&mut self, module: ModuleId, path: &ast::Path, kind: DeclKind) -> Option<ItemRef> {
+        let expected = ItemKind::Decl(kind);
+        match self.program.lookup(module, path) {
+            Lookup::Found(item) if self.program.item_kind(item) == expected => Some(item),
+            Lookup::Found(item) => {
+                let found = self.program.item_kind(item);
+                let item_span = self.item_name_span(item);
+                self.report(
+                    Diagnostic::new(
+                        Code::WrongKind,
+                        path.span,
+                        format!("`{}` is {}, but {} is needed here", path.to_text(), found.describe(), expected.describe()),
+                    )
+                    .label(format!("expected {}", expected.describe()))
+                    .with_secondary(item_span, format!("`{}` is defined here", path.to_text()))
+                    .help(format!("name {} here", expected.describe())),
+                );
+                None
+            }
+            Lookup::Module(_) => {
+                self.report(
+                    Diagnostic::new(Code::WrongKind, path.span, format!("`{}` is a module, not {}", path.to_text(), expected.describe()))
+                        .label(format!("expected {}", expected.describe()))
+                        .help("name an item of the module: `module::item`"),
+                );
+                None
+            }
+            Lookup::NotFound { suggestion } => {
+                self.unknown_name(path, suggestion, expected.describe());
+                None
+            }
+        }
+    }
+
+    pub fn item_name_span(&self, item: ItemRef) -> Span {
+        match self.program.item(item) {
+            ast::Item::Decl(d) => d.name.as_ref().map_or(d.kind_span, |n| n.span),
+            ast::Item::Const(c) => c.name.span,
+            ast::Item::Use(u) => u.span,
+        }
+    }
+
+    pub fn decl(&self, item: ItemRef) -> &'p ast::Decl {
+        match self.program.item(item) {
+            ast::Item::Decl(d) => d,
+            _ => unreachable!("item {item:?} is not a declaration"),
+        }
+    }
+
+    pub fn const_value(&mut self, item: ItemRef, used_at: Span) -> Option<Quantity> {
+        if let Some(value) = self.consts.get(&item) {
+            return *value;
+        }
+        let ast::Item::Const(c) = self.program.item(item) else { return None };
+        if let Some(pos) = self.const_stack.iter().position(|&i| i == item) {
+            let mut diag = Diagnostic::new(Code::ConstCycle, c.name.span, format!("`{}` is defined in terms of itself", c.name.name))
+                .label("this constant")
+                .help("give one constant on the cycle a value that does not refer back");
+            for &other in &self.const_stack[pos + 1..] {
+                diag = diag.with_secondary(self.item_name_span(other), "refers to this one, which refers back");
+            }
+            if used_at != c.name.span {
+                diag = diag.with_secondary(used_at, "used here");
+            }
+            self.report(diag);
+            for &other in &self.const_stack[pos..] {
+                self.consts.insert(other, None);
+            }
+            return None;
+        }
+        self.const_stack.push(item);
+        let value = self.eval(Env::module(item.module), &c.value);
+        self.const_stack.pop();
+        // A cycle found below already fixed this constant's value to `None`.
+        let value = if self.consts.contains_key(&item) { None } else { value };
+        self.consts.insert(item, value);
+        value
+    }
+
+    /// A path relative to the directory of the module's file.
+    pub fn relative_path(&self, module: ModuleId, file: &str) -> PathBuf {
+        let base = self.program.module(module).path.parent().unwrap_or(Path::new(""));
+        base.join(file)
+    }
+
+    pub fn require_file(&mut self, path: &Path, span: Span, what: &str) -> Option<String> {
+        match self.world.read(path) {
+            Ok(text) => Some(text),
+            Err(error) => {
+                self.report(
+                    Diagnostic::new(Code::FileNotFound, span, format!("cannot read {what} `{}`", path.display()))
+                        .label(error.to_string())
+                        .help("paths are relative to the file that names them"),
+                );
+                None
+            }
+        }
+    }
+
+    /// Groups a block's properties by key, reporting unknown keys and statements that
+    /// do not belong in this kind of block.
+    pub fn props<'b>(&mut self, block: Option<&'b Block>, allowed: &[&'static str], context: &str) -> Props<'b> {
+        let mut props = Props { entries: Vec::new() };
+        let Some(block) = block else { return props };
+        for stmt in &block.stmts {
+            match stmt {
+                Stmt::Prop { key, values, pose, block, span } => {
+                    if allowed.contains(&key.name.as_str()) {
+                        props.entries.push(Prop { key, values, pose, block: block.as_ref(), span: *span });
+                    } else {
+                        self.unknown_property(key, allowed, context);
+                    }
+                }
+                other => self.misplaced(other, context),
+            }
+        }
+        props
+    }
+
+    pub fn unknown_property(&mut self, key: &Ident, allowed: &[&str], context: &str) {
+        let help = match closest(&key.name, allowed.iter().copied()) {
+            Some(s) => format!("did you mean `{s}`? {context} has {}", allowed.join(", ")),
+            None => format!("{context} has {}", allowed.join(", ")),
+        };
+        self.report(
+            Diagnostic::new(Code::UnknownProperty, key.span, format!("unknown property `{}` in {context}", key.name))
+                .label("not a property here")
+                .help(help),
+        );
+    }
+
+    pub fn misplaced(&mut self, stmt: &Stmt, context: &str) {
+        let what = match stmt {
+            Stmt::Before { .. } => "an ordering constraint",
+            Stmt::Instance { .. } => "a part instance",
+            Stmt::Call { .. } => "a bare call",
+            Stmt::Prop { .. } => "this property",
+        };
+        self.report(
+            Diagnostic::new(Code::MisplacedStatement, stmt.span(), format!("{what} is not allowed in {context}"))
+                .label("not allowed here")
+                .help(match stmt {
+                    Stmt::Before { .. } | Stmt::Instance { .. } => "instances and `before` belong in an `assembly`".to_string(),
+                    Stmt::Call { .. } => "start the line with a property name, e.g. `shape box(...)`".to_string(),
+                    Stmt::Prop { .. } => format!("see docs/language.md for what {context} contains"),
+                }),
+        );
+    }
+
+    /// The single value of a property; reports a missing value, extra values, and a pose
+    /// or block where none belongs.
+    pub fn single<'b>(&mut self, prop: &Prop<'b>, what: &str) -> Option<&'b Expr> {
+        self.no_extras(prop, false);
+        match prop.values {
+            [value] => Some(value),
+            [] => {
+                self.report(
+                    Diagnostic::new(Code::TypeMismatch, prop.key.span, format!("`{}` needs a value", prop.key.name))
+                        .label(format!("expected {what}"))
+                        .help(format!("write `{} <{what}>`", prop.key.name)),
+                );
+                None
+            }
+            [_, extra, ..] => {
+                self.report(
+                    Diagnostic::new(Code::TypeMismatch, extra.span, format!("`{}` takes one value", prop.key.name))
+                        .label("unexpected extra value")
+                        .help(format!("`{}` is {what}", prop.key.name)),
+                );
+                None
+            }
+        }
+    }
+
+    /// Reports a pose (unless `pose_allowed`) or a block on a property that has neither.
+    pub fn no_extras(&mut self, prop: &Prop, pose_allowed: bool) {
+        if !pose_allowed && let Some(clause) = prop.pose.clauses.first() {
+            self.report(
+                Diagnostic::new(Code::MisplacedStatement, clause.span, format!("`{}` has no pose", prop.key.name))
+                    .label("unexpected pose")
+                    .help("remove the `at`/`level`/`rot` clause"),
+            );
+        }
+        if let Some(block) = prop.block {
+            self.report(
+                Diagnostic::new(Code::MisplacedStatement, block.span, format!("`{}` takes no block", prop.key.name))
+                    .label("unexpected block")
+                    .help("remove the `{ ... }`"),
+            );
+        }
+    }
+}
+
+/// One property statement of a block.
+#[derive(Clone, Copy)]
+pub struct Prop<'b> {
+    pub key: &'b Ident,
+    pub values: &'b [Expr],
+    pub pose: &'b ast::Pose,
+    pub block: Option<&'b Block>,
+    pub span: Span,
+}
+
+pub struct Props<'b> {
+    entries: Vec<Prop<'b>>,
+}
+
+impl<'b> Props<'b> {
+    pub fn all<'s>(&'s self, key: &'s str) -> impl Iterator<Item = Prop<'b>> + 's {
+        self.entries.iter().filter(move |p| p.key.name == key).copied()
+    }
+
+    /// The property if given, reporting every repetition.
+    pub fn one(&self, checker: &mut Checker, key: &str) -> Option<Prop<'b>> {
+        let mut found = self.all(key);
+        let first = found.next()?;
+        for again in found {
+            checker.report(
+                Diagnostic::new(Code::DuplicateProperty, again.key.span, format!("`{key}` given twice"))
+                    .label("given again here")
+                    .with_secondary(first.key.span, "first given here")
+                    .help(format!("`{key}` can appear once; remove one")),
+            );
+        }
+        Some(first)
+    }
+
+    /// Like [`Props::one`], and reports when missing.
+    pub fn required(&self, checker: &mut Checker, key: &str, decl_span: Span, context: &str, example: &str) -> Option<Prop<'b>> {
+        let found = self.one(checker, key);
+        if found.is_none() {
+            checker.report(
+                Diagnostic::new(Code::MissingProperty, decl_span, format!("{context} has no `{key}`"))
+                    .label(format!("`{key}` is missing"))
+                    .help(format!("add e.g. `{example}`")),
+            );
+        }
+        found
+    }
+}

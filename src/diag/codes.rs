@@ -1,0 +1,156 @@
+//! The registry of diagnostic codes: the one place where codes are defined.
+//!
+//! A code never changes meaning once released. `asmc explain CODE` prints the
+//! explanation, and `docs/diagnostics.md` is checked against this table by a test.
+
+use super::Severity;
+
+macro_rules! codes {
+    ($($variant:ident = $code:literal, $severity:ident, $title:literal, $explanation:literal;)*) => {
+        /// A stable diagnostic code.
+        #[derive(Copy, Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+        pub enum Code { $($variant,)* }
+
+        impl Code {
+            pub const ALL: &'static [Code] = &[$(Code::$variant,)*];
+
+            /// The code as users see it, e.g. `E0301`.
+            pub fn as_str(self) -> &'static str {
+                match self { $(Code::$variant => $code,)* }
+            }
+
+            /// The severity a diagnostic with this code has.
+            pub fn severity(self) -> Severity {
+                match self { $(Code::$variant => Severity::$severity,)* }
+            }
+
+            /// A short title for the code's documentation.
+            pub fn title(self) -> &'static str {
+                match self { $(Code::$variant => $title,)* }
+            }
+
+            /// What the diagnostic means and how to fix it.
+            pub fn explanation(self) -> &'static str {
+                match self { $(Code::$variant => $explanation,)* }
+            }
+
+            pub fn parse(text: &str) -> Option<Code> {
+                Code::ALL.iter().copied().find(|c| c.as_str().eq_ignore_ascii_case(text))
+            }
+        }
+    };
+}
+
+codes! {
+    Syntax = "E0101", Error, "syntax error",
+        "The text does not follow the grammar of the language. The label points at the first \
+         token that could not be read and says what was expected there. The compiler skips to \
+         the next top-level item (a line that starts with `part`, `tool`, `assembly`, ...) and \
+         goes on, so one typo does not hide the errors after it.";
+
+    UnknownProperty = "E0201", Error, "unknown property",
+        "A block contains a statement whose keyword is not a property of that kind of block, \
+         e.g. `shpe` in a `part`. The help line suggests the nearest known property and lists \
+         the ones that exist.";
+    MissingProperty = "E0202", Error, "missing property",
+        "A block lacks a property it needs, e.g. a `part` with no `shape` or a `grasp` with no \
+         `tool`. Add the property named in the message.";
+    DuplicateProperty = "E0203", Error, "property given twice",
+        "A property that can appear only once in its block appears twice. The second occurrence \
+         is labelled, the first is shown too. Remove one of them.";
+    BadArguments = "E0204", Error, "bad arguments",
+        "A call such as `box(...)`, `cylinder(...)` or `pinch(...)` has an unknown named \
+         argument, a missing argument, or too many arguments.";
+    UnknownKind = "E0205", Error, "unknown kind",
+        "The kind after `:` in a declaration (`tool t: parallel_gripper`, `grasp g: pinch(x)`) \
+         or a shape constructor (`box`, `cylinder`, `mesh`) is not one the language knows.";
+    MisplacedStatement = "E0206", Error, "statement not allowed here",
+        "A statement appears in a block where it has no meaning, e.g. an `a before b` \
+         constraint inside a `part`, a part instance inside a `tool`, or a declaration that \
+         needs a name but has none.";
+
+    UnknownName = "E0301", Error, "unknown name",
+        "A name does not refer to anything in scope: not an item of this file, not imported, \
+         and not a constant. The help line suggests the closest name in scope, if there is one.";
+    DuplicateDefinition = "E0302", Error, "duplicate definition",
+        "Two items in the same file, or two imports, bind the same name. Both places are \
+         labelled. Rename one, or import it under another name with `use ... as ...`.";
+    UnknownModule = "E0303", Error, "module not found",
+        "A `use` names a standard-library module that does not exist (`use std::legoo`) or a \
+         file that cannot be read (`use \"parts/pegs.asm\"`). File paths are relative to the \
+         file that contains the `use`.";
+    ImportCycle = "E0304", Error, "import cycle",
+        "Files import each other in a cycle. The chain of imports is listed. Move the shared \
+         items into a third file that both import.";
+    WrongKind = "E0305", Error, "wrong kind of item",
+        "A name refers to an item of another kind than the place requires, e.g. a grasp \
+         whose `tool` names a part, or a part instance whose type is a tool.";
+    UnknownImport = "E0306", Error, "unknown item in import",
+        "A `use module::{a, b}` names an item the module does not define.";
+
+    UnitMismatch = "E0401", Error, "unit mismatch",
+        "A quantity has the wrong dimension for its place: a length where an angle belongs, a \
+         time where a length belongs, or an arithmetic expression that adds a length to an \
+         angle. Lengths take mm, cm, m, in, stud, plate, brick or ldu; angles deg or rad; \
+         times s or ms.";
+    MissingUnit = "E0402", Error, "missing unit",
+        "A bare number stands where a quantity with a unit is required. Write the unit, e.g. \
+         `4 mm`. A plain `0` is accepted anywhere, and inside an assembly with a `grid`, bare \
+         numbers in positions count grid cells.";
+    NonPositive = "E0403", Error, "size must be positive",
+        "A size, radius, height, distance or count is zero or negative. Geometry needs \
+         strictly positive dimensions.";
+    NotFinite = "E0404", Error, "value is not finite",
+        "An expression evaluates to infinity or NaN, usually through a division by zero.";
+    OutOfRange = "E0405", Error, "value out of range",
+        "A value lies outside the range its property allows: an opening whose minimum exceeds \
+         its maximum, a contact height above the part, a negative cost, a home configuration \
+         with the wrong number of joints.";
+    TypeMismatch = "E0406", Error, "wrong type of value",
+        "A value has the wrong shape: a tuple of two where a position of three is needed, a \
+         string where a number is needed, a list where one value is needed.";
+    ConstCycle = "E0407", Error, "constant defined in terms of itself",
+        "A `const` refers to itself, directly or through other constants, so it has no value.";
+
+    StepUnknownPart = "E0501", Error, "step names an unknown part",
+        "A step lists a part instance that the assembly does not declare.";
+    PartInTwoSteps = "E0502", Error, "part in more than one step",
+        "A part instance is placed in two steps (or twice in one step). Each part is placed \
+         exactly once; both places are labelled.";
+    PartInNoStep = "E0503", Error, "part in no step",
+        "A part instance is declared but no step places it, so the plan would never build it. \
+         Add it to a step, or declare it inside one.";
+    BeforeCycle = "E0504", Error, "cyclic ordering constraints",
+        "The `a before b` constraints form a cycle, so no order satisfies them all. Every \
+         constraint on the cycle is labelled; drop one.";
+    BeforeAgainstSteps = "E0505", Error, "constraint contradicts the steps",
+        "An `a before b` constraint asks for `a` first, but `b` is in an earlier step than `a`. \
+         Steps are built in order, so this cannot hold. Move one of the parts to another step, \
+         or drop the constraint.";
+    RecursiveAssembly = "E0506", Error, "assembly contains itself",
+        "A subassembly is placed inside itself, directly or through other subassemblies.";
+    DuplicateInstance = "E0507", Error, "duplicate instance name",
+        "Two part instances or subassembly placements in one assembly have the same name.";
+    NoGraspFits = "E0508", Error, "no grasp can hold the part",
+        "None of the cell's grasps can hold this part type: every pinch is narrower than the \
+         part and there is no top grasp that applies. Add a wider gripper or a top grasp.";
+    GraspTooNarrow = "W0509", Warning, "pinch grasp too narrow for a part",
+        "A pinch grasp cannot be used on this part type because the part (plus clearance on \
+         both sides) is wider than the gripper's maximum opening. The sequencer will not use \
+         that grasp for it.";
+    NoRootAssembly = "E0510", Error, "nothing to compile",
+        "`asmc compile` needs exactly one assembly placed in a cell (`assembly name in cell`). \
+         The file has none, or several and no `--assembly` option chose one.";
+    FileNotFound = "E0511", Error, "referenced file not found",
+        "A file named by a property (a robot's `urdf`, a part's `mesh`) cannot be read. Paths \
+         are relative to the file that names them; standard-library paths to the stdlib.";
+    BadUrdf = "E0512", Error, "robot description cannot be used",
+        "The URDF file of a robot is malformed, or lacks the link or joints the robot \
+         declaration names (its `flange` link, the joints of `home`).";
+    ToolKindMismatch = "E0513", Error, "grasp does not fit its tool",
+        "A grasp's kind needs another kind of tool: a `pinch` needs a `parallel_gripper`, a \
+         `top` grasp a `press` tool or a gripper.";
+
+    Io = "E0601", Error, "cannot read input",
+        "An input file given on the command line cannot be read.";
+}

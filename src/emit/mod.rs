@@ -1,0 +1,4 @@
+//! The last stage: the serialised forms of compiler results. Only this module defines
+//! output types; the model itself stays free to change.
+
+pub mod model_json;

@@ -1,0 +1,17 @@
+//! asmc: a compiler for a declarative assembly-planning language.
+//!
+//! The pipeline is `syntax → resolve → check → (geometry → graph → sequence → motion)
+//! → emit`; see `docs/ARCHITECTURE.md`. The library does no I/O of its own: it reads
+//! through a [`source::World`].
+
+pub mod check;
+pub mod diag;
+pub mod driver;
+pub mod emit;
+
+pub mod model;
+pub mod resolve;
+pub mod source;
+pub mod stdlib;
+pub mod syntax;
+pub mod units;

@@ -1,0 +1,299 @@
+//! The checked, resolved model: what `check` produces and every later stage reads.
+//!
+//! Everything here is SI (metres, radians, seconds). Poses are `nalgebra::Isometry3`,
+//! named `parent_T_child`: `world_T_part` maps part coordinates to world coordinates.
+//! Items keep the span of their declaration so later stages can point at it.
+
+use nalgebra::{Isometry3, Vector3};
+use std::path::PathBuf;
+
+use crate::source::Span;
+
+pub type Pose = Isometry3<f64>;
+
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct PartTypeId(pub u32);
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct ToolId(pub u32);
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct GraspId(pub u32);
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct RobotId(pub u32);
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct CellId(pub u32);
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct AssemblyId(pub u32);
+
+#[derive(Debug, Default)]
+pub struct Model {
+    pub part_types: Vec<PartType>,
+    pub tools: Vec<Tool>,
+    pub grasps: Vec<Grasp>,
+    pub robots: Vec<Robot>,
+    pub cells: Vec<Cell>,
+    pub assemblies: Vec<Assembly>,
+    /// The assembly `compile` builds: the one placed `in` a cell.
+    pub root: Option<AssemblyId>,
+    pub plan: PlanSettings,
+}
+
+impl Model {
+    pub fn part_type(&self, id: PartTypeId) -> &PartType {
+        &self.part_types[id.0 as usize]
+    }
+    pub fn tool(&self, id: ToolId) -> &Tool {
+        &self.tools[id.0 as usize]
+    }
+    pub fn grasp(&self, id: GraspId) -> &Grasp {
+        &self.grasps[id.0 as usize]
+    }
+    pub fn robot(&self, id: RobotId) -> &Robot {
+        &self.robots[id.0 as usize]
+    }
+    pub fn cell(&self, id: CellId) -> &Cell {
+        &self.cells[id.0 as usize]
+    }
+    pub fn assembly(&self, id: AssemblyId) -> &Assembly {
+        &self.assemblies[id.0 as usize]
+    }
+}
+
+/// A primitive solid in some local frame.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Shape {
+    /// A box centred on its frame's origin.
+    Cuboid { half_extents: Vector3<f64> },
+    /// A cylinder along its frame's z axis, centred on the origin.
+    Cylinder { radius: f64, half_height: f64 },
+    /// A triangle mesh file, in metres.
+    Mesh { path: PathBuf, scale: f64 },
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Solid {
+    pub shape: Shape,
+    /// `part_T_solid` (or `tool_T_solid`, `cell_T_solid`, by owner).
+    pub pose: Pose,
+}
+
+/// An axis-aligned box in some frame.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct Aabb {
+    pub min: Vector3<f64>,
+    pub max: Vector3<f64>,
+}
+
+impl Aabb {
+    pub fn extent(&self) -> Vector3<f64> {
+        self.max - self.min
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct PartType {
+    /// Qualified name, e.g. `std::lego::brick_2x4`.
+    pub name: String,
+    pub ldraw: Option<String>,
+    /// The collision body: the union of these solids. The part frame has its origin at
+    /// the centre of the part's base, +z up.
+    pub body: Vec<Solid>,
+    /// Connection features on top (LEGO studs) that sit inside the part above; they are
+    /// not collision geometry between stacked parts.
+    pub studs: Vec<Solid>,
+    pub frames: Vec<(String, Pose)>,
+    /// Bounds of `body` in the part frame.
+    pub bounds: Aabb,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug)]
+pub struct Tool {
+    pub name: String,
+    pub kind: ToolKind,
+    /// The tool's volume in the TCP frame (+z is the approach direction, out of the tool).
+    pub solids: Vec<Solid>,
+    /// `flange_T_tcp`.
+    pub flange_t_tcp: Pose,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum ToolKind {
+    ParallelGripper {
+        /// Palm box size (x along the closing axis, y across it, z along the approach).
+        palm: Vector3<f64>,
+        /// One finger blade: thickness (x), width (y), length (z).
+        finger: Vector3<f64>,
+        /// How far the finger tips reach below the palm.
+        depth: f64,
+        opening_min: f64,
+        opening_max: f64,
+        /// From the mount face to the finger tips.
+        length: f64,
+    },
+    Press {
+        body_radius: f64,
+        body_height: f64,
+        tip_radius: f64,
+        tip_height: f64,
+        length: f64,
+    },
+}
+
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Axis {
+    X,
+    Y,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum GraspKind {
+    /// Two fingers close on the part's faces normal to `axis`.
+    Pinch { axis: Axis },
+    /// One contact on the part's top face, pressing down.
+    Top,
+}
+
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub enum ContactHeight {
+    /// Fraction of the part's height above its base.
+    Fraction(f64),
+    /// Metres above the part's base.
+    Absolute(f64),
+}
+
+#[derive(Clone, Debug)]
+pub struct Grasp {
+    pub name: String,
+    pub kind: GraspKind,
+    pub tool: ToolId,
+    pub contact: ContactHeight,
+    /// Unit vector, in the part frame, of the direction the part moves while placed.
+    pub approach: Vector3<f64>,
+    /// Length of the approach sweep.
+    pub distance: f64,
+    /// Extra opening beyond the part's width, on each side.
+    pub clearance: f64,
+    pub cost: f64,
+    /// A fallback grasp is used only when no other works; the sequencer minimises them.
+    pub fallback: bool,
+    /// Part types the grasp applies to; `None` means all.
+    pub parts: Option<Vec<PartTypeId>>,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug)]
+pub struct Robot {
+    pub name: String,
+    pub urdf: PathBuf,
+    pub flange: String,
+    /// Names of the movable joints, in URDF order.
+    pub joints: Vec<String>,
+    pub home: Vec<f64>,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug)]
+pub struct Obstacle {
+    pub name: String,
+    pub solid: Solid,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug)]
+pub struct Cell {
+    pub name: String,
+    pub robot: RobotId,
+    /// `cell_T_base`.
+    pub robot_base: Pose,
+    pub home: Vec<f64>,
+    pub grasps: Vec<GraspId>,
+    pub table: Option<Obstacle>,
+    pub fixtures: Vec<Obstacle>,
+    /// `cell_T_feeder`: where parts are picked up.
+    pub feeder: Pose,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum InstanceKind {
+    Part(PartTypeId),
+    Subassembly(AssemblyId),
+}
+
+#[derive(Clone, Debug)]
+pub struct Instance {
+    pub name: String,
+    pub kind: InstanceKind,
+    /// `assembly_T_instance`.
+    pub pose: Pose,
+    /// Index into the assembly's `steps`.
+    pub step: usize,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug)]
+pub struct Step {
+    pub name: Option<String>,
+    /// Indices into the assembly's `instances`.
+    pub members: Vec<usize>,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug)]
+pub struct Before {
+    pub first: usize,
+    pub then: usize,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug)]
+pub struct Assembly {
+    pub name: String,
+    /// The cell and `cell_T_assembly`, for the assembly compiled as a whole.
+    pub placement: Option<(CellId, Pose)>,
+    pub instances: Vec<Instance>,
+    pub steps: Vec<Step>,
+    pub before: Vec<Before>,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Sequencer {
+    Greedy,
+    Exact { time_budget: f64, node_budget: u64 },
+}
+
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Objective {
+    Fallbacks,
+    Cost,
+    Travel,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct MotionSettings {
+    pub range: f64,
+    pub resolution: f64,
+    pub timeout: f64,
+    pub seed: u64,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlanSettings {
+    pub sequencer: Sequencer,
+    pub objective: Vec<Objective>,
+    pub relax_steps: bool,
+    pub motion: MotionSettings,
+}
+
+impl Default for PlanSettings {
+    fn default() -> PlanSettings {
+        PlanSettings {
+            sequencer: Sequencer::Exact { time_budget: 10.0, node_budget: 1_000_000 },
+            objective: vec![Objective::Fallbacks, Objective::Cost, Objective::Travel],
+            relax_steps: false,
+            motion: MotionSettings { range: 0.0, resolution: 0.0, timeout: 1.0, seed: 0 },
+        }
+    }
+}

@@ -1,0 +1,412 @@
+//! Stage 2: load every module a file imports and bind the names each module sees.
+//!
+//! Input: an entry path and a [`World`]. Output: a [`Program`] (all modules, their
+//! syntax trees and scopes) plus diagnostics for unknown modules, import cycles,
+//! duplicate definitions and unknown imported items. Looking up what a path means
+//! inside expressions and statements is [`Program::lookup`], used by `check`.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+use crate::diag::{Code, Diagnostic, Diagnostics, closest};
+use crate::source::{FileId, SourceMap, Span, World};
+use crate::stdlib;
+use crate::syntax::{self, ast};
+
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct ModuleId(pub u32);
+
+/// An item of a module: index into its `ast.items`.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct ItemRef {
+    pub module: ModuleId,
+    pub index: u32,
+}
+
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Binding {
+    Item(ItemRef),
+    Module(ModuleId),
+}
+
+/// What a name is bound to, and where it was bound (for duplicate diagnostics).
+#[derive(Clone, Debug)]
+struct Bound {
+    binding: Binding,
+    span: Span,
+}
+
+#[derive(Default, Debug)]
+pub struct Scope {
+    names: HashMap<String, Bound>,
+    globs: Vec<ModuleId>,
+}
+
+pub struct LoadedModule {
+    /// How users name it: `std::lego`, or the file path as written.
+    pub name: String,
+    pub path: PathBuf,
+    pub file: FileId,
+    pub ast: ast::Module,
+    pub scope: Scope,
+    /// Local items by name (the module's own definitions, which imports can reach).
+    locals: HashMap<String, u32>,
+}
+
+pub struct Program {
+    pub sources: SourceMap,
+    pub modules: Vec<LoadedModule>,
+    pub entry: ModuleId,
+}
+
+/// The kind of thing an item is, for "expected a tool, found a part".
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum ItemKind {
+    Const,
+    Decl(ast::DeclKind),
+}
+
+impl ItemKind {
+    pub fn describe(self) -> &'static str {
+        match self {
+            ItemKind::Const => "a constant",
+            ItemKind::Decl(kind) => match kind {
+                ast::DeclKind::Part => "a part",
+                ast::DeclKind::Tool => "a tool",
+                ast::DeclKind::Grasp => "a grasp",
+                ast::DeclKind::Robot => "a robot",
+                ast::DeclKind::Cell => "a cell",
+                ast::DeclKind::Assembly => "an assembly",
+                ast::DeclKind::Plan => "a plan",
+            },
+        }
+    }
+}
+
+pub enum Lookup {
+    Found(ItemRef),
+    /// The path names a module, not an item.
+    Module(ModuleId),
+    NotFound { suggestion: Option<String> },
+}
+
+impl Program {
+    pub fn module(&self, id: ModuleId) -> &LoadedModule {
+        &self.modules[id.0 as usize]
+    }
+
+    pub fn item(&self, item: ItemRef) -> &ast::Item {
+        &self.module(item.module).ast.items[item.index as usize]
+    }
+
+    pub fn item_kind(&self, item: ItemRef) -> ItemKind {
+        match self.item(item) {
+            ast::Item::Const(_) => ItemKind::Const,
+            ast::Item::Decl(d) => ItemKind::Decl(d.kind),
+            ast::Item::Use(_) => unreachable!("uses are never bound as items"),
+        }
+    }
+
+    /// The item's qualified name, e.g. `std::lego::brick_2x4` or `pegs::peg`.
+    pub fn qualified_name(&self, item: ItemRef) -> String {
+        let module = self.module(item.module);
+        let name = match self.item(item) {
+            ast::Item::Const(c) => c.name.name.clone(),
+            ast::Item::Decl(d) => d.name.as_ref().map(|n| n.name.clone()).unwrap_or_else(|| d.kind.keyword().into()),
+            ast::Item::Use(_) => String::new(),
+        };
+        if item.module == self.entry { name } else { format!("{}::{}", module.name, name) }
+    }
+
+    /// What `path` means in `module`.
+    pub fn lookup(&self, module: ModuleId, path: &ast::Path) -> Lookup {
+        let scope = &self.module(module).scope;
+        let first = &path.segments[0].name;
+        if path.is_single() {
+            if let Some(bound) = scope.names.get(first) {
+                return match bound.binding {
+                    Binding::Item(item) => Lookup::Found(item),
+                    Binding::Module(m) => Lookup::Module(m),
+                };
+            }
+            for &glob in &scope.globs {
+                if let Some(&index) = self.module(glob).locals.get(first) {
+                    return Lookup::Found(ItemRef { module: glob, index });
+                }
+            }
+            let mut candidates: Vec<&str> = scope.names.keys().map(String::as_str).collect();
+            for &glob in &scope.globs {
+                candidates.extend(self.module(glob).locals.keys().map(String::as_str));
+            }
+            return Lookup::NotFound { suggestion: closest(first, candidates).map(str::to_string) };
+        }
+        let Some(&Bound { binding: Binding::Module(mut current), .. }) = scope.names.get(first) else {
+            let modules = scope.names.iter().filter(|(_, b)| matches!(b.binding, Binding::Module(_)));
+            let suggestion = closest(first, modules.map(|(n, _)| n.as_str())).map(|m| {
+                let rest: Vec<&str> = path.segments[1..].iter().map(|s| s.name.as_str()).collect();
+                format!("{m}::{}", rest.join("::"))
+            });
+            return Lookup::NotFound { suggestion };
+        };
+        let segments = &path.segments[1..];
+        for (i, segment) in segments.iter().enumerate() {
+            let target = self.module(current);
+            match target.locals.get(&segment.name) {
+                Some(&index) if i + 1 == segments.len() => return Lookup::Found(ItemRef { module: current, index }),
+                _ => {
+                    // A nested module path through a module's own imports.
+                    if let Some(Bound { binding: Binding::Module(next), .. }) = target.scope.names.get(&segment.name)
+                        && i + 1 < segments.len()
+                    {
+                        current = *next;
+                        continue;
+                    }
+                    let suggestion = closest(&segment.name, target.locals.keys().map(String::as_str)).map(|s| {
+                        let mut prefix: Vec<&str> = path.segments[..=i].iter().map(|s| s.name.as_str()).collect();
+                        prefix.push(s);
+                        prefix.join("::")
+                    });
+                    return Lookup::NotFound { suggestion };
+                }
+            }
+        }
+        Lookup::Module(current)
+    }
+}
+
+/// Loads `entry` and everything it imports; `None` if the entry itself cannot be read.
+pub fn load(world: &dyn World, entry: &Path, diagnostics: &mut Diagnostics) -> Option<Program> {
+    let text = world.read(entry).ok()?;
+    Some(load_text(world, entry, text, diagnostics))
+}
+
+/// Loads a program whose entry is given as text (the language server's unsaved buffer,
+/// or a test).
+pub fn load_text(world: &dyn World, entry: &Path, text: String, diagnostics: &mut Diagnostics) -> Program {
+    let mut loader = Loader { world, sources: SourceMap::default(), modules: Vec::new(), by_path: HashMap::new() };
+    let entry_id = loader.add_module(entry.display().to_string(), entry.to_path_buf(), text, diagnostics);
+    let mut stack = vec![entry_id];
+    loader.load_imports(entry_id, &mut stack, diagnostics);
+    let mut program = Program { sources: loader.sources, modules: loader.modules, entry: entry_id };
+    bind_scopes(&mut program, &loader.by_path, diagnostics);
+    program
+}
+
+struct Loader<'w> {
+    world: &'w dyn World,
+    sources: SourceMap,
+    modules: Vec<LoadedModule>,
+    by_path: HashMap<PathBuf, ModuleId>,
+}
+
+impl Loader<'_> {
+    fn add_module(&mut self, name: String, path: PathBuf, text: String, diagnostics: &mut Diagnostics) -> ModuleId {
+        let file = self.sources.add(path.clone(), text);
+        let (ast, errors) = syntax::parse(file, &self.sources.get(file).text);
+        for error in errors {
+            diagnostics.push(error);
+        }
+        let id = ModuleId(self.modules.len() as u32);
+        let mut locals = HashMap::new();
+        for (index, item) in ast.items.iter().enumerate() {
+            if let Some(name) = item_name(item) {
+                locals.entry(name.name.clone()).or_insert(index as u32);
+            }
+        }
+        self.modules.push(LoadedModule { name, path: path.clone(), file, ast, scope: Scope::default(), locals });
+        self.by_path.insert(path, id);
+        id
+    }
+
+    /// Depth-first, so that a module that imports one of its importers is a cycle.
+    fn load_imports(&mut self, id: ModuleId, stack: &mut Vec<ModuleId>, diagnostics: &mut Diagnostics) {
+        let uses: Vec<ast::Use> = self.modules[id.0 as usize]
+            .ast
+            .items
+            .iter()
+            .filter_map(|i| if let ast::Item::Use(u) = i { Some(u.clone()) } else { None })
+            .collect();
+        let importer_path = self.modules[id.0 as usize].path.clone();
+        for use_item in uses {
+            let Some((name, path)) = self.target_path(&importer_path, &use_item.module, diagnostics) else {
+                continue;
+            };
+            if let Some(&existing) = self.by_path.get(&path) {
+                if let Some(pos) = stack.iter().position(|&m| m == existing) {
+                    let chain: Vec<String> =
+                        stack[pos..].iter().map(|m| self.modules[m.0 as usize].name.clone()).collect();
+                    diagnostics.push(
+                        Diagnostic::new(Code::ImportCycle, use_item.module.span(), format!("import cycle: `{name}` imports this file back"))
+                            .label("this import closes the cycle")
+                            .help(format!("the chain is {} → {name}; move the shared items into a file both import", chain.join(" → "))),
+                    );
+                }
+                continue;
+            }
+            let text = match self.world.read(&path) {
+                Ok(text) => text,
+                Err(error) => {
+                    diagnostics.push(
+                        Diagnostic::new(Code::UnknownModule, use_item.module.span(), format!("cannot read `{name}`"))
+                            .label(format!("{error}"))
+                            .help(format!("file paths are relative to this file; looked for {}", path.display())),
+                    );
+                    continue;
+                }
+            };
+            let child = self.add_module(name, path, text, diagnostics);
+            stack.push(child);
+            self.load_imports(child, stack, diagnostics);
+            stack.pop();
+        }
+    }
+
+    fn target_path(&self, importer: &Path, module: &ast::ModuleRef, diagnostics: &mut Diagnostics) -> Option<(String, PathBuf)> {
+        match module {
+            ast::ModuleRef::Std(path) => {
+                let text = path.to_text();
+                let found = if path.segments.len() == 2 && path.segments[0].name == "std" {
+                    stdlib::module_path(&path.segments[1].name)
+                } else {
+                    None
+                };
+                match found {
+                    Some(p) => Some((text, p)),
+                    None => {
+                        let wanted = path.segments.get(1).map_or(text.as_str(), |s| s.name.as_str());
+                        let names: Vec<&str> = stdlib::module_names().collect();
+                        let mut diag = Diagnostic::new(Code::UnknownModule, path.span, format!("no module `{text}`"))
+                            .label("not a standard-library module");
+                        diag = match closest(wanted, names.iter().copied()) {
+                            Some(s) if path.segments[0].name == "std" => diag.help(format!("did you mean `std::{s}`?")),
+                            _ => diag.help(format!(
+                                "standard modules are {}; a file of your own is imported by its path in quotes, e.g. `use \"parts.asm\"`",
+                                names.iter().map(|n| format!("`std::{n}`")).collect::<Vec<_>>().join(", ")
+                            )),
+                        };
+                        diagnostics.push(diag);
+                        None
+                    }
+                }
+            }
+            ast::ModuleRef::File { path, .. } => {
+                let base = importer.parent().unwrap_or(Path::new(""));
+                Some((path.clone(), normalize(&base.join(path))))
+            }
+        }
+    }
+}
+
+/// Removes `.` and `a/..` without touching the file system, so one file imported by two
+/// spellings is loaded once.
+fn normalize(path: &Path) -> PathBuf {
+    let mut out = PathBuf::new();
+    for component in path.components() {
+        match component {
+            std::path::Component::CurDir => {}
+            std::path::Component::ParentDir => {
+                if !out.pop() {
+                    out.push("..");
+                }
+            }
+            other => out.push(other.as_os_str()),
+        }
+    }
+    out
+}
+
+fn item_name(item: &ast::Item) -> Option<&ast::Ident> {
+    match item {
+        ast::Item::Use(_) => None,
+        ast::Item::Const(c) => Some(&c.name),
+        ast::Item::Decl(d) => d.name.as_ref(),
+    }
+}
+
+fn module_binding_name(module: &ast::ModuleRef) -> String {
+    match module {
+        ast::ModuleRef::Std(path) => path.last().name.clone(),
+        ast::ModuleRef::File { path, .. } => {
+            Path::new(path).file_stem().and_then(|s| s.to_str()).unwrap_or("module").to_string()
+        }
+    }
+}
+
+fn bind_scopes(program: &mut Program, by_path: &HashMap<PathBuf, ModuleId>, diagnostics: &mut Diagnostics) {
+    for index in 0..program.modules.len() {
+        let id = ModuleId(index as u32);
+        let mut scope = Scope::default();
+        let module = &program.modules[index];
+        for (item_index, item) in module.ast.items.iter().enumerate() {
+            if let Some(name) = item_name(item) {
+                let binding = Binding::Item(ItemRef { module: id, index: item_index as u32 });
+                bind(&mut scope, &name.name, binding, name.span, diagnostics);
+            }
+        }
+        for item in &module.ast.items {
+            let ast::Item::Use(use_item) = item else { continue };
+            let target = match &use_item.module {
+                ast::ModuleRef::Std(path) if path.segments.len() == 2 && path.segments[0].name == "std" => {
+                    stdlib::module_path(&path.segments[1].name).and_then(|p| by_path.get(&p).copied())
+                }
+                ast::ModuleRef::Std(_) => None,
+                ast::ModuleRef::File { path, .. } => {
+                    let base = module.path.parent().unwrap_or(Path::new(""));
+                    by_path.get(&normalize(&base.join(path))).copied()
+                }
+            };
+            let Some(target) = target else { continue };
+            match &use_item.tail {
+                ast::UseTail::Module => {
+                    let name = module_binding_name(&use_item.module);
+                    bind(&mut scope, &name, Binding::Module(target), use_item.module.span(), diagnostics);
+                }
+                ast::UseTail::Alias(alias) => {
+                    bind(&mut scope, &alias.name, Binding::Module(target), alias.span, diagnostics);
+                }
+                ast::UseTail::Glob(_) => scope.globs.push(target),
+                ast::UseTail::List(names) => {
+                    let target_module = &program.modules[target.0 as usize];
+                    for name in names {
+                        match target_module.locals.get(&name.name) {
+                            Some(&item_index) => {
+                                let binding = Binding::Item(ItemRef { module: target, index: item_index });
+                                bind(&mut scope, &name.name, binding, name.span, diagnostics);
+                            }
+                            None => {
+                                let mut diag = Diagnostic::new(
+                                    Code::UnknownImport,
+                                    name.span,
+                                    format!("`{}` has no item `{}`", target_module.name, name.name),
+                                )
+                                .label("not defined there");
+                                diag = match closest(&name.name, target_module.locals.keys().map(String::as_str)) {
+                                    Some(s) => diag.help(format!("did you mean `{s}`?")),
+                                    None => diag.help(format!("see the items of `{}` in its file", target_module.name)),
+                                };
+                                diagnostics.push(diag);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        program.modules[index].scope = scope;
+    }
+}
+
+fn bind(scope: &mut Scope, name: &str, binding: Binding, span: Span, diagnostics: &mut Diagnostics) {
+    if let Some(previous) = scope.names.get(name) {
+        if previous.binding == binding {
+            return;
+        }
+        diagnostics.push(
+            Diagnostic::new(Code::DuplicateDefinition, span, format!("`{name}` is defined twice"))
+                .label("defined again here")
+                .with_secondary(previous.span, "first defined here")
+                .help("rename one of them, or import under another name with `use ... as ...`"),
+        );
+        return;
+    }
+    scope.names.insert(name.to_string(), Bound { binding, span });
+}

@@ -1,0 +1,146 @@
+//! Source files and the one door through which the compiler reads anything.
+//!
+//! The library never touches the file system directly: the CLI, the tests and (later)
+//! the language server each hand it a [`World`]. Files that were read are kept in a
+//! [`SourceMap`] so diagnostics can point into them.
+
+use std::io;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use crate::stdlib;
+
+/// Index of a file in a [`SourceMap`].
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct FileId(pub u32);
+
+/// A half-open byte range in one source file.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash)]
+pub struct Span {
+    pub file: FileId,
+    pub start: u32,
+    pub end: u32,
+}
+
+impl Span {
+    pub fn new(file: FileId, start: usize, end: usize) -> Span {
+        Span { file, start: start as u32, end: end as u32 }
+    }
+
+    /// The smallest span covering both (which must be in the same file).
+    pub fn to(self, other: Span) -> Span {
+        Span { file: self.file, start: self.start.min(other.start), end: self.end.max(other.end) }
+    }
+
+    pub fn range(self) -> std::ops::Range<usize> {
+        self.start as usize..self.end as usize
+    }
+}
+
+/// Reads files for the compiler. Paths starting with [`stdlib::ROOT`] are the embedded
+/// standard library; implementors should delegate those to [`stdlib::read`].
+pub trait World {
+    fn read(&self, path: &Path) -> io::Result<String>;
+}
+
+/// The file system, plus the embedded standard library.
+#[derive(Default)]
+pub struct FsWorld;
+
+impl World for FsWorld {
+    fn read(&self, path: &Path) -> io::Result<String> {
+        if let Some(text) = stdlib::read(path) {
+            return Ok(text.to_string());
+        }
+        std::fs::read_to_string(path)
+    }
+}
+
+/// One loaded file: its display path, text and line table.
+pub struct SourceFile {
+    pub path: PathBuf,
+    pub text: Arc<str>,
+    line_starts: Vec<u32>,
+}
+
+/// A 0-based line and a 0-based column counted in UTF-16 code units, as LSP wants.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub struct Position {
+    pub line: u32,
+    pub character: u32,
+}
+
+impl SourceFile {
+    pub fn new(path: PathBuf, text: impl Into<Arc<str>>) -> SourceFile {
+        let text: Arc<str> = text.into();
+        let mut line_starts = vec![0];
+        line_starts.extend(text.bytes().enumerate().filter(|(_, b)| *b == b'\n').map(|(i, _)| i as u32 + 1));
+        SourceFile { path, text, line_starts }
+    }
+
+    /// 0-based line of a byte offset.
+    pub fn line_of(&self, offset: usize) -> usize {
+        match self.line_starts.binary_search(&(offset as u32)) {
+            Ok(line) => line,
+            Err(next) => next - 1,
+        }
+    }
+
+    pub fn position(&self, offset: usize) -> Position {
+        let offset = offset.min(self.text.len());
+        let line = self.line_of(offset);
+        let start = self.line_starts[line] as usize;
+        let mut end = offset;
+        while !self.text.is_char_boundary(end) {
+            end -= 1;
+        }
+        let character = self.text[start..end].encode_utf16().count() as u32;
+        Position { line: line as u32, character }
+    }
+}
+
+/// Every file the compiler has read in one run.
+#[derive(Default)]
+pub struct SourceMap {
+    files: Vec<SourceFile>,
+}
+
+impl SourceMap {
+    pub fn add(&mut self, path: PathBuf, text: impl Into<Arc<str>>) -> FileId {
+        self.files.push(SourceFile::new(path, text));
+        FileId(self.files.len() as u32 - 1)
+    }
+
+    pub fn get(&self, id: FileId) -> &SourceFile {
+        &self.files[id.0 as usize]
+    }
+
+    pub fn find(&self, path: &Path) -> Option<FileId> {
+        self.files.iter().position(|f| f.path == path).map(|i| FileId(i as u32))
+    }
+
+    pub fn text(&self, span: Span) -> &str {
+        let text = &self.get(span.file).text;
+        text.get(span.range()).unwrap_or("")
+    }
+
+    /// 1-based line number of a span's start, as people count lines.
+    pub fn line_number(&self, span: Span) -> usize {
+        self.get(span.file).line_of(span.start as usize) + 1
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn positions_count_utf16_units() {
+        let file = SourceFile::new("a".into(), "ab\n\u{1F600}x\n");
+        assert_eq!(file.position(0), Position { line: 0, character: 0 });
+        assert_eq!(file.position(3), Position { line: 1, character: 0 });
+        // The emoji is 4 bytes and 2 UTF-16 units.
+        assert_eq!(file.position(7), Position { line: 1, character: 2 });
+        assert_eq!(file.line_of(8), 1);
+    }
+}

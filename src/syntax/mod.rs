@@ -1,0 +1,6 @@
+//! Stage 1: text to syntax tree.
+
+pub mod ast;
+mod parse;
+
+pub use parse::parse;

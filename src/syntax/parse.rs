@@ -1,0 +1,585 @@
+//! pest pairs to the syntax tree, with recovery: after a syntax error the parser
+//! resumes at the next top-level item, so one file reports many errors.
+
+use pest::Parser;
+use pest::error::{ErrorVariant, InputLocation};
+use pest::iterators::Pair;
+use pest::pratt_parser::{Assoc, Op, PrattParser};
+use std::sync::LazyLock;
+
+use super::ast::*;
+use crate::diag::{Code, Diagnostic};
+use crate::source::{FileId, Span};
+use crate::units::Unit;
+
+#[derive(pest_derive::Parser)]
+#[grammar = "../grammar/asm.pest"]
+struct AsmParser;
+
+const ITEM_KEYWORDS: &[&str] = &["use", "const", "part", "tool", "grasp", "robot", "cell", "assembly", "plan"];
+
+/// Parses one file. Always returns a module (possibly missing the items that had
+/// errors) and the syntax errors found.
+pub fn parse(file: FileId, text: &str) -> (Module, Vec<Diagnostic>) {
+    match AsmParser::parse(Rule::file, text) {
+        Ok(pairs) => {
+            let mut items = Vec::new();
+            let lower = Lower { file, base: 0 };
+            for pair in pairs {
+                lower.file_items(pair, &mut items);
+            }
+            (Module { file, items }, Vec::new())
+        }
+        Err(first_error) => recover(file, text, first_error),
+    }
+}
+
+/// Splits the text at the starts of top-level items and parses each chunk alone.
+fn recover(file: FileId, text: &str, first_error: pest::error::Error<Rule>) -> (Module, Vec<Diagnostic>) {
+    let mut items = Vec::new();
+    let mut errors = Vec::new();
+    let starts = item_starts(text);
+    for (i, &start) in starts.iter().enumerate() {
+        let end = starts.get(i + 1).copied().unwrap_or(text.len());
+        let chunk = &text[start..end];
+        match AsmParser::parse(Rule::file, chunk) {
+            Ok(pairs) => {
+                let lower = Lower { file, base: start };
+                for pair in pairs {
+                    lower.file_items(pair, &mut items);
+                }
+            }
+            Err(error) => errors.push(syntax_diagnostic(file, chunk, start, &error)),
+        }
+    }
+    if errors.is_empty() {
+        // Splitting changed the meaning of the text; the whole-file error is the truth.
+        errors.push(syntax_diagnostic(file, text, 0, &first_error));
+        items.clear();
+    }
+    (Module { file, items }, errors)
+}
+
+/// Byte offsets where a top-level item may start: lines that begin in column 0 with an
+/// item keyword, outside braces (or, where a brace was left open, opening a new block).
+fn item_starts(text: &str) -> Vec<usize> {
+    let mut starts = vec![0];
+    let mut depth: i32 = 0;
+    let mut offset = 0;
+    for line in text.split_inclusive('\n') {
+        let word: String = line.chars().take_while(|c| c.is_ascii_alphanumeric() || *c == '_').collect();
+        if offset > 0 && ITEM_KEYWORDS.contains(&word.as_str()) {
+            let code = line.split("//").next().unwrap_or("").trim_end();
+            if depth <= 0 || code.ends_with('{') {
+                starts.push(offset);
+                depth = 0;
+            }
+        }
+        depth += brace_delta(line);
+        offset += line.len();
+    }
+    starts
+}
+
+fn brace_delta(line: &str) -> i32 {
+    let mut delta = 0;
+    let mut in_string = false;
+    let mut chars = line.chars().peekable();
+    while let Some(c) = chars.next() {
+        match c {
+            '"' => in_string = !in_string,
+            '\\' if in_string => {
+                chars.next();
+            }
+            '/' if !in_string && chars.peek() == Some(&'/') => break,
+            '{' if !in_string => delta += 1,
+            '}' if !in_string => delta -= 1,
+            _ => {}
+        }
+    }
+    delta
+}
+
+fn syntax_diagnostic(file: FileId, chunk: &str, base: usize, error: &pest::error::Error<Rule>) -> Diagnostic {
+    let (start, end) = match error.location {
+        InputLocation::Pos(p) => (p, p),
+        InputLocation::Span((s, e)) => (s, e),
+    };
+    let found = describe_found(chunk, start);
+    let token_end = if end > start { end } else { start + found_len(chunk, start) };
+    let expected = match &error.variant {
+        ErrorVariant::ParsingError { positives, .. } => describe_expected(positives),
+        ErrorVariant::CustomError { message } => message.clone(),
+    };
+    let span = Span::new(file, base + start, base + token_end);
+    Diagnostic::new(Code::Syntax, span, format!("expected {expected}, found {found}"))
+        .label(format!("expected {expected}"))
+        .help(syntax_help(chunk, start))
+}
+
+fn syntax_help(chunk: &str, at: usize) -> String {
+    let rest = &chunk[at..];
+    if rest.starts_with('(') && chunk[..at].ends_with(' ') {
+        return "a call has no space before `(`: write `name(...)`".to_string();
+    }
+    let open = chunk[..at].matches('{').count();
+    let close = chunk[..at].matches('}').count();
+    if open > close && rest.trim().is_empty() {
+        return "a `{` is not closed: add the matching `}`".to_string();
+    }
+    "statements end at the end of a line (or `;`); see docs/language.md for the grammar".to_string()
+}
+
+fn found_len(chunk: &str, at: usize) -> usize {
+    let rest = &chunk[at..];
+    let word = rest.chars().take_while(|c| c.is_alphanumeric() || *c == '_').map(char::len_utf8).sum::<usize>();
+    if word > 0 { word } else { rest.chars().next().map_or(0, char::len_utf8) }
+}
+
+fn describe_found(chunk: &str, at: usize) -> String {
+    let len = found_len(chunk, at);
+    match &chunk[at..at + len] {
+        "" => "end of file".to_string(),
+        "\n" => "end of line".to_string(),
+        token => format!("`{}`", token.escape_debug()),
+    }
+}
+
+fn describe_expected(rules: &[Rule]) -> String {
+    let mut names: Vec<&str> = rules.iter().map(|r| rule_name(*r)).collect();
+    names.sort_unstable();
+    names.dedup();
+    match names.len() {
+        0 => "something else".to_string(),
+        1 => names[0].to_string(),
+        n => format!("{} or {}", names[..n - 1].join(", "), names[n - 1]),
+    }
+}
+
+fn rule_name(rule: Rule) -> &'static str {
+    match rule {
+        Rule::EOI => "end of file",
+        Rule::file | Rule::item => "an item (`part`, `tool`, `assembly`, `use`, ...)",
+        Rule::use_item | Rule::kw_use => "`use`",
+        Rule::module => "a module path or file name",
+        Rule::use_list => "`::{...}`",
+        Rule::use_glob => "`::*`",
+        Rule::use_alias | Rule::kw_as => "`as`",
+        Rule::const_item | Rule::kw_const => "`const`",
+        Rule::decl | Rule::decl_kw => "a declaration",
+        Rule::params => "parameters",
+        Rule::param => "a parameter",
+        Rule::base => "`:` and a kind",
+        Rule::in_clause | Rule::kw_in => "`in`",
+        Rule::block => "`{`",
+        Rule::stmt | Rule::prop | Rule::instance | Rule::call_stmt | Rule::before => "a statement",
+        Rule::values => "a value",
+        Rule::pose => "a pose",
+        Rule::at | Rule::kw_at => "`at`",
+        Rule::level | Rule::kw_level => "`level`",
+        Rule::rot | Rule::kw_rot => "`rot`",
+        Rule::kw_before => "`before`",
+        Rule::expr | Rule::range | Rule::arith | Rule::primary | Rule::prefix => "an expression",
+        Rule::infix | Rule::add | Rule::sub | Rule::mul | Rule::div => "an operator",
+        Rule::neg | Rule::pos => "a sign",
+        Rule::quantity | Rule::number => "a number",
+        Rule::unit => "a unit",
+        Rule::string | Rule::string_inner => "a string",
+        Rule::boolean => "`true` or `false`",
+        Rule::list => "a list `[...]`",
+        Rule::tuple => "a tuple `(...)`",
+        Rule::paren => "`(`",
+        Rule::call => "a call",
+        Rule::args => "arguments `(...)`",
+        Rule::arg => "an argument",
+        Rule::path_expr | Rule::path => "a name",
+        Rule::ident => "a name",
+        Rule::ident_char => "a letter or digit",
+        Rule::reserved => "a keyword",
+        Rule::WHITESPACE | Rule::COMMENT | Rule::nl | Rule::sep => "whitespace",
+    }
+}
+
+static PRATT: LazyLock<PrattParser<Rule>> = LazyLock::new(|| {
+    PrattParser::new()
+        .op(Op::infix(Rule::add, Assoc::Left) | Op::infix(Rule::sub, Assoc::Left))
+        .op(Op::infix(Rule::mul, Assoc::Left) | Op::infix(Rule::div, Assoc::Left))
+        .op(Op::prefix(Rule::neg) | Op::prefix(Rule::pos))
+});
+
+/// Lowers pest pairs of one chunk; `base` is the chunk's offset in the file.
+struct Lower {
+    file: FileId,
+    base: usize,
+}
+
+impl Lower {
+    fn span(&self, pair: &Pair<Rule>) -> Span {
+        let s = pair.as_span();
+        Span::new(self.file, self.base + s.start(), self.base + s.end())
+    }
+
+    fn file_items(&self, pair: Pair<Rule>, items: &mut Vec<Item>) {
+        for inner in pair.into_inner() {
+            match inner.as_rule() {
+                Rule::use_item => items.push(Item::Use(self.use_item(inner))),
+                Rule::const_item => items.push(Item::Const(self.const_item(inner))),
+                Rule::decl => items.push(Item::Decl(self.decl(inner))),
+                Rule::EOI => {}
+                other => unreachable!("file contains {other:?}"),
+            }
+        }
+    }
+
+    fn ident(&self, pair: Pair<Rule>) -> Ident {
+        Ident { name: pair.as_str().to_string(), span: self.span(&pair) }
+    }
+
+    fn path(&self, pair: Pair<Rule>) -> Path {
+        let span = self.span(&pair);
+        let segments = pair.into_inner().map(|p| self.ident(p)).collect();
+        Path { segments, span }
+    }
+
+    fn string_value(&self, pair: Pair<Rule>) -> String {
+        let inner = pair.into_inner().next().map(|p| p.as_str()).unwrap_or("");
+        let mut out = String::with_capacity(inner.len());
+        let mut chars = inner.chars();
+        while let Some(c) = chars.next() {
+            if c == '\\' {
+                match chars.next() {
+                    Some('n') => out.push('\n'),
+                    Some('t') => out.push('\t'),
+                    Some(other) => out.push(other),
+                    None => {}
+                }
+            } else {
+                out.push(c);
+            }
+        }
+        out
+    }
+
+    fn use_item(&self, pair: Pair<Rule>) -> Use {
+        let span = self.span(&pair);
+        let mut inner = pair.into_inner();
+        let _kw = inner.next();
+        let module_pair = inner.next().expect("grammar: use has a module");
+        let target = module_pair.into_inner().next().expect("grammar: module has content");
+        let module = match target.as_rule() {
+            Rule::string => ModuleRef::File { span: self.span(&target), path: self.string_value(target) },
+            Rule::path => ModuleRef::Std(self.path(target)),
+            other => unreachable!("module is {other:?}"),
+        };
+        let tail = match inner.next() {
+            None => UseTail::Module,
+            Some(t) => match t.as_rule() {
+                Rule::use_list => UseTail::List(t.into_inner().map(|p| self.ident(p)).collect()),
+                Rule::use_glob => UseTail::Glob(self.span(&t)),
+                Rule::use_alias => {
+                    let alias = t.into_inner().find(|p| p.as_rule() == Rule::ident).expect("grammar: alias");
+                    UseTail::Alias(self.ident(alias))
+                }
+                other => unreachable!("use tail is {other:?}"),
+            },
+        };
+        Use { module, tail, span }
+    }
+
+    fn const_item(&self, pair: Pair<Rule>) -> Const {
+        let span = self.span(&pair);
+        let mut inner = pair.into_inner().filter(|p| p.as_rule() != Rule::kw_const);
+        let name = self.ident(inner.next().expect("grammar: const name"));
+        let value = self.expr(inner.next().expect("grammar: const value"));
+        Const { name, value, span }
+    }
+
+    fn decl(&self, pair: Pair<Rule>) -> Decl {
+        let span = self.span(&pair);
+        let mut decl = Decl {
+            kind: DeclKind::Part,
+            kind_span: span,
+            name: None,
+            params: None,
+            base: None,
+            placement: None,
+            body: None,
+            span,
+        };
+        for inner in pair.into_inner() {
+            match inner.as_rule() {
+                Rule::decl_kw => {
+                    decl.kind = DeclKind::from_keyword(inner.as_str()).expect("grammar: decl keyword");
+                    decl.kind_span = self.span(&inner);
+                }
+                Rule::ident => decl.name = Some(self.ident(inner)),
+                Rule::params => decl.params = Some(inner.into_inner().map(|p| self.param(p)).collect()),
+                Rule::base => {
+                    let span = self.span(&inner);
+                    let mut parts = inner.into_inner();
+                    let path = self.path(parts.next().expect("grammar: base path"));
+                    let args = parts.next().map(|a| self.args(a));
+                    decl.base = Some(Base { path, args, span });
+                }
+                Rule::in_clause => {
+                    let span = self.span(&inner);
+                    let mut cell = None;
+                    let mut pose = Pose::default();
+                    for part in inner.into_inner() {
+                        match part.as_rule() {
+                            Rule::kw_in => {}
+                            Rule::path => cell = Some(self.path(part)),
+                            Rule::pose => pose = self.pose(part),
+                            other => unreachable!("in clause has {other:?}"),
+                        }
+                    }
+                    decl.placement = Some(InClause { cell: cell.expect("grammar: in clause cell"), pose, span });
+                }
+                Rule::block => decl.body = Some(self.block(inner)),
+                other => unreachable!("decl has {other:?}"),
+            }
+        }
+        decl
+    }
+
+    fn param(&self, pair: Pair<Rule>) -> Param {
+        let span = self.span(&pair);
+        let mut inner = pair.into_inner();
+        let name = self.ident(inner.next().expect("grammar: param name"));
+        let ty = self.ident(inner.next().expect("grammar: param type"));
+        let default = inner.next().map(|e| self.expr(e));
+        Param { name, ty, default, span }
+    }
+
+    fn block(&self, pair: Pair<Rule>) -> Block {
+        let span = self.span(&pair);
+        let stmts = pair.into_inner().map(|p| self.stmt(p)).collect();
+        Block { stmts, span }
+    }
+
+    fn stmt(&self, pair: Pair<Rule>) -> Stmt {
+        let span = self.span(&pair);
+        match pair.as_rule() {
+            Rule::before => {
+                let mut idents = pair.into_inner().filter(|p| p.as_rule() == Rule::ident);
+                let first = self.ident(idents.next().expect("grammar: before lhs"));
+                let then = self.ident(idents.next().expect("grammar: before rhs"));
+                Stmt::Before { first, then, span }
+            }
+            Rule::instance => {
+                let mut inner = pair.into_inner();
+                let name = self.ident(inner.next().expect("grammar: instance name"));
+                let ty = self.path(inner.next().expect("grammar: instance type"));
+                let mut args = None;
+                let mut pose = Pose::default();
+                for rest in inner {
+                    match rest.as_rule() {
+                        Rule::args => args = Some(self.args(rest)),
+                        Rule::pose => pose = self.pose(rest),
+                        other => unreachable!("instance has {other:?}"),
+                    }
+                }
+                Stmt::Instance { name, ty, args, pose, span }
+            }
+            Rule::call_stmt => {
+                let mut inner = pair.into_inner();
+                let call = self.call(inner.next().expect("grammar: call"));
+                let pose = inner.next().map(|p| self.pose(p)).unwrap_or_default();
+                Stmt::Call { call, pose, span }
+            }
+            Rule::prop => {
+                let mut inner = pair.into_inner();
+                let key = self.ident(inner.next().expect("grammar: prop key"));
+                let mut values = Vec::new();
+                let mut pose = Pose::default();
+                let mut block = None;
+                for rest in inner {
+                    match rest.as_rule() {
+                        Rule::values => values = rest.into_inner().map(|e| self.expr(e)).collect(),
+                        Rule::pose => pose = self.pose(rest),
+                        Rule::block => block = Some(self.block(rest)),
+                        other => unreachable!("prop has {other:?}"),
+                    }
+                }
+                Stmt::Prop { key, values, pose, block, span }
+            }
+            other => unreachable!("statement is {other:?}"),
+        }
+    }
+
+    fn pose(&self, pair: Pair<Rule>) -> Pose {
+        let clauses = pair
+            .into_inner()
+            .map(|clause| {
+                let span = self.span(&clause);
+                let kind = match clause.as_rule() {
+                    Rule::at => PoseClauseKind::At,
+                    Rule::level => PoseClauseKind::Level,
+                    Rule::rot => PoseClauseKind::Rot,
+                    other => unreachable!("pose clause is {other:?}"),
+                };
+                let value = clause.into_inner().find(|p| p.as_rule() == Rule::expr).expect("grammar: clause value");
+                PoseClause { kind, value: self.expr(value), span }
+            })
+            .collect();
+        Pose { clauses }
+    }
+
+    fn args(&self, pair: Pair<Rule>) -> Vec<Arg> {
+        pair.into_inner()
+            .map(|arg| {
+                let span = self.span(&arg);
+                let mut name = None;
+                let mut value = None;
+                for part in arg.into_inner() {
+                    match part.as_rule() {
+                        Rule::ident => name = Some(self.ident(part)),
+                        Rule::expr => value = Some(self.expr(part)),
+                        other => unreachable!("arg has {other:?}"),
+                    }
+                }
+                Arg { name, value: value.expect("grammar: arg value"), span }
+            })
+            .collect()
+    }
+
+    fn call(&self, pair: Pair<Rule>) -> Call {
+        let span = self.span(&pair);
+        let mut inner = pair.into_inner();
+        let callee = self.path(inner.next().expect("grammar: callee"));
+        let args = self.args(inner.next().expect("grammar: call args"));
+        Call { callee, args, span }
+    }
+
+    fn expr(&self, pair: Pair<Rule>) -> Expr {
+        match pair.as_rule() {
+            Rule::expr => self.expr(pair.into_inner().next().expect("grammar: expr content")),
+            Rule::range => {
+                let span = self.span(&pair);
+                let mut inner = pair.into_inner();
+                let lo = self.expr(inner.next().expect("grammar: range lo"));
+                let hi = self.expr(inner.next().expect("grammar: range hi"));
+                Expr { kind: ExprKind::Range(Box::new(lo), Box::new(hi)), span }
+            }
+            Rule::arith => self.arith(pair),
+            other => self.primary(pair, other),
+        }
+    }
+
+    fn arith(&self, pair: Pair<Rule>) -> Expr {
+        PRATT
+            .map_primary(|p| self.primary(p.clone(), p.as_rule()))
+            .map_prefix(|op, rhs| {
+                let span = self.span(&op).to(rhs.span);
+                let op = if op.as_rule() == Rule::neg { UnOp::Neg } else { UnOp::Pos };
+                Expr { kind: ExprKind::Unary(op, Box::new(rhs)), span }
+            })
+            .map_infix(|lhs, op, rhs| {
+                let span = lhs.span.to(rhs.span);
+                let op = match op.as_rule() {
+                    Rule::add => BinOp::Add,
+                    Rule::sub => BinOp::Sub,
+                    Rule::mul => BinOp::Mul,
+                    Rule::div => BinOp::Div,
+                    other => unreachable!("infix is {other:?}"),
+                };
+                Expr { kind: ExprKind::Binary(op, Box::new(lhs), Box::new(rhs)), span }
+            })
+            .parse(pair.into_inner())
+    }
+
+    fn primary(&self, pair: Pair<Rule>, rule: Rule) -> Expr {
+        let span = self.span(&pair);
+        let kind = match rule {
+            Rule::quantity => {
+                let mut inner = pair.into_inner();
+                let number = inner.next().expect("grammar: number");
+                let text = number.as_str().to_string();
+                let value = text.replace('_', "").parse::<f64>().unwrap_or(f64::NAN);
+                let unit = inner.next().map(|u| {
+                    let unit = Unit::from_symbol(u.as_str()).expect("grammar: unit symbols match Unit");
+                    (unit, self.span(&u))
+                });
+                ExprKind::Number { value, text, unit }
+            }
+            Rule::string => ExprKind::Str(self.string_value(pair)),
+            Rule::boolean => ExprKind::Bool(pair.as_str() == "true"),
+            Rule::list => ExprKind::List(pair.into_inner().map(|e| self.expr(e)).collect()),
+            Rule::tuple => ExprKind::Tuple(pair.into_inner().map(|e| self.expr(e)).collect()),
+            Rule::paren => {
+                ExprKind::Paren(Box::new(self.expr(pair.into_inner().next().expect("grammar: paren content"))))
+            }
+            Rule::call => ExprKind::Call(self.call(pair)),
+            Rule::path_expr => ExprKind::Path(self.path(pair.into_inner().next().expect("grammar: path"))),
+            Rule::expr | Rule::range | Rule::arith => return self.expr(pair),
+            other => unreachable!("primary is {other:?}"),
+        };
+        Expr { kind, span }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse_ok(text: &str) -> Module {
+        let (module, errors) = parse(FileId(0), text);
+        assert!(errors.is_empty(), "{errors:#?}");
+        module
+    }
+
+    #[test]
+    fn spans_point_at_the_source() {
+        let text = "part peg {\n    shape cylinder(radius: 4 mm, height: 20 mm)\n}\n";
+        let module = parse_ok(text);
+        let Item::Decl(decl) = &module.items[0] else { panic!("not a decl") };
+        assert_eq!(decl.kind, DeclKind::Part);
+        let name = decl.name.as_ref().expect("named");
+        assert_eq!(&text[name.span.range()], "peg");
+        let Stmt::Prop { key, values, .. } = &decl.body.as_ref().expect("body").stmts[0] else { panic!() };
+        assert_eq!(&text[key.span.range()], "shape");
+        assert_eq!(&text[values[0].span.range()], "cylinder(radius: 4 mm, height: 20 mm)");
+    }
+
+    #[test]
+    fn call_needs_no_space_and_tuple_property_has_one() {
+        let module = parse_ok("grasp g {\n    approach (0, 0, -1)\n    box(1 mm, 2 mm, 3 mm)\n}\n");
+        let Item::Decl(decl) = &module.items[0] else { panic!() };
+        let stmts = &decl.body.as_ref().expect("body").stmts;
+        assert!(matches!(&stmts[0], Stmt::Prop { values, .. } if matches!(values[0].kind, ExprKind::Tuple(_))));
+        assert!(matches!(&stmts[1], Stmt::Call { .. }));
+    }
+
+    #[test]
+    fn precedence_and_units() {
+        let module = parse_ok("const a = 1 stud - 2 * 0.1 mm\n");
+        let Item::Const(c) = &module.items[0] else { panic!() };
+        let ExprKind::Binary(BinOp::Sub, lhs, rhs) = &c.value.kind else { panic!("{:?}", c.value) };
+        assert!(matches!(lhs.kind, ExprKind::Number { unit: Some((Unit::Stud, _)), .. }));
+        assert!(matches!(rhs.kind, ExprKind::Binary(BinOp::Mul, _, _)));
+    }
+
+    #[test]
+    fn newline_ends_a_flag_property() {
+        let module = parse_ok("grasp top {\n    fallback\n    tool press\n}\n");
+        let Item::Decl(decl) = &module.items[0] else { panic!() };
+        assert_eq!(decl.body.as_ref().expect("body").stmts.len(), 2);
+    }
+
+    #[test]
+    fn recovery_reports_errors_in_several_items() {
+        let text = "part a {\n    shape box(1 mm 2 mm)\n}\npart b {\n    shape box(1 mm, 1 mm, 1 mm)\n}\npart c {\n    frame = 3\n}\n";
+        let (module, errors) = parse(FileId(0), text);
+        assert_eq!(errors.len(), 2, "{errors:#?}");
+        assert_eq!(module.items.len(), 1);
+        assert!(errors.iter().all(|e| e.code == Code::Syntax));
+    }
+
+    #[test]
+    fn unclosed_brace_is_one_error_and_later_items_survive() {
+        let text = "part a {\n    shape box(1 mm, 1 mm, 1 mm)\n\npart b {\n    shape box(1 mm, 1 mm, 1 mm)\n}\n";
+        let (module, errors) = parse(FileId(0), text);
+        assert_eq!(errors.len(), 1);
+        assert_eq!(module.items.len(), 1);
+    }
+}

@@ -1,0 +1,1 @@
+<robot name="kr5_sixx"/>
