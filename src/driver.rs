@@ -3,10 +3,11 @@
 use std::path::Path;
 
 use crate::check;
-use crate::diag::{Diagnostic, Diagnostics};
+use crate::diag::{Code, Diagnostic, Diagnostics};
 use crate::model::Model;
 use crate::resolve::{self, Program};
-use crate::source::World;
+use crate::source::{Span, World};
+use crate::syntax::ast;
 
 /// The result of checking one file: every loaded source, the model (with the items that
 /// checked cleanly) and all diagnostics, sorted.
@@ -35,4 +36,44 @@ pub fn check_text(world: &dyn World, path: &Path, text: String) -> Checked {
     let program = resolve::load_text(world, path, text, &mut diagnostics);
     let model = check::check(&program, world, &mut diagnostics);
     Checked { program, model, diagnostics: diagnostics.into_sorted() }
+}
+
+/// Chooses the assembly to compile: the one named, or the only one placed in a cell.
+/// Returns the diagnostic to report when there is none to choose.
+pub fn select_root(checked: &mut Checked, name: Option<&str>) -> Option<Diagnostic> {
+    if let Some(name) = name {
+        let found = checked.model.assemblies.iter().position(|a| a.name == name && a.placement.is_some());
+        checked.model.root = found.map(|i| crate::model::AssemblyId(i as u32));
+    }
+    if checked.model.root.is_some() || checked.has_errors() {
+        return None;
+    }
+    let entry = checked.program.module(checked.program.entry);
+    let placed: Vec<Span> = entry
+        .ast
+        .items
+        .iter()
+        .filter_map(|item| match item {
+            ast::Item::Decl(d) if d.kind == ast::DeclKind::Assembly && d.placement.is_some() => d.name.as_ref().map(|n| n.span),
+            _ => None,
+        })
+        .collect();
+    let file_start = Span::new(entry.file, 0, 0);
+    let diagnostic = match (name, placed.as_slice()) {
+        (Some(name), _) => Diagnostic::new(Code::NoRootAssembly, file_start, format!("no assembly `{name}` placed in a cell"))
+            .label("in this file")
+            .help("name an assembly written `assembly NAME in CELL ...` in this file"),
+        (None, []) => Diagnostic::new(Code::NoRootAssembly, file_start, "nothing to compile: no assembly is placed in a cell")
+            .label("in this file")
+            .help("write `assembly name in cell at (x, y, z) { ... }`"),
+        (None, [first, rest @ ..]) => {
+            let mut d = Diagnostic::new(Code::NoRootAssembly, *first, "several assemblies are placed in cells; which one to compile?")
+                .label("this one");
+            for other in rest {
+                d = d.with_secondary(*other, "and this one");
+            }
+            d.help("choose one with `--assembly NAME`")
+        }
+    };
+    Some(diagnostic)
 }

@@ -1,1 +1,246 @@
-fn main() {}
+//! The `asmc` command line: a thin layer over the library.
+
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand, ValueEnum};
+
+use asmc::diag::{self, Code, Diagnostic, Severity};
+use asmc::driver::{self, Checked};
+use asmc::emit::model_json;
+use asmc::format;
+use asmc::source::FsWorld;
+
+/// Exit codes: 0 no errors, 1 errors in the input, 2 usage or I/O error.
+const EXIT_INPUT: u8 = 1;
+const EXIT_USAGE: u8 = 2;
+
+#[derive(Parser)]
+#[command(name = "asmc", version, about = "Compiler for the .asm assembly-planning language")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
+enum MessageFormat {
+    Human,
+    Json,
+}
+
+#[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
+enum Emit {
+    /// The checked, resolved model as JSON.
+    Model,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Parse, resolve and check files; report every problem found.
+    Check {
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        #[arg(long, value_enum, default_value = "human")]
+        message_format: MessageFormat,
+    },
+    /// Format files canonically (comments are kept). With --check, only report files
+    /// that are not formatted.
+    Fmt {
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        #[arg(long)]
+        check: bool,
+    },
+    /// Compile an assembly.
+    Compile {
+        file: PathBuf,
+        /// Where to write the output (default: standard output).
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+        #[arg(long, value_enum, default_value = "model")]
+        emit: Emit,
+        /// Which assembly to compile when the file places several in cells.
+        #[arg(long)]
+        assembly: Option<String>,
+        #[arg(long, value_enum, default_value = "human")]
+        message_format: MessageFormat,
+    },
+    /// Explain a diagnostic code, e.g. `asmc explain E0301`.
+    Explain { code: String },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let code = match cli.command {
+        Command::Check { files, message_format } => check(&files, message_format),
+        Command::Fmt { files, check } => fmt(&files, check),
+        Command::Compile { file, output, emit, assembly, message_format } => {
+            compile(&file, output.as_deref(), emit, assembly.as_deref(), message_format)
+        }
+        Command::Explain { code } => explain(&code),
+    };
+    ExitCode::from(code)
+}
+
+fn report(checked: &Checked, extra: &[Diagnostic], format: MessageFormat) {
+    let color = std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none();
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    for diagnostic in checked.diagnostics.iter().chain(extra) {
+        match format {
+            MessageFormat::Human => eprint!("{}", diag::render_human(diagnostic, &checked.program.sources, color)),
+            MessageFormat::Json => {
+                let _ = out.write_all(diag::render_json(diagnostic, &checked.program.sources).as_bytes());
+            }
+        }
+    }
+}
+
+fn io_error(path: &Path, error: &std::io::Error, format: MessageFormat) {
+    match format {
+        MessageFormat::Human => eprintln!("error[{}]: cannot read {}: {error}", Code::Io.as_str(), path.display()),
+        MessageFormat::Json => {
+            let value = serde_json::json!({
+                "file": path.display().to_string(),
+                "range": { "start": { "line": 0, "character": 0 }, "end": { "line": 0, "character": 0 } },
+                "severity": 1,
+                "code": Code::Io.as_str(),
+                "source": "asmc",
+                "message": format!("cannot read {}: {error}", path.display()),
+                "relatedInformation": [],
+            });
+            println!("{value}");
+        }
+    }
+}
+
+fn summary(errors: usize, warnings: usize, what: &str) {
+    if errors + warnings > 0 {
+        eprintln!("{what}: {errors} error{}, {warnings} warning{}", plural(errors), plural(warnings));
+    }
+}
+
+fn plural(n: usize) -> &'static str {
+    if n == 1 { "" } else { "s" }
+}
+
+fn check(files: &[PathBuf], format: MessageFormat) -> u8 {
+    let world = FsWorld;
+    let mut exit = 0;
+    let (mut errors, mut warnings) = (0, 0);
+    for file in files {
+        let text = match std::fs::read_to_string(file) {
+            Ok(text) => text,
+            Err(error) => {
+                io_error(file, &error, format);
+                exit = EXIT_USAGE;
+                continue;
+            }
+        };
+        let checked = driver::check_text(&world, file, text);
+        report(&checked, &[], format);
+        errors += checked.diagnostics.iter().filter(|d| d.severity() == Severity::Error).count();
+        warnings += checked.diagnostics.iter().filter(|d| d.severity() == Severity::Warning).count();
+        if checked.has_errors() && exit == 0 {
+            exit = EXIT_INPUT;
+        }
+    }
+    if format == MessageFormat::Human {
+        summary(errors, warnings, "check");
+    }
+    exit
+}
+
+fn fmt(files: &[PathBuf], check_only: bool) -> u8 {
+    let mut exit = 0;
+    for file in files {
+        let text = match std::fs::read_to_string(file) {
+            Ok(text) => text,
+            Err(error) => {
+                io_error(file, &error, MessageFormat::Human);
+                exit = EXIT_USAGE;
+                continue;
+            }
+        };
+        match format::format_source(&text) {
+            Ok(formatted) if formatted == text => {}
+            Ok(formatted) if check_only => {
+                eprintln!("{} is not formatted; run `asmc fmt {}`", file.display(), file.display());
+                let _ = formatted;
+                if exit == 0 {
+                    exit = EXIT_INPUT;
+                }
+            }
+            Ok(formatted) => {
+                if let Err(error) = std::fs::write(file, formatted) {
+                    eprintln!("error[{}]: cannot write {}: {error}", Code::Io.as_str(), file.display());
+                    exit = EXIT_USAGE;
+                }
+            }
+            Err(diagnostics) => {
+                let world = FsWorld;
+                let checked = driver::check_text(&world, file, text);
+                let syntax: Vec<Diagnostic> = checked.diagnostics.iter().filter(|d| d.code == Code::Syntax).cloned().collect();
+                for d in if syntax.is_empty() { &diagnostics } else { &syntax } {
+                    eprint!("{}", diag::render_human(d, &checked.program.sources, std::io::stderr().is_terminal()));
+                }
+                eprintln!("{} was not formatted: it has syntax errors", file.display());
+                if exit == 0 {
+                    exit = EXIT_INPUT;
+                }
+            }
+        }
+    }
+    exit
+}
+
+fn compile(file: &Path, output: Option<&Path>, emit: Emit, assembly: Option<&str>, format: MessageFormat) -> u8 {
+    let world = FsWorld;
+    let text = match std::fs::read_to_string(file) {
+        Ok(text) => text,
+        Err(error) => {
+            io_error(file, &error, format);
+            return EXIT_USAGE;
+        }
+    };
+    let mut checked = driver::check_text(&world, file, text);
+    let extra: Vec<Diagnostic> = driver::select_root(&mut checked, assembly).into_iter().collect();
+    report(&checked, &extra, format);
+    if checked.has_errors() || !extra.is_empty() {
+        return EXIT_INPUT;
+    }
+    let text = match emit {
+        Emit::Model => {
+            let Some(doc) = model_json::model_doc(&checked.model, &checked.program.sources, &file.display().to_string()) else {
+                return EXIT_INPUT;
+            };
+            let mut text = serde_json::to_string_pretty(&doc).unwrap_or_default();
+            text.push('\n');
+            text
+        }
+    };
+    match output {
+        Some(path) => {
+            if let Err(error) = std::fs::write(path, text) {
+                eprintln!("error[{}]: cannot write {}: {error}", Code::Io.as_str(), path.display());
+                return EXIT_USAGE;
+            }
+        }
+        None => print!("{text}"),
+    }
+    0
+}
+
+fn explain(code: &str) -> u8 {
+    match Code::parse(code) {
+        Some(code) => {
+            println!("{}: {}\n\n{}", code.as_str(), code.title(), code.explanation());
+            0
+        }
+        None => {
+            eprintln!("error: `{code}` is not a diagnostic code; codes look like E0301");
+            EXIT_USAGE
+        }
+    }
+}

@@ -231,7 +231,7 @@ impl<'p> Checker<'p> {
                         }
                     }
                     _ => {
-                        self.unknown_property(key, ASSEMBLY_PROPS, "an assembly");
+                        let _ = self.unknown_property(key, ASSEMBLY_PROPS, "an assembly");
                         ok = false;
                     }
                 },

@@ -156,6 +156,9 @@ impl Checker<'_> {
 
     fn part_body(&mut self, env: Env, block: Option<&ast::Block>, out: &mut PartBody) {
         let props = self.props(block, PART_PROPS, "a part");
+        if props.had_errors {
+            out.ok = false;
+        }
         for prop in props.all("shape") {
             self.part_solids(env, &prop, &mut out.body, &mut out.ok);
         }

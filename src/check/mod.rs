@@ -243,7 +243,7 @@ impl<'p> Checker<'p> {
     /// Groups a block's properties by key, reporting unknown keys and statements that
     /// do not belong in this kind of block.
     pub fn props<'b>(&mut self, block: Option<&'b Block>, allowed: &[&'static str], context: &str) -> Props<'b> {
-        let mut props = Props { entries: Vec::new() };
+        let mut props = Props { entries: Vec::new(), suggested: Vec::new(), had_errors: false };
         let Some(block) = block else { return props };
         for stmt in &block.stmts {
             match stmt {
@@ -251,17 +251,25 @@ impl<'p> Checker<'p> {
                     if allowed.contains(&key.name.as_str()) {
                         props.entries.push(Prop { key, values, pose, block: block.as_ref(), span: *span });
                     } else {
-                        self.unknown_property(key, allowed, context);
+                        if let Some(s) = self.unknown_property(key, allowed, context) {
+                            props.suggested.push(s);
+                        }
+                        props.had_errors = true;
                     }
                 }
-                other => self.misplaced(other, context),
+                other => {
+                    self.misplaced(other, context);
+                    props.had_errors = true;
+                }
             }
         }
         props
     }
 
-    pub fn unknown_property(&mut self, key: &Ident, allowed: &[&str], context: &str) {
-        let help = match closest(&key.name, allowed.iter().copied()) {
+    /// Reports an unknown property; returns the property it was probably meant to be.
+    pub fn unknown_property(&mut self, key: &Ident, allowed: &[&'static str], context: &str) -> Option<&'static str> {
+        let suggestion = closest(&key.name, allowed.iter().copied());
+        let help = match suggestion {
             Some(s) => format!("did you mean `{s}`? {context} has {}", allowed.join(", ")),
             None => format!("{context} has {}", allowed.join(", ")),
         };
@@ -270,6 +278,7 @@ impl<'p> Checker<'p> {
                 .label("not a property here")
                 .help(help),
         );
+        suggestion
     }
 
     pub fn misplaced(&mut self, stmt: &Stmt, context: &str) {
@@ -346,6 +355,11 @@ pub struct Prop<'b> {
 
 pub struct Props<'b> {
     entries: Vec<Prop<'b>>,
+    /// Known properties that unknown ones were probably meant to be: a misspelt `shpe`
+    /// is reported once, not again as a missing `shape`.
+    suggested: Vec<&'static str>,
+    /// Whether the block had unknown or misplaced statements.
+    pub had_errors: bool,
 }
 
 impl<'b> Props<'b> {
@@ -371,7 +385,7 @@ impl<'b> Props<'b> {
     /// Like [`Props::one`], and reports when missing.
     pub fn required(&self, checker: &mut Checker, key: &str, decl_span: Span, context: &str, example: &str) -> Option<Prop<'b>> {
         let found = self.one(checker, key);
-        if found.is_none() {
+        if found.is_none() && !self.suggested.contains(&key) {
             checker.report(
                 Diagnostic::new(Code::MissingProperty, decl_span, format!("{context} has no `{key}`"))
                     .label(format!("`{key}` is missing"))

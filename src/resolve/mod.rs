@@ -264,8 +264,8 @@ impl Loader<'_> {
     fn target_path(&self, importer: &Path, module: &ast::ModuleRef, diagnostics: &mut Diagnostics) -> Option<(String, PathBuf)> {
         match module {
             ast::ModuleRef::Std(path) => {
-                let text = path.to_text();
-                let found = if path.segments.len() == 2 && path.segments[0].name == "std" {
+                let text = path.segments.iter().take(2).map(|s| s.name.as_str()).collect::<Vec<_>>().join("::");
+                let found = if (2..=3).contains(&path.segments.len()) && path.segments[0].name == "std" {
                     stdlib::module_path(&path.segments[1].name)
                 } else {
                     None
@@ -346,7 +346,7 @@ fn bind_scopes(program: &mut Program, by_path: &HashMap<PathBuf, ModuleId>, diag
         for item in &module.ast.items {
             let ast::Item::Use(use_item) = item else { continue };
             let target = match &use_item.module {
-                ast::ModuleRef::Std(path) if path.segments.len() == 2 && path.segments[0].name == "std" => {
+                ast::ModuleRef::Std(path) if (2..=3).contains(&path.segments.len()) && path.segments[0].name == "std" => {
                     stdlib::module_path(&path.segments[1].name).and_then(|p| by_path.get(&p).copied())
                 }
                 ast::ModuleRef::Std(_) => None,
@@ -356,7 +356,16 @@ fn bind_scopes(program: &mut Program, by_path: &HashMap<PathBuf, ModuleId>, diag
                 }
             };
             let Some(target) = target else { continue };
-            match &use_item.tail {
+            // `use std::robots::kr5_sixx` imports one item.
+            let single;
+            let tail = match (&use_item.module, &use_item.tail) {
+                (ast::ModuleRef::Std(path), ast::UseTail::Module) if path.segments.len() == 3 => {
+                    single = ast::UseTail::List(vec![path.segments[2].clone()]);
+                    &single
+                }
+                (_, tail) => tail,
+            };
+            match tail {
                 ast::UseTail::Module => {
                     let name = module_binding_name(&use_item.module);
                     bind(&mut scope, &name, Binding::Module(target), use_item.module.span(), diagnostics);

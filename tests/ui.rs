@@ -1,0 +1,69 @@
+//! UI tests: every `tests/ui/*.asm` is checked (and, if its first line is
+//! `// mode: compile`, also prepared for compilation) and its diagnostics are compared
+//! with the snapshot `tests/ui/NAME.stderr` beside it. Run with `ASMC_BLESS=1` to write
+//! the snapshots after reviewing the changes.
+
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+
+use asmc::diag::{self, Code};
+use asmc::driver;
+use asmc::source::FsWorld;
+
+fn ui_inputs() -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/ui");
+    let mut inputs: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .expect("tests/ui exists")
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "asm"))
+        .collect();
+    inputs.sort();
+    inputs
+}
+
+/// The diagnostics of one input, rendered as the CLI renders them without colour.
+fn render(input: &Path) -> (String, Vec<Code>) {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let relative = input.strip_prefix(root).expect("input is in the project");
+    let text = std::fs::read_to_string(input).expect("input is readable");
+    let compile = text.starts_with("// mode: compile");
+    // Cargo runs tests in the package root, so relative paths resolve and snapshots
+    // show the same paths on every machine.
+    let mut checked = driver::check_text(&FsWorld, relative, text);
+    let mut diagnostics = checked.diagnostics.clone();
+    if compile {
+        diagnostics.extend(driver::select_root(&mut checked, None));
+    }
+    let mut out = String::new();
+    for d in &diagnostics {
+        out.push_str(&diag::render_human(d, &checked.program.sources, false));
+    }
+    (out, diagnostics.iter().map(|d| d.code).collect())
+}
+
+#[test]
+fn ui_snapshots() {
+    let bless = std::env::var_os("ASMC_BLESS").is_some();
+    let mut failures = Vec::new();
+    let mut seen = BTreeSet::new();
+    let inputs = ui_inputs();
+    for input in &inputs {
+        let (actual, codes) = render(input);
+        assert!(!codes.is_empty(), "{} produced no diagnostics: every UI input is a bad input", input.display());
+        seen.extend(codes);
+        let snapshot = input.with_extension("stderr");
+        if bless {
+            std::fs::write(&snapshot, &actual).expect("write snapshot");
+            continue;
+        }
+        let expected = std::fs::read_to_string(&snapshot).unwrap_or_default();
+        if expected != actual {
+            failures.push(format!("--- {} (expected)\n{expected}\n+++ (actual)\n{actual}", snapshot.display()));
+        }
+    }
+    assert!(failures.is_empty(), "{} UI snapshots differ (ASMC_BLESS=1 to update):\n{}", failures.len(), failures.join("\n"));
+    assert!(inputs.len() >= 25, "only {} UI inputs", inputs.len());
+    // Every code the checker can produce has a UI test; E0601 is the CLI's own.
+    let missing: Vec<&str> = Code::ALL.iter().filter(|c| **c != Code::Io && !seen.contains(c)).map(|c| c.as_str()).collect();
+    assert!(missing.is_empty(), "no UI test produces {missing:?}");
+}

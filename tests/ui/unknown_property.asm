@@ -1,0 +1,3 @@
+part peg {
+    shpe cylinder(radius: 4 mm, height: 20 mm)
+}
