@@ -29,7 +29,7 @@ assembly tower in bench at (420 mm, 0, 0) {
     step "second layer" {
         c: brick_2x2 at (-2, 0) level 4
         d: brick_2x2 at (2, 0) level 4
-        e: brick_1x2 at (0, 0) level 4 rot 90 deg
+        e: brick_1x2 at (0, 0) level 4
     }
     step "top" {
         f: brick_2x4 at (0, 0) level 7

@@ -54,21 +54,31 @@ pub fn select_root(checked: &mut Checked, name: Option<&str>) -> Option<Diagnost
         .items
         .iter()
         .filter_map(|item| match item {
-            ast::Item::Decl(d) if d.kind == ast::DeclKind::Assembly && d.placement.is_some() => d.name.as_ref().map(|n| n.span),
+            ast::Item::Decl(d) if d.kind == ast::DeclKind::Assembly && d.placement.is_some() => {
+                d.name.as_ref().map(|n| n.span)
+            }
             _ => None,
         })
         .collect();
     let file_start = Span::new(entry.file, 0, 0);
     let diagnostic = match (name, placed.as_slice()) {
-        (Some(name), _) => Diagnostic::new(Code::NoRootAssembly, file_start, format!("no assembly `{name}` placed in a cell"))
-            .label("in this file")
-            .help("name an assembly written `assembly NAME in CELL ...` in this file"),
-        (None, []) => Diagnostic::new(Code::NoRootAssembly, file_start, "nothing to compile: no assembly is placed in a cell")
-            .label("in this file")
-            .help("write `assembly name in cell at (x, y, z) { ... }`"),
+        (Some(name), _) => {
+            Diagnostic::new(Code::NoRootAssembly, file_start, format!("no assembly `{name}` placed in a cell"))
+                .label("in this file")
+                .help("name an assembly written `assembly NAME in CELL ...` in this file")
+        }
+        (None, []) => {
+            Diagnostic::new(Code::NoRootAssembly, file_start, "nothing to compile: no assembly is placed in a cell")
+                .label("in this file")
+                .help("write `assembly name in cell at (x, y, z) { ... }`")
+        }
         (None, [first, rest @ ..]) => {
-            let mut d = Diagnostic::new(Code::NoRootAssembly, *first, "several assemblies are placed in cells; which one to compile?")
-                .label("this one");
+            let mut d = Diagnostic::new(
+                Code::NoRootAssembly,
+                *first,
+                "several assemblies are placed in cells; which one to compile?",
+            )
+            .label("this one");
             for other in rest {
                 d = d.with_secondary(*other, "and this one");
             }

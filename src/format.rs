@@ -17,7 +17,8 @@ pub fn format_source(text: &str) -> Result<String, Vec<Diagnostic>> {
     if !errors.is_empty() {
         return Err(errors);
     }
-    let mut printer = Printer { src: text, comments: comments(text), next_comment: 0, out: String::new(), indent: 0, last_end: 0 };
+    let mut printer =
+        Printer { src: text, comments: comments(text), next_comment: 0, out: String::new(), indent: 0, last_end: 0 };
     for item in &module.items {
         printer.node_start(item.span().start as usize);
         printer.item(item);
@@ -300,6 +301,7 @@ pub fn expr(e: &Expr) -> String {
         ExprKind::Path(p) => p.to_text(),
         ExprKind::Call(c) => call(c),
         ExprKind::List(items) => format!("[{}]", items.iter().map(expr).collect::<Vec<_>>().join(", ")),
+        ExprKind::Tuple(items) if items.len() == 1 => format!("({},)", expr(&items[0])),
         ExprKind::Tuple(items) => format!("({})", items.iter().map(expr).collect::<Vec<_>>().join(", ")),
         ExprKind::Paren(inner) => format!("({})", expr(inner)),
         ExprKind::Range(lo, hi) => format!("{} .. {}", expr(lo), expr(hi)),

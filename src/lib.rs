@@ -9,10 +9,11 @@ pub mod diag;
 pub mod driver;
 pub mod emit;
 
+pub mod format;
+pub mod generate;
 pub mod model;
 pub mod resolve;
 pub mod source;
 pub mod stdlib;
 pub mod syntax;
 pub mod units;
-pub mod format;

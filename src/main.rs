@@ -130,7 +130,7 @@ fn check(files: &[PathBuf], format: MessageFormat) -> u8 {
     let mut exit = 0;
     let (mut errors, mut warnings) = (0, 0);
     for file in files {
-        let text = match std::fs::read_to_string(file) {
+        let text = match read_source(file) {
             Ok(text) => text,
             Err(error) => {
                 io_error(file, &error, format);
@@ -155,7 +155,7 @@ fn check(files: &[PathBuf], format: MessageFormat) -> u8 {
 fn fmt(files: &[PathBuf], check_only: bool) -> u8 {
     let mut exit = 0;
     for file in files {
-        let text = match std::fs::read_to_string(file) {
+        let text = match read_source(file) {
             Ok(text) => text,
             Err(error) => {
                 io_error(file, &error, MessageFormat::Human);
@@ -181,7 +181,8 @@ fn fmt(files: &[PathBuf], check_only: bool) -> u8 {
             Err(diagnostics) => {
                 let world = FsWorld;
                 let checked = driver::check_text(&world, file, text);
-                let syntax: Vec<Diagnostic> = checked.diagnostics.iter().filter(|d| d.code == Code::Syntax).cloned().collect();
+                let syntax: Vec<Diagnostic> =
+                    checked.diagnostics.iter().filter(|d| d.code == Code::Syntax).cloned().collect();
                 for d in if syntax.is_empty() { &diagnostics } else { &syntax } {
                     eprint!("{}", diag::render_human(d, &checked.program.sources, std::io::stderr().is_terminal()));
                 }
@@ -197,7 +198,7 @@ fn fmt(files: &[PathBuf], check_only: bool) -> u8 {
 
 fn compile(file: &Path, output: Option<&Path>, emit: Emit, assembly: Option<&str>, format: MessageFormat) -> u8 {
     let world = FsWorld;
-    let text = match std::fs::read_to_string(file) {
+    let text = match read_source(file) {
         Ok(text) => text,
         Err(error) => {
             io_error(file, &error, format);
@@ -212,7 +213,9 @@ fn compile(file: &Path, output: Option<&Path>, emit: Emit, assembly: Option<&str
     }
     let text = match emit {
         Emit::Model => {
-            let Some(doc) = model_json::model_doc(&checked.model, &checked.program.sources, &file.display().to_string()) else {
+            let Some(doc) =
+                model_json::model_doc(&checked.model, &checked.program.sources, &file.display().to_string())
+            else {
                 return EXIT_INPUT;
             };
             let mut text = serde_json::to_string_pretty(&doc).unwrap_or_default();
@@ -230,6 +233,17 @@ fn compile(file: &Path, output: Option<&Path>, emit: Emit, assembly: Option<&str
         None => print!("{text}"),
     }
     0
+}
+
+/// Reads a source file. Bytes that are not UTF-8 become U+FFFD, which the grammar
+/// rejects outside comments and strings, so they are reported with a position instead of
+/// failing the whole file.
+fn read_source(path: &Path) -> std::io::Result<String> {
+    let bytes = std::fs::read(path)?;
+    Ok(match String::from_utf8(bytes) {
+        Ok(text) => text,
+        Err(error) => String::from_utf8_lossy(error.as_bytes()).into_owned(),
+    })
 }
 
 fn explain(code: &str) -> u8 {

@@ -115,19 +115,11 @@ impl Dim {
     pub const TIME: Dim = Dim { length: 0, angle: 0, time: 1 };
 
     pub fn mul(self, other: Dim) -> Dim {
-        Dim {
-            length: self.length + other.length,
-            angle: self.angle + other.angle,
-            time: self.time + other.time,
-        }
+        Dim { length: self.length + other.length, angle: self.angle + other.angle, time: self.time + other.time }
     }
 
     pub fn div(self, other: Dim) -> Dim {
-        Dim {
-            length: self.length - other.length,
-            angle: self.angle - other.angle,
-            time: self.time - other.time,
-        }
+        Dim { length: self.length - other.length, angle: self.angle - other.angle, time: self.time - other.time }
     }
 
     /// The name of the dimension for messages: "a length", "an angle".

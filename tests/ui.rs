@@ -61,9 +61,15 @@ fn ui_snapshots() {
             failures.push(format!("--- {} (expected)\n{expected}\n+++ (actual)\n{actual}", snapshot.display()));
         }
     }
-    assert!(failures.is_empty(), "{} UI snapshots differ (ASMC_BLESS=1 to update):\n{}", failures.len(), failures.join("\n"));
+    assert!(
+        failures.is_empty(),
+        "{} UI snapshots differ (ASMC_BLESS=1 to update):\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
     assert!(inputs.len() >= 25, "only {} UI inputs", inputs.len());
     // Every code the checker can produce has a UI test; E0601 is the CLI's own.
-    let missing: Vec<&str> = Code::ALL.iter().filter(|c| **c != Code::Io && !seen.contains(c)).map(|c| c.as_str()).collect();
+    let missing: Vec<&str> =
+        Code::ALL.iter().filter(|c| **c != Code::Io && !seen.contains(c)).map(|c| c.as_str()).collect();
     assert!(missing.is_empty(), "no UI test produces {missing:?}");
 }

@@ -62,9 +62,13 @@ impl<'p> Checker<'p> {
         let key = source.name.span;
         if let Some(pos) = self.assembly_stack.iter().position(|s| *s == key) {
             let span = used_at.unwrap_or(key);
-            let mut diag = Diagnostic::new(Code::RecursiveAssembly, span, format!("assembly `{}` contains itself", source.name.name))
-                .label("placed inside itself here")
-                .with_secondary(key, "this assembly");
+            let mut diag = Diagnostic::new(
+                Code::RecursiveAssembly,
+                span,
+                format!("assembly `{}` contains itself", source.name.name),
+            )
+            .label("placed inside itself here")
+            .with_secondary(key, "this assembly");
             for outer in &self.assembly_stack[pos + 1..] {
                 diag = diag.with_secondary(*outer, "which is placed in it through this assembly");
             }
@@ -116,9 +120,13 @@ impl<'p> Checker<'p> {
                     },
                     _ => {
                         self.report(
-                            Diagnostic::new(Code::MisplacedStatement, key.span, "a subassembly needs a name and a body")
-                                .label("incomplete subassembly")
-                                .help("write `assembly wing { step { ... } }`"),
+                            Diagnostic::new(
+                                Code::MisplacedStatement,
+                                key.span,
+                                "a subassembly needs a name and a body",
+                            )
+                            .label("incomplete subassembly")
+                            .help("write `assembly wing { step { ... } }`"),
                         );
                         ok = false;
                     }
@@ -140,7 +148,10 @@ impl<'p> Checker<'p> {
                     ok = false;
                     continue;
                 }
-                match self.single(&prop, "a grid `(x, y, z)`").and_then(|e| self.tuple(env, e, &[3], Dim::LENGTH, None, "a grid")) {
+                match self
+                    .single(&prop, "a grid `(x, y, z)`")
+                    .and_then(|e| self.tuple(env, e, &[3], Dim::LENGTH, None, "a grid"))
+                {
                     Some(v) if v.iter().all(|p| *p > 0.0) => grid = Some([v[0], v[1], v[2]]),
                     Some(_) => {
                         self.report(
@@ -215,7 +226,9 @@ impl<'p> Checker<'p> {
                                         None => ok = false,
                                     }
                                 }
-                                Stmt::Prop { key, values, pose, block: None, .. } if values.is_empty() && pose.is_empty() => {
+                                Stmt::Prop { key, values, pose, block: None, .. }
+                                    if values.is_empty() && pose.is_empty() =>
+                                {
                                     references.push((key.clone(), index));
                                 }
                                 Stmt::Before { first, then, span } => befores.push((first, then, *span)),
@@ -247,10 +260,14 @@ impl<'p> Checker<'p> {
         for (i, p) in pending.iter().enumerate() {
             if let Some(&first) = by_name.get(p.name.name.as_str()) {
                 self.report(
-                    Diagnostic::new(Code::DuplicateInstance, p.name.span, format!("`{}` is declared twice in this assembly", p.name.name))
-                        .label("declared again here")
-                        .with_secondary(pending[first].name.span, "first declared here")
-                        .help("give each instance its own name"),
+                    Diagnostic::new(
+                        Code::DuplicateInstance,
+                        p.name.span,
+                        format!("`{}` is declared twice in this assembly", p.name.name),
+                    )
+                    .label("declared again here")
+                    .with_secondary(pending[first].name.span, "first declared here")
+                    .help("give each instance its own name"),
                 );
                 ok = false;
             } else {
@@ -263,10 +280,14 @@ impl<'p> Checker<'p> {
                 Some(&i) => {
                     if let Some((_, first)) = placed[i] {
                         self.report(
-                            Diagnostic::new(Code::PartInTwoSteps, reference.span, format!("`{}` is placed twice", reference.name))
-                                .label("placed again here")
-                                .with_secondary(first, "first placed here")
-                                .help("each part is placed in exactly one step"),
+                            Diagnostic::new(
+                                Code::PartInTwoSteps,
+                                reference.span,
+                                format!("`{}` is placed twice", reference.name),
+                            )
+                            .label("placed again here")
+                            .with_secondary(first, "first placed here")
+                            .help("each part is placed in exactly one step"),
                         );
                         ok = false;
                     } else {
@@ -279,9 +300,13 @@ impl<'p> Checker<'p> {
                         None => format!("declare it: `{}: <part type> at (...)`", reference.name),
                     };
                     self.report(
-                        Diagnostic::new(Code::StepUnknownPart, reference.span, format!("no part `{}` in this assembly", reference.name))
-                            .label("unknown part")
-                            .help(help),
+                        Diagnostic::new(
+                            Code::StepUnknownPart,
+                            reference.span,
+                            format!("no part `{}` in this assembly", reference.name),
+                        )
+                        .label("unknown part")
+                        .help(help),
                     );
                     ok = false;
                 }
@@ -290,9 +315,13 @@ impl<'p> Checker<'p> {
         for (i, p) in pending.iter().enumerate() {
             if placed[i].is_none() {
                 self.report(
-                    Diagnostic::new(Code::PartInNoStep, p.name.span, format!("`{}` is not placed in any step", p.name.name))
-                        .label("declared here, never placed")
-                        .help(format!("add `{}` to a step, or declare it inside one", p.name.name)),
+                    Diagnostic::new(
+                        Code::PartInNoStep,
+                        p.name.span,
+                        format!("`{}` is not placed in any step", p.name.name),
+                    )
+                    .label("declared here, never placed")
+                    .help(format!("add `{}` to a step, or declare it inside one", p.name.name)),
                 );
                 ok = false;
             }
@@ -315,7 +344,13 @@ impl<'p> Checker<'p> {
         let instances: Vec<Instance> = pending
             .into_iter()
             .zip(placed)
-            .map(|(p, step)| Instance { name: p.name.name, kind: p.kind, pose: p.pose, step: step.map_or(0, |s| s.0), span: p.span })
+            .map(|(p, step)| Instance {
+                name: p.name.name,
+                kind: p.kind,
+                pose: p.pose,
+                step: step.map_or(0, |s| s.0),
+                span: p.span,
+            })
             .collect();
         for (i, instance) in instances.iter().enumerate() {
             if let Some(step) = steps.get_mut(instance.step) {
@@ -326,7 +361,14 @@ impl<'p> Checker<'p> {
             return None;
         }
         let id = AssemblyId(self.model.assemblies.len() as u32);
-        self.model.assemblies.push(Assembly { name: source.qualified.clone(), placement, instances, steps, before, span: source.name.span });
+        self.model.assemblies.push(Assembly {
+            name: source.qualified.clone(),
+            placement,
+            instances,
+            steps,
+            before,
+            span: source.name.span,
+        });
         Some(id)
     }
 
@@ -355,11 +397,15 @@ impl<'p> Checker<'p> {
                 let a = &pending[constraint.first].name;
                 let b = &pending[constraint.then].name;
                 self.report(
-                    Diagnostic::new(Code::BeforeAgainstSteps, constraint.span, format!("`{}` cannot come before `{}`", a.name, b.name))
-                        .label(format!("asks for `{}` first", a.name))
-                        .with_secondary(a.span, format!("`{}` is in step {}", a.name, sa + 1))
-                        .with_secondary(b.span, format!("`{}` is in the earlier step {}", b.name, sb + 1))
-                        .help("steps are built in order: move one part to another step, or drop the constraint"),
+                    Diagnostic::new(
+                        Code::BeforeAgainstSteps,
+                        constraint.span,
+                        format!("`{}` cannot come before `{}`", a.name, b.name),
+                    )
+                    .label(format!("asks for `{}` first", a.name))
+                    .with_secondary(a.span, format!("`{}` is in step {}", a.name, sa + 1))
+                    .with_secondary(b.span, format!("`{}` is in the earlier step {}", b.name, sb + 1))
+                    .help("steps are built in order: move one part to another step, or drop the constraint"),
                 );
                 ok = false;
             }
@@ -391,10 +437,12 @@ impl<'p> Checker<'p> {
                             stack.push((target, 0));
                         }
                         1 => {
-                            let start_at = path_edges.iter().position(|&e| before[e].first == target).unwrap_or(path_edges.len());
+                            let start_at =
+                                path_edges.iter().position(|&e| before[e].first == target).unwrap_or(path_edges.len());
                             let mut cycle: Vec<usize> = path_edges[start_at..].to_vec();
                             cycle.push(edge);
-                            let names: Vec<&str> = cycle.iter().map(|&e| pending[before[e].first].name.name.as_str()).collect();
+                            let names: Vec<&str> =
+                                cycle.iter().map(|&e| pending[before[e].first].name.name.as_str()).collect();
                             let mut diag = Diagnostic::new(
                                 Code::BeforeCycle,
                                 before[edge].span,
@@ -422,7 +470,14 @@ impl<'p> Checker<'p> {
     }
 
     /// `name: type at (...)`: a part of a part type, or a placed subassembly.
-    fn instance(&mut self, source: &Source<'p>, scope: &[NestedDef<'p>], grid: Option<[f64; 3]>, stmt: &'p Stmt, step: Option<(usize, Span)>) -> Option<Pending> {
+    fn instance(
+        &mut self,
+        source: &Source<'p>,
+        scope: &[NestedDef<'p>],
+        grid: Option<[f64; 3]>,
+        stmt: &'p Stmt,
+        step: Option<(usize, Span)>,
+    ) -> Option<Pending> {
         let Stmt::Instance { name, ty, args, pose, span } = stmt else { return None };
         let env = Env::module(source.module);
         if let Some(args) = args
@@ -460,10 +515,14 @@ impl<'p> Checker<'p> {
                 ItemKind::Decl(DeclKind::Part) => {
                     if self.decl(item).params.is_some() {
                         self.report(
-                            Diagnostic::new(Code::WrongKind, ty.span, format!("`{}` is a part template, not a part type", ty.to_text()))
-                                .label("needs arguments")
-                                .with_secondary(self.item_name_span(item), "defined here")
-                                .help(format!("declare a part type from it: `part my_part: {}(...)`", ty.to_text())),
+                            Diagnostic::new(
+                                Code::WrongKind,
+                                ty.span,
+                                format!("`{}` is a part template, not a part type", ty.to_text()),
+                            )
+                            .label("needs arguments")
+                            .with_secondary(self.item_name_span(item), "defined here")
+                            .help(format!("declare a part type from it: `part my_part: {}(...)`", ty.to_text())),
                         );
                         return None;
                     }
@@ -484,25 +543,34 @@ impl<'p> Checker<'p> {
                 }
                 other => {
                     self.report(
-                        Diagnostic::new(Code::WrongKind, ty.span, format!("`{}` is {}, not a part type or assembly", ty.to_text(), other.describe()))
-                            .label("expected a part type or a subassembly")
-                            .with_secondary(self.item_name_span(item), "defined here")
-                            .help("an instance's type is a `part` or an `assembly`"),
+                        Diagnostic::new(
+                            Code::WrongKind,
+                            ty.span,
+                            format!("`{}` is {}, not a part type or assembly", ty.to_text(), other.describe()),
+                        )
+                        .label("expected a part type or a subassembly")
+                        .with_secondary(self.item_name_span(item), "defined here")
+                        .help("an instance's type is a `part` or an `assembly`"),
                     );
                     None
                 }
             },
             Lookup::Module(_) => {
                 self.report(
-                    Diagnostic::new(Code::WrongKind, ty.span, format!("`{}` is a module, not a part type", ty.to_text()))
-                        .label("expected a part type")
-                        .help("name an item of the module: `module::item`"),
+                    Diagnostic::new(
+                        Code::WrongKind,
+                        ty.span,
+                        format!("`{}` is a module, not a part type", ty.to_text()),
+                    )
+                    .label("expected a part type")
+                    .help("name an item of the module: `module::item`"),
                 );
                 None
             }
             Lookup::NotFound { mut suggestion } => {
                 if suggestion.is_none() && ty.is_single() {
-                    suggestion = closest(&ty.segments[0].name, scope.iter().map(|d| d.name.name.as_str())).map(str::to_string);
+                    suggestion =
+                        closest(&ty.segments[0].name, scope.iter().map(|d| d.name.name.as_str())).map(str::to_string);
                 }
                 self.unknown_name(ty, suggestion, "a part type or a subassembly");
                 None

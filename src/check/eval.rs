@@ -88,7 +88,12 @@ impl Checker<'_> {
                                 Diagnostic::new(
                                     Code::UnitMismatch,
                                     expr.span,
-                                    format!("cannot {} {} and {}", if *op == ast::BinOp::Add { "add" } else { "subtract" }, a.dim.described(), b.dim.described()),
+                                    format!(
+                                        "cannot {} {} and {}",
+                                        if *op == ast::BinOp::Add { "add" } else { "subtract" },
+                                        a.dim.described(),
+                                        b.dim.described()
+                                    ),
                                 )
                                 .label(format!("{} {} {}", a.dim.described(), op.symbol(), b.dim.described()))
                                 .with_secondary(rhs.span, b.dim.described())
@@ -104,11 +109,9 @@ impl Checker<'_> {
                         dim: a.dim.mul(b.dim),
                         polymorphic: a.polymorphic || b.polymorphic,
                     }),
-                    ast::BinOp::Div => Some(Quantity {
-                        value: a.value / b.value,
-                        dim: a.dim.div(b.dim),
-                        polymorphic: a.polymorphic,
-                    }),
+                    ast::BinOp::Div => {
+                        Some(Quantity { value: a.value / b.value, dim: a.dim.div(b.dim), polymorphic: a.polymorphic })
+                    }
                 }
             }
             ExprKind::Path(path) => self.eval_path(env, path),
@@ -117,7 +120,9 @@ impl Checker<'_> {
             ExprKind::List(_) => self.type_error(expr, "a number", "a list"),
             ExprKind::Tuple(_) => self.type_error(expr, "a number", "a tuple"),
             ExprKind::Range(..) => self.type_error(expr, "a number", "a range"),
-            ExprKind::Call(call) => self.type_error(expr, "a number", &format!("a call of `{}`", call.callee.to_text())),
+            ExprKind::Call(call) => {
+                self.type_error(expr, "a number", &format!("a call of `{}`", call.callee.to_text()))
+            }
         }
     }
 
@@ -133,18 +138,26 @@ impl Checker<'_> {
                 ItemKind::Const => self.const_value(item, path.span),
                 other => {
                     self.report(
-                        Diagnostic::new(Code::WrongKind, path.span, format!("`{}` is {}, not a number", path.to_text(), other.describe()))
-                            .label("expected a number or a constant")
-                            .help("only constants (`const name = ...`) and parameters can be used in arithmetic"),
+                        Diagnostic::new(
+                            Code::WrongKind,
+                            path.span,
+                            format!("`{}` is {}, not a number", path.to_text(), other.describe()),
+                        )
+                        .label("expected a number or a constant")
+                        .help("only constants (`const name = ...`) and parameters can be used in arithmetic"),
                     );
                     None
                 }
             },
             Lookup::Module(_) => {
                 self.report(
-                    Diagnostic::new(Code::WrongKind, path.span, format!("`{}` is a module, not a number", path.to_text()))
-                        .label("expected a number or a constant")
-                        .help("name an item of the module: `module::item`"),
+                    Diagnostic::new(
+                        Code::WrongKind,
+                        path.span,
+                        format!("`{}` is a module, not a number", path.to_text()),
+                    )
+                    .label("expected a number or a constant")
+                    .help("name an item of the module: `module::item`"),
                 );
                 None
             }
@@ -199,9 +212,13 @@ impl Checker<'_> {
             );
         } else {
             self.report(
-                Diagnostic::new(Code::UnitMismatch, span, format!("{what} must be {}, found {}", dim.described(), q.dim.described()))
-                    .label(format!("this is {}", q.dim.described()))
-                    .help(format!("use a unit of {}: {}", dim.described(), dim.example_units())),
+                Diagnostic::new(
+                    Code::UnitMismatch,
+                    span,
+                    format!("{what} must be {}, found {}", dim.described(), q.dim.described()),
+                )
+                .label(format!("this is {}", q.dim.described()))
+                .help(format!("use a unit of {}: {}", dim.described(), dim.example_units())),
             );
         }
         None
@@ -271,13 +288,31 @@ impl Checker<'_> {
 
     /// A tuple of quantities of one dimension. Bare numbers are scaled by `grid` when
     /// given (one pitch per component).
-    pub fn tuple(&mut self, env: Env, expr: &Expr, lens: &[usize], dim: Dim, grid: Option<[f64; 3]>, what: &str) -> Option<Vec<f64>> {
+    pub fn tuple(
+        &mut self,
+        env: Env,
+        expr: &Expr,
+        lens: &[usize],
+        dim: Dim,
+        grid: Option<[f64; 3]>,
+        what: &str,
+    ) -> Option<Vec<f64>> {
         let items = match &expr.kind {
             ExprKind::Tuple(items) => items.as_slice(),
-            _ => return self.type_error(expr, &format!("{what} as a tuple `(…)` of {}", describe_lens(lens)), describe(expr)),
+            _ => {
+                return self.type_error(
+                    expr,
+                    &format!("{what} as a tuple `(…)` of {}", describe_lens(lens)),
+                    describe(expr),
+                );
+            }
         };
         if !lens.contains(&items.len()) {
-            return self.type_error(expr, &format!("{what} with {}", describe_lens(lens)), &format!("{} components", items.len()));
+            return self.type_error(
+                expr,
+                &format!("{what} with {}", describe_lens(lens)),
+                &format!("{} components", items.len()),
+            );
         }
         let mut out = Vec::with_capacity(items.len());
         let mut ok = true;
@@ -338,10 +373,14 @@ impl Checker<'_> {
         for (i, clause) in pose.clauses.iter().enumerate() {
             if let Some(first) = pose.clauses[..i].iter().find(|c| c.kind == clause.kind) {
                 self.report(
-                    Diagnostic::new(Code::DuplicateProperty, clause.span, format!("`{}` given twice", clause.kind.keyword()))
-                        .label("given again here")
-                        .with_secondary(first.span, "first given here")
-                        .help("a pose has at most one `at`, one `level` and one `rot`"),
+                    Diagnostic::new(
+                        Code::DuplicateProperty,
+                        clause.span,
+                        format!("`{}` given twice", clause.kind.keyword()),
+                    )
+                    .label("given again here")
+                    .with_secondary(first.span, "first given here")
+                    .help("a pose has at most one `at`, one `level` and one `rot`"),
                 );
                 ok = false;
             }
@@ -365,9 +404,13 @@ impl Checker<'_> {
         if let Some(level) = pose.get(PoseClauseKind::Level) {
             if pose.get(PoseClauseKind::At).is_some() && !two_components {
                 self.report(
-                    Diagnostic::new(Code::DuplicateProperty, level.span, "height given twice: by `level` and by the position's z")
-                        .label("`level` sets z")
-                        .help("give the position as `(x, y)` when using `level`"),
+                    Diagnostic::new(
+                        Code::DuplicateProperty,
+                        level.span,
+                        "height given twice: by `level` and by the position's z",
+                    )
+                    .label("`level` sets z")
+                    .help("give the position as `(x, y)` when using `level`"),
                 );
                 ok = false;
             } else if let Some(q) = self.eval(env, &level.value) {
@@ -421,9 +464,13 @@ impl Checker<'_> {
                     (None, Some(d)) => self.positive(env, d, Dim::LENGTH, "a cylinder's diameter").map(|d| d / 2.0),
                     _ => {
                         self.report(
-                            Diagnostic::new(Code::BadArguments, call.span, "a cylinder needs exactly one of `radius` and `diameter`")
-                                .label("give `radius:` or `diameter:`")
-                                .help("e.g. `cylinder(diameter: 4.8 mm, height: 1.7 mm)`"),
+                            Diagnostic::new(
+                                Code::BadArguments,
+                                call.span,
+                                "a cylinder needs exactly one of `radius` and `diameter`",
+                            )
+                            .label("give `radius:` or `diameter:`")
+                            .help("e.g. `cylinder(diameter: 4.8 mm, height: 1.7 mm)`"),
                         );
                         None
                     }
@@ -503,7 +550,12 @@ impl Checker<'_> {
 
     /// Matches a call's arguments to parameter names: positional first, then named.
     /// Returns one slot per parameter.
-    pub fn bind_args<'c>(&mut self, call: &'c ast::Call, params: &[&str], required: &[&str]) -> Option<Vec<Option<&'c Expr>>> {
+    pub fn bind_args<'c>(
+        &mut self,
+        call: &'c ast::Call,
+        params: &[&str],
+        required: &[&str],
+    ) -> Option<Vec<Option<&'c Expr>>> {
         let mut slots: Vec<Option<&Expr>> = vec![None; params.len()];
         let mut ok = true;
         let name = call.callee.to_text();
@@ -515,9 +567,13 @@ impl Checker<'_> {
                     positional += 1;
                     if i >= params.len() {
                         self.report(
-                            Diagnostic::new(Code::BadArguments, arg.span, format!("`{name}` takes at most {} arguments", params.len()))
-                                .label("one too many")
-                                .help(format!("the parameters are {}", params.join(", "))),
+                            Diagnostic::new(
+                                Code::BadArguments,
+                                arg.span,
+                                format!("`{name}` takes at most {} arguments", params.len()),
+                            )
+                            .label("one too many")
+                            .help(format!("the parameters are {}", params.join(", "))),
                         );
                         ok = false;
                         continue;
@@ -532,9 +588,13 @@ impl Checker<'_> {
                             None => format!("the parameters of `{name}` are {}", params.join(", ")),
                         };
                         self.report(
-                            Diagnostic::new(Code::BadArguments, ident.span, format!("`{name}` has no parameter `{}`", ident.name))
-                                .label("unknown parameter")
-                                .help(help),
+                            Diagnostic::new(
+                                Code::BadArguments,
+                                ident.span,
+                                format!("`{name}` has no parameter `{}`", ident.name),
+                            )
+                            .label("unknown parameter")
+                            .help(help),
                         );
                         ok = false;
                         continue;
@@ -543,9 +603,13 @@ impl Checker<'_> {
             };
             if slots[index].is_some() {
                 self.report(
-                    Diagnostic::new(Code::BadArguments, arg.span, format!("`{}` given twice to `{name}`", params[index]))
-                        .label("given again")
-                        .help("give each argument once"),
+                    Diagnostic::new(
+                        Code::BadArguments,
+                        arg.span,
+                        format!("`{}` given twice to `{name}`", params[index]),
+                    )
+                    .label("given again")
+                    .help("give each argument once"),
                 );
                 ok = false;
                 continue;

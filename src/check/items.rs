@@ -54,10 +54,14 @@ impl Checker<'_> {
             let template_decl = self.decl(template);
             let Some(params) = &template_decl.params else {
                 self.report(
-                    Diagnostic::new(Code::WrongKind, base.path.span, format!("`{}` is a part, not a part template", base.path.to_text()))
-                        .label("has no parameters")
-                        .with_secondary(self.item_name_span(template), "defined here")
-                        .help("only a template `part name(params) { ... }` can be the base of a part"),
+                    Diagnostic::new(
+                        Code::WrongKind,
+                        base.path.span,
+                        format!("`{}` is a part, not a part template", base.path.to_text()),
+                    )
+                    .label("has no parameters")
+                    .with_secondary(self.item_name_span(template), "defined here")
+                    .help("only a template `part name(params) { ... }` can be the base of a part"),
                 );
                 return None;
             };
@@ -69,9 +73,13 @@ impl Checker<'_> {
         let name_span = decl.name.as_ref().map_or(decl.span, |n| n.span);
         if body.body.is_empty() && body.ok {
             self.report(
-                Diagnostic::new(Code::MissingProperty, name_span, format!("part `{}` has no `shape`", self.program.qualified_name(item)))
-                    .label("`shape` is missing")
-                    .help("add e.g. `shape box(15.8 mm, 15.8 mm, 9.6 mm) at (0, 0, 4.8 mm)`"),
+                Diagnostic::new(
+                    Code::MissingProperty,
+                    name_span,
+                    format!("part `{}` has no `shape`", self.program.qualified_name(item)),
+                )
+                .label("`shape` is missing")
+                .help("add e.g. `shape box(15.8 mm, 15.8 mm, 9.6 mm) at (0, 0, 4.8 mm)`"),
             );
             return None;
         }
@@ -129,10 +137,17 @@ impl Checker<'_> {
     }
 
     /// Binds the arguments of `part x: template(args)` to the template's parameters.
-    fn template_args(&mut self, module: ModuleId, base: &ast::Base, template_module: ModuleId, params: &[ast::Param]) -> Option<HashMap<String, Quantity>> {
+    fn template_args(
+        &mut self,
+        module: ModuleId,
+        base: &ast::Base,
+        template_module: ModuleId,
+        params: &[ast::Param],
+    ) -> Option<HashMap<String, Quantity>> {
         let names: Vec<&str> = params.iter().map(|p| p.name.name.as_str()).collect();
         let required: Vec<&str> = params.iter().filter(|p| p.default.is_none()).map(|p| p.name.name.as_str()).collect();
-        let call = ast::Call { callee: base.path.clone(), args: base.args.clone().unwrap_or_default(), span: base.span };
+        let call =
+            ast::Call { callee: base.path.clone(), args: base.args.clone().unwrap_or_default(), span: base.span };
         let slots = self.bind_args(&call, &names, &required)?;
         let mut values = HashMap::new();
         let mut ok = true;
@@ -172,7 +187,11 @@ impl Checker<'_> {
                     ExprKind::Path(p) if p.is_single() => Some(p.segments[0].name.clone()),
                     _ => self.type_error(value, "a frame name", describe(value)),
                 },
-                _ => self.type_error(&prop.values.first().cloned().unwrap_or_else(|| placeholder(prop.span)), "one frame name", "something else"),
+                _ => self.type_error(
+                    &prop.values.first().cloned().unwrap_or_else(|| placeholder(prop.span)),
+                    "one frame name",
+                    "something else",
+                ),
             };
             match (name, self.pose(env, prop.pose, None)) {
                 (Some(name), Some(pose)) => out.frames.push((name, pose)),
@@ -182,9 +201,13 @@ impl Checker<'_> {
         if let Some(prop) = props.one(self, "ldraw") {
             if let Some(previous) = &out.ldraw {
                 self.report(
-                    Diagnostic::new(Code::DuplicateProperty, prop.key.span, format!("`ldraw` given twice (the base part already says \"{previous}\")"))
-                        .label("given again here")
-                        .help("give the LDraw number in one place"),
+                    Diagnostic::new(
+                        Code::DuplicateProperty,
+                        prop.key.span,
+                        format!("`ldraw` given twice (the base part already says \"{previous}\")"),
+                    )
+                    .label("given again here")
+                    .help("give the LDraw number in one place"),
                 );
             }
             match self.single(&prop, "an LDraw part number").and_then(|v| self.string(v, "an LDraw part number")) {
@@ -357,7 +380,12 @@ impl Checker<'_> {
             let span = props.one(self, "length").map_or(span, |p| p.span);
             self.report(
                 Diagnostic::new(Code::OutOfRange, span, "the tool is shorter than its palm and fingers")
-                    .label(format!("length {:.1} mm < depth {:.1} mm + palm {:.1} mm", length_v * 1e3, depth_v * 1e3, palm.z * 1e3))
+                    .label(format!(
+                        "length {:.1} mm < depth {:.1} mm + palm {:.1} mm",
+                        length_v * 1e3,
+                        depth_v * 1e3,
+                        palm.z * 1e3
+                    ))
                     .help("the length runs from the mount face to the finger tips"),
             );
             ok = false;
@@ -368,11 +396,21 @@ impl Checker<'_> {
         let finger_x = hi / 2.0 + finger.x / 2.0;
         let finger_shape = Shape::Cuboid { half_extents: finger / 2.0 };
         let solids = vec![
-            Solid { shape: Shape::Cuboid { half_extents: palm / 2.0 }, pose: Pose::translation(0.0, 0.0, -(depth_v + palm.z / 2.0)) },
+            Solid {
+                shape: Shape::Cuboid { half_extents: palm / 2.0 },
+                pose: Pose::translation(0.0, 0.0, -(depth_v + palm.z / 2.0)),
+            },
             Solid { shape: finger_shape.clone(), pose: Pose::translation(finger_x, 0.0, -finger.z / 2.0) },
             Solid { shape: finger_shape, pose: Pose::translation(-finger_x, 0.0, -finger.z / 2.0) },
         ];
-        let kind = ToolKind::ParallelGripper { palm, finger, depth: depth_v, opening_min: lo, opening_max: hi, length: length_v };
+        let kind = ToolKind::ParallelGripper {
+            palm,
+            finger,
+            depth: depth_v,
+            opening_min: lo,
+            opening_max: hi,
+            length: length_v,
+        };
         Some((kind, solids))
     }
 
@@ -392,19 +430,33 @@ impl Checker<'_> {
             let span = props.one(self, "length").map_or(span, |p| p.span);
             self.report(
                 Diagnostic::new(Code::OutOfRange, span, "the tool is shorter than its body and tip")
-                    .label(format!("length {:.1} mm < tip {:.1} mm + body {:.1} mm", length_v * 1e3, tip_h * 1e3, body_h * 1e3))
+                    .label(format!(
+                        "length {:.1} mm < tip {:.1} mm + body {:.1} mm",
+                        length_v * 1e3,
+                        tip_h * 1e3,
+                        body_h * 1e3
+                    ))
                     .help("the length runs from the mount face to the tip"),
             );
             return None;
         }
         let solids = vec![
-            Solid { shape: Shape::Cylinder { radius: tip_r, half_height: tip_h / 2.0 }, pose: Pose::translation(0.0, 0.0, -tip_h / 2.0) },
+            Solid {
+                shape: Shape::Cylinder { radius: tip_r, half_height: tip_h / 2.0 },
+                pose: Pose::translation(0.0, 0.0, -tip_h / 2.0),
+            },
             Solid {
                 shape: Shape::Cylinder { radius: body_r, half_height: body_h / 2.0 },
                 pose: Pose::translation(0.0, 0.0, -(tip_h + body_h / 2.0)),
             },
         ];
-        let kind = ToolKind::Press { body_radius: body_r, body_height: body_h, tip_radius: tip_r, tip_height: tip_h, length: length_v };
+        let kind = ToolKind::Press {
+            body_radius: body_r,
+            body_height: body_h,
+            tip_radius: tip_r,
+            tip_height: tip_h,
+            length: length_v,
+        };
         Some((kind, solids))
     }
 
@@ -436,9 +488,13 @@ impl Checker<'_> {
                 if q.dim == Dim::COUNT && !q.polymorphic {
                     if !(0.0..=1.0).contains(&q.value) {
                         self.report(
-                            Diagnostic::new(Code::OutOfRange, e.span, "a contact height as a fraction lies between 0 % and 100 %")
-                                .label("outside the part")
-                                .help("give a fraction of the part's height (50 %) or a length above its base (4.8 mm)"),
+                            Diagnostic::new(
+                                Code::OutOfRange,
+                                e.span,
+                                "a contact height as a fraction lies between 0 % and 100 %",
+                            )
+                            .label("outside the part")
+                            .help("give a fraction of the part's height (50 %) or a length above its base (4.8 mm)"),
                         );
                         return None;
                     }
@@ -463,12 +519,16 @@ impl Checker<'_> {
         };
         let distance = match props.one(self, "distance") {
             None => Some(0.02),
-            Some(p) => self.single(&p, "a length").and_then(|e| self.non_negative(env, e, Dim::LENGTH, "the approach distance")),
+            Some(p) => self
+                .single(&p, "a length")
+                .and_then(|e| self.non_negative(env, e, Dim::LENGTH, "the approach distance")),
         };
         let default_clearance = if matches!(kind, Some(GraspKind::Top)) { 0.0 } else { 0.001 };
         let clearance = match props.one(self, "clearance") {
             None => Some(default_clearance),
-            Some(p) => self.single(&p, "a length").and_then(|e| self.non_negative(env, e, Dim::LENGTH, "the clearance")),
+            Some(p) => {
+                self.single(&p, "a length").and_then(|e| self.non_negative(env, e, Dim::LENGTH, "the clearance"))
+            }
         };
         let cost = match props.one(self, "cost") {
             None => Some(1.0),
@@ -552,7 +612,11 @@ impl Checker<'_> {
         };
         match base.path.to_text().as_str() {
             "pinch" => {
-                let call = ast::Call { callee: base.path.clone(), args: base.args.clone().unwrap_or_default(), span: base.span };
+                let call = ast::Call {
+                    callee: base.path.clone(),
+                    args: base.args.clone().unwrap_or_default(),
+                    span: base.span,
+                };
                 let slots = self.bind_args(&call, &["axis"], &["axis"])?;
                 let axis = self.symbol(slots[0]?, &["x", "y"], "pinch axis")?;
                 Some(GraspKind::Pinch { axis: if axis == "x" { Axis::X } else { Axis::Y } })
@@ -597,7 +661,8 @@ impl Checker<'_> {
         let props = self.props(decl.body.as_ref(), PROPS, "a robot");
         let urdf = props.required(self, "urdf", span, "this robot", "urdf \"kr5.urdf\"");
         let flange = props.required(self, "flange", span, "this robot", "flange \"flange\"");
-        let home = props.required(self, "home", span, "this robot", "home [0 deg, -90 deg, 90 deg, 0 deg, 0 deg, 0 deg]");
+        let home =
+            props.required(self, "home", span, "this robot", "home [0 deg, -90 deg, 90 deg, 0 deg, 0 deg, 0 deg]");
         let urdf = urdf.and_then(|p| {
             let expr = self.single(&p, "a file path")?;
             let file = self.string(expr, "a URDF file path")?;
@@ -607,15 +672,21 @@ impl Checker<'_> {
                 Ok(robot) => Some((path, robot, expr.span)),
                 Err(error) => {
                     self.report(
-                        Diagnostic::new(Code::BadUrdf, expr.span, format!("`{}` is not a valid URDF file", path.display()))
-                            .label(error.to_string())
-                            .help("check the file with a URDF validator such as `check_urdf`"),
+                        Diagnostic::new(
+                            Code::BadUrdf,
+                            expr.span,
+                            format!("`{}` is not a valid URDF file", path.display()),
+                        )
+                        .label(error.to_string())
+                        .help("check the file with a URDF validator such as `check_urdf`"),
                     );
                     None
                 }
             }
         });
-        let flange = flange.and_then(|p| self.single(&p, "a link name").and_then(|e| self.string(e, "a link name").map(|s| (s.to_string(), e.span))));
+        let flange = flange.and_then(|p| {
+            self.single(&p, "a link name").and_then(|e| self.string(e, "a link name").map(|s| (s.to_string(), e.span)))
+        });
         let (Some((path, urdf_robot, urdf_span)), Some((flange, flange_span))) = (urdf, flange) else {
             return None;
         };
@@ -637,7 +708,12 @@ impl Checker<'_> {
             .joints
             .iter()
             .filter(|j| j.mimic.is_none())
-            .filter(|j| matches!(j.joint_type, urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous | urdf_rs::JointType::Prismatic))
+            .filter(|j| {
+                matches!(
+                    j.joint_type,
+                    urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous | urdf_rs::JointType::Prismatic
+                )
+            })
             .collect();
         let home = self.joint_values(env, home?, &joints, "home")?;
         let id = RobotId(self.model.robots.len() as u32);
@@ -663,9 +739,13 @@ impl Checker<'_> {
         if items.len() != joints.len() {
             let names: Vec<&str> = joints.iter().map(|j| j.name.as_str()).collect();
             self.report(
-                Diagnostic::new(Code::OutOfRange, expr.span, format!("`{what}` has {} values but the robot has {} movable joints", items.len(), joints.len()))
-                    .label(format!("expected {} values", joints.len()))
-                    .help(format!("one value per joint: {}", names.join(", "))),
+                Diagnostic::new(
+                    Code::OutOfRange,
+                    expr.span,
+                    format!("`{what}` has {} values but the robot has {} movable joints", items.len(), joints.len()),
+                )
+                .label(format!("expected {} values", joints.len()))
+                .help(format!("one value per joint: {}", names.join(", "))),
             );
             return None;
         }
@@ -682,9 +762,17 @@ impl Checker<'_> {
             if bounded && (v < joint.limit.lower - 1e-9 || v > joint.limit.upper + 1e-9) {
                 let (scale, unit) = if prismatic { (1e3, "mm") } else { (180.0 / std::f64::consts::PI, "deg") };
                 self.report(
-                    Diagnostic::new(Code::OutOfRange, value.span, format!("joint `{}` is outside its limits", joint.name))
-                        .label(format!("{:.1} {unit}", v * scale))
-                        .help(format!("the limits are {:.1} {unit} .. {:.1} {unit}", joint.limit.lower * scale, joint.limit.upper * scale)),
+                    Diagnostic::new(
+                        Code::OutOfRange,
+                        value.span,
+                        format!("joint `{}` is outside its limits", joint.name),
+                    )
+                    .label(format!("{:.1} {unit}", v * scale))
+                    .help(format!(
+                        "the limits are {:.1} {unit} .. {:.1} {unit}",
+                        joint.limit.lower * scale,
+                        joint.limit.upper * scale
+                    )),
                 );
                 ok = false;
                 continue;
@@ -763,14 +851,26 @@ impl Checker<'_> {
             }
             self.pose(env, p.pose, None)
         });
-        let (Some((robot, robot_base)), Some(home), Some(grasps), Some(table), Some(feeder)) = (robot, home, grasps, table, feeder) else {
+        let (Some((robot, robot_base)), Some(home), Some(grasps), Some(table), Some(feeder)) =
+            (robot, home, grasps, table, feeder)
+        else {
             return None;
         };
         if !fixtures_ok {
             return None;
         }
         let id = CellId(self.model.cells.len() as u32);
-        self.model.cells.push(Cell { name: self.program.qualified_name(item), robot, robot_base, home, grasps, table, fixtures, feeder, span });
+        self.model.cells.push(Cell {
+            name: self.program.qualified_name(item),
+            robot,
+            robot_base,
+            home,
+            grasps,
+            table,
+            fixtures,
+            feeder,
+            span,
+        });
         self.cells.insert(item, Some(id));
         Some(id)
     }
@@ -784,7 +884,12 @@ impl Checker<'_> {
             .joints
             .into_iter()
             .filter(|j| j.mimic.is_none())
-            .filter(|j| matches!(j.joint_type, urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous | urdf_rs::JointType::Prismatic))
+            .filter(|j| {
+                matches!(
+                    j.joint_type,
+                    urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous | urdf_rs::JointType::Prismatic
+                )
+            })
             .collect()
     }
 
@@ -807,7 +912,11 @@ impl Checker<'_> {
             [name, shape] => (self.string(name, "an obstacle name")?.to_string(), shape),
             _ => {
                 let expr = prop.values.first().cloned().unwrap_or_else(|| placeholder(prop.key.span));
-                return self.type_error(&expr, "a shape, optionally after a name: `fixture \"fence\" box(...)`", "something else");
+                return self.type_error(
+                    &expr,
+                    "a shape, optionally after a name: `fixture \"fence\" box(...)`",
+                    "something else",
+                );
             }
         };
         let shape = self.shape(env, shape_expr)?;
@@ -916,13 +1025,21 @@ impl Checker<'_> {
 
     fn motion(&mut self, env: Env, expr: &ast::Expr) -> Option<MotionSettings> {
         let ExprKind::Call(call) = &expr.kind else {
-            return self.type_error(expr, "`rrt_connect(range: ..., resolution: ..., timeout: ..., seed: ...)`", describe(expr));
+            return self.type_error(
+                expr,
+                "`rrt_connect(range: ..., resolution: ..., timeout: ..., seed: ...)`",
+                describe(expr),
+            );
         };
         if call.callee.to_text() != "rrt_connect" {
             self.report(
-                Diagnostic::new(Code::UnknownKind, call.callee.span, format!("unknown motion planner `{}`", call.callee.to_text()))
-                    .label("not a motion planner")
-                    .help("the motion planner is `rrt_connect(...)`"),
+                Diagnostic::new(
+                    Code::UnknownKind,
+                    call.callee.span,
+                    format!("unknown motion planner `{}`", call.callee.to_text()),
+                )
+                .label("not a motion planner")
+                .help("the motion planner is `rrt_connect(...)`"),
             );
             return None;
         }

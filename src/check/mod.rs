@@ -82,9 +82,13 @@ impl<'p> Checker<'p> {
                     ast::Item::Decl(decl) => {
                         if decl.name.is_none() && decl.kind != DeclKind::Plan {
                             self.report(
-                                Diagnostic::new(Code::MisplacedStatement, decl.kind_span, format!("this {} has no name", decl.kind.keyword()))
-                                    .label("a name is needed here")
-                                    .help(format!("write `{} name {{ ... }}`", decl.kind.keyword())),
+                                Diagnostic::new(
+                                    Code::MisplacedStatement,
+                                    decl.kind_span,
+                                    format!("this {} has no name", decl.kind.keyword()),
+                                )
+                                .label("a name is needed here")
+                                .help(format!("write `{} name {{ ... }}`", decl.kind.keyword())),
                             );
                             continue;
                         }
@@ -152,7 +156,12 @@ impl<'p> Checker<'p> {
                     Diagnostic::new(
                         Code::WrongKind,
                         path.span,
-                        format!("`{}` is {}, but {} is needed here", path.to_text(), found.describe(), expected.describe()),
+                        format!(
+                            "`{}` is {}, but {} is needed here",
+                            path.to_text(),
+                            found.describe(),
+                            expected.describe()
+                        ),
                     )
                     .label(format!("expected {}", expected.describe()))
                     .with_secondary(item_span, format!("`{}` is defined here", path.to_text()))
@@ -162,9 +171,13 @@ impl<'p> Checker<'p> {
             }
             Lookup::Module(_) => {
                 self.report(
-                    Diagnostic::new(Code::WrongKind, path.span, format!("`{}` is a module, not {}", path.to_text(), expected.describe()))
-                        .label(format!("expected {}", expected.describe()))
-                        .help("name an item of the module: `module::item`"),
+                    Diagnostic::new(
+                        Code::WrongKind,
+                        path.span,
+                        format!("`{}` is a module, not {}", path.to_text(), expected.describe()),
+                    )
+                    .label(format!("expected {}", expected.describe()))
+                    .help("name an item of the module: `module::item`"),
                 );
                 None
             }
@@ -196,9 +209,13 @@ impl<'p> Checker<'p> {
         }
         let ast::Item::Const(c) = self.program.item(item) else { return None };
         if let Some(pos) = self.const_stack.iter().position(|&i| i == item) {
-            let mut diag = Diagnostic::new(Code::ConstCycle, c.name.span, format!("`{}` is defined in terms of itself", c.name.name))
-                .label("this constant")
-                .help("give one constant on the cycle a value that does not refer back");
+            let mut diag = Diagnostic::new(
+                Code::ConstCycle,
+                c.name.span,
+                format!("`{}` is defined in terms of itself", c.name.name),
+            )
+            .label("this constant")
+            .help("give one constant on the cycle a value that does not refer back");
             for &other in &self.const_stack[pos + 1..] {
                 diag = diag.with_secondary(self.item_name_span(other), "refers to this one, which refers back");
             }
@@ -292,7 +309,9 @@ impl<'p> Checker<'p> {
             Diagnostic::new(Code::MisplacedStatement, stmt.span(), format!("{what} is not allowed in {context}"))
                 .label("not allowed here")
                 .help(match stmt {
-                    Stmt::Before { .. } | Stmt::Instance { .. } => "instances and `before` belong in an `assembly`".to_string(),
+                    Stmt::Before { .. } | Stmt::Instance { .. } => {
+                        "instances and `before` belong in an `assembly`".to_string()
+                    }
                     Stmt::Call { .. } => "start the line with a property name, e.g. `shape box(...)`".to_string(),
                     Stmt::Prop { .. } => format!("see docs/language.md for what {context} contains"),
                 }),
@@ -383,7 +402,14 @@ impl<'b> Props<'b> {
     }
 
     /// Like [`Props::one`], and reports when missing.
-    pub fn required(&self, checker: &mut Checker, key: &str, decl_span: Span, context: &str, example: &str) -> Option<Prop<'b>> {
+    pub fn required(
+        &self,
+        checker: &mut Checker,
+        key: &str,
+        decl_span: Span,
+        context: &str,
+        example: &str,
+    ) -> Option<Prop<'b>> {
         let found = self.one(checker, key);
         if found.is_none() && !self.suggested.contains(&key) {
             checker.report(

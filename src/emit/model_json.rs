@@ -64,7 +64,9 @@ impl SolidDoc {
     fn new(solid: &m::Solid) -> SolidDoc {
         let shape = match &solid.shape {
             m::Shape::Cuboid { half_extents } => ShapeDoc::Box { size: round3(&(half_extents * 2.0)) },
-            m::Shape::Cylinder { radius, half_height } => ShapeDoc::Cylinder { radius: round(*radius), height: round(half_height * 2.0) },
+            m::Shape::Cylinder { radius, half_height } => {
+                ShapeDoc::Cylinder { radius: round(*radius), height: round(half_height * 2.0) }
+            }
             m::Shape::Mesh { path, scale } => ShapeDoc::Mesh { file: path.display().to_string(), scale: *scale },
         };
         SolidDoc { shape, pose: PoseDoc::new(&solid.pose) }
@@ -254,7 +256,11 @@ pub fn model_doc(model: &Model, sources: &SourceMap, source: &str) -> Option<Mod
                     body: p.body.iter().map(SolidDoc::new).collect(),
                     studs: p.studs.len(),
                     size: round3(&p.bounds.extent()),
-                    frames: p.frames.iter().map(|(n, pose)| FrameDoc { name: n.clone(), pose: PoseDoc::new(pose) }).collect(),
+                    frames: p
+                        .frames
+                        .iter()
+                        .map(|(n, pose)| FrameDoc { name: n.clone(), pose: PoseDoc::new(pose) })
+                        .collect(),
                 }
             })
             .collect(),
@@ -327,9 +333,16 @@ pub fn model_doc(model: &Model, sources: &SourceMap, source: &str) -> Option<Mod
                     steps: asm
                         .steps
                         .iter()
-                        .map(|s| StepDoc { name: s.name.clone(), parts: s.members.iter().map(|&i| asm.instances[i].name.clone()).collect() })
+                        .map(|s| StepDoc {
+                            name: s.name.clone(),
+                            parts: s.members.iter().map(|&i| asm.instances[i].name.clone()).collect(),
+                        })
                         .collect(),
-                    before: asm.before.iter().map(|b| [asm.instances[b.first].name.clone(), asm.instances[b.then].name.clone()]).collect(),
+                    before: asm
+                        .before
+                        .iter()
+                        .map(|b| [asm.instances[b.first].name.clone(), asm.instances[b.then].name.clone()])
+                        .collect(),
                 }
             })
             .collect(),

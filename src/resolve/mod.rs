@@ -87,7 +87,9 @@ pub enum Lookup {
     Found(ItemRef),
     /// The path names a module, not an item.
     Module(ModuleId),
-    NotFound { suggestion: Option<String> },
+    NotFound {
+        suggestion: Option<String>,
+    },
 }
 
 impl Program {
@@ -236,9 +238,16 @@ impl Loader<'_> {
                     let chain: Vec<String> =
                         stack[pos..].iter().map(|m| self.modules[m.0 as usize].name.clone()).collect();
                     diagnostics.push(
-                        Diagnostic::new(Code::ImportCycle, use_item.module.span(), format!("import cycle: `{name}` imports this file back"))
-                            .label("this import closes the cycle")
-                            .help(format!("the chain is {} → {name}; move the shared items into a file both import", chain.join(" → "))),
+                        Diagnostic::new(
+                            Code::ImportCycle,
+                            use_item.module.span(),
+                            format!("import cycle: `{name}` imports this file back"),
+                        )
+                        .label("this import closes the cycle")
+                        .help(format!(
+                            "the chain is {} → {name}; move the shared items into a file both import",
+                            chain.join(" → ")
+                        )),
                     );
                 }
                 continue;
@@ -261,7 +270,12 @@ impl Loader<'_> {
         }
     }
 
-    fn target_path(&self, importer: &Path, module: &ast::ModuleRef, diagnostics: &mut Diagnostics) -> Option<(String, PathBuf)> {
+    fn target_path(
+        &self,
+        importer: &Path,
+        module: &ast::ModuleRef,
+        diagnostics: &mut Diagnostics,
+    ) -> Option<(String, PathBuf)> {
         match module {
             ast::ModuleRef::Std(path) => {
                 let text = path.segments.iter().take(2).map(|s| s.name.as_str()).collect::<Vec<_>>().join("::");
@@ -346,7 +360,9 @@ fn bind_scopes(program: &mut Program, by_path: &HashMap<PathBuf, ModuleId>, diag
         for item in &module.ast.items {
             let ast::Item::Use(use_item) = item else { continue };
             let target = match &use_item.module {
-                ast::ModuleRef::Std(path) if (2..=3).contains(&path.segments.len()) && path.segments[0].name == "std" => {
+                ast::ModuleRef::Std(path)
+                    if (2..=3).contains(&path.segments.len()) && path.segments[0].name == "std" =>
+                {
                     stdlib::module_path(&path.segments[1].name).and_then(|p| by_path.get(&p).copied())
                 }
                 ast::ModuleRef::Std(_) => None,

@@ -279,7 +279,11 @@ pub enum UnOp {
 #[derive(Clone, Debug, PartialEq)]
 pub enum ExprKind {
     /// `4`, `4.8 mm`, `90 deg`; `text` is the literal as written.
-    Number { value: f64, text: String, unit: Option<(Unit, Span)> },
+    Number {
+        value: f64,
+        text: String,
+        unit: Option<(Unit, Span)>,
+    },
     Str(String),
     Bool(bool),
     Path(Path),

@@ -179,7 +179,7 @@ fn rule_name(rule: Rule) -> &'static str {
         Rule::level | Rule::kw_level => "`level`",
         Rule::rot | Rule::kw_rot => "`rot`",
         Rule::kw_before => "`before`",
-        Rule::expr | Rule::range | Rule::arith | Rule::primary | Rule::prefix => "an expression",
+        Rule::expr | Rule::range_hi | Rule::arith | Rule::primary | Rule::prefix => "an expression",
         Rule::infix | Rule::add | Rule::sub | Rule::mul | Rule::div => "an operator",
         Rule::neg | Rule::pos => "a sign",
         Rule::quantity | Rule::number => "a number",
@@ -187,8 +187,8 @@ fn rule_name(rule: Rule) -> &'static str {
         Rule::string | Rule::string_inner => "a string",
         Rule::boolean => "`true` or `false`",
         Rule::list => "a list `[...]`",
-        Rule::tuple => "a tuple `(...)`",
-        Rule::paren => "`(`",
+        Rule::parens => "`(`",
+        Rule::tuple_comma => "`,`",
         Rule::call => "a call",
         Rule::args => "arguments `(...)`",
         Rule::arg => "an argument",
@@ -453,20 +453,33 @@ impl Lower {
 
     fn expr(&self, pair: Pair<Rule>) -> Expr {
         match pair.as_rule() {
-            Rule::expr => self.expr(pair.into_inner().next().expect("grammar: expr content")),
-            Rule::range => {
+            Rule::expr => {
                 let span = self.span(&pair);
-                let mut inner = pair.into_inner();
-                let lo = self.expr(inner.next().expect("grammar: range lo"));
-                let hi = self.expr(inner.next().expect("grammar: range hi"));
-                Expr { kind: ExprKind::Range(Box::new(lo), Box::new(hi)), span }
+                let mut items: Vec<Pair<Rule>> = pair.into_inner().collect();
+                let hi = match items.last() {
+                    Some(last) if last.as_rule() == Rule::range_hi => items.pop(),
+                    _ => None,
+                };
+                let lo = self.arith(items);
+                match hi {
+                    None => lo,
+                    Some(hi) => {
+                        let hi = self.arith(hi.into_inner().collect());
+                        Expr { kind: ExprKind::Range(Box::new(lo), Box::new(hi)), span }
+                    }
+                }
             }
-            Rule::arith => self.arith(pair),
             other => self.primary(pair, other),
         }
     }
 
-    fn arith(&self, pair: Pair<Rule>) -> Expr {
+    /// Operators and operands in source order; a lone operand needs no precedence parsing.
+    fn arith(&self, mut items: Vec<Pair<Rule>>) -> Expr {
+        if items.len() == 1 {
+            let only = items.pop().expect("one item");
+            let rule = only.as_rule();
+            return self.primary(only, rule);
+        }
         PRATT
             .map_primary(|p| self.primary(p.clone(), p.as_rule()))
             .map_prefix(|op, rhs| {
@@ -485,33 +498,46 @@ impl Lower {
                 };
                 Expr { kind: ExprKind::Binary(op, Box::new(lhs), Box::new(rhs)), span }
             })
-            .parse(pair.into_inner())
+            .parse(items.into_iter())
     }
 
     fn primary(&self, pair: Pair<Rule>, rule: Rule) -> Expr {
         let span = self.span(&pair);
         let kind = match rule {
             Rule::quantity => {
-                let mut inner = pair.into_inner();
-                let number = inner.next().expect("grammar: number");
-                let text = number.as_str().to_string();
-                let value = text.replace('_', "").parse::<f64>().unwrap_or(f64::NAN);
-                let unit = inner.next().map(|u| {
+                let whole = pair.as_str();
+                let start = pair.as_span().start();
+                let unit = pair.into_inner().next();
+                let number_end = unit.as_ref().map_or(whole.len(), |u| u.as_span().start() - start);
+                let text = whole[..number_end].trim_end().to_string();
+                let value = if text.contains('_') { text.replace('_', "").parse() } else { text.parse() };
+                let unit = unit.map(|u| {
                     let unit = Unit::from_symbol(u.as_str()).expect("grammar: unit symbols match Unit");
                     (unit, self.span(&u))
                 });
-                ExprKind::Number { value, text, unit }
+                ExprKind::Number { value: value.unwrap_or(f64::NAN), text, unit }
             }
             Rule::string => ExprKind::Str(self.string_value(pair)),
             Rule::boolean => ExprKind::Bool(pair.as_str() == "true"),
             Rule::list => ExprKind::List(pair.into_inner().map(|e| self.expr(e)).collect()),
-            Rule::tuple => ExprKind::Tuple(pair.into_inner().map(|e| self.expr(e)).collect()),
-            Rule::paren => {
-                ExprKind::Paren(Box::new(self.expr(pair.into_inner().next().expect("grammar: paren content"))))
+            Rule::parens => {
+                let mut trailing_comma = false;
+                let mut items = Vec::new();
+                for inner in pair.into_inner() {
+                    match inner.as_rule() {
+                        Rule::tuple_comma => trailing_comma = true,
+                        _ => items.push(self.expr(inner)),
+                    }
+                }
+                if items.len() == 1 && !trailing_comma {
+                    ExprKind::Paren(Box::new(items.pop().expect("one item")))
+                } else {
+                    ExprKind::Tuple(items)
+                }
             }
             Rule::call => ExprKind::Call(self.call(pair)),
             Rule::path_expr => ExprKind::Path(self.path(pair.into_inner().next().expect("grammar: path"))),
-            Rule::expr | Rule::range | Rule::arith => return self.expr(pair),
+            Rule::expr => return self.expr(pair),
             other => unreachable!("primary is {other:?}"),
         };
         Expr { kind, span }

@@ -1,0 +1,168 @@
+//! End-to-end tests of the `asmc` binary: exit codes, output formats, and the examples.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn asmc(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_asmc"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("NO_COLOR", "1")
+        .output()
+        .expect("asmc runs")
+}
+
+fn examples() -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .expect("examples/")
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "asm"))
+        .collect();
+    files.sort();
+    files
+}
+
+fn stderr(output: &Output) -> String {
+    String::from_utf8_lossy(&output.stderr).into_owned()
+}
+
+#[test]
+fn every_example_checks_cleanly() {
+    let files = examples();
+    assert!(files.len() >= 4, "tower, wall, pyramid and a non-LEGO example");
+    for file in files {
+        let out = asmc(&["check", file.to_str().expect("utf-8 path")]);
+        assert_eq!(out.status.code(), Some(0), "{}: {}", file.display(), stderr(&out));
+        assert!(out.stderr.is_empty(), "{} has warnings: {}", file.display(), stderr(&out));
+    }
+}
+
+#[test]
+fn examples_and_stdlib_are_formatted() {
+    let mut files: Vec<String> = examples().iter().map(|p| p.display().to_string()).collect();
+    for entry in std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("stdlib")).expect("stdlib/") {
+        let path = entry.expect("entry").path();
+        if path.extension().is_some_and(|x| x == "asm") {
+            files.push(path.display().to_string());
+        }
+    }
+    let mut args = vec!["fmt", "--check"];
+    args.extend(files.iter().map(String::as_str));
+    let out = asmc(&args);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+}
+
+#[test]
+fn fmt_check_fails_on_unformatted_input_and_fmt_fixes_it() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let file = dir.path().join("messy.asm");
+    std::fs::write(&file, "part  peg{shape cylinder( radius:4mm,height:20mm )}\n").expect("write");
+    let path = file.to_str().expect("utf-8");
+    assert_eq!(asmc(&["fmt", "--check", path]).status.code(), Some(1));
+    assert_eq!(asmc(&["fmt", path]).status.code(), Some(0));
+    assert_eq!(
+        std::fs::read_to_string(&file).expect("read"),
+        "part peg { shape cylinder(radius: 4 mm, height: 20 mm) }\n"
+    );
+    assert_eq!(asmc(&["fmt", "--check", path]).status.code(), Some(0));
+}
+
+#[test]
+fn errors_in_the_input_exit_1_with_every_error_reported() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let file = dir.path().join("bad.asm");
+    std::fs::write(
+        &file,
+        "use std::lego::brick_2x4\npart a { shape box(1 mm, 2 deg, 3 mm) }\npart b { shape box(0 mm, 1 mm, 1 mm) }\n",
+    )
+    .expect("write");
+    let out = asmc(&["check", file.to_str().expect("utf-8")]);
+    assert_eq!(out.status.code(), Some(1));
+    let text = stderr(&out);
+    assert!(text.contains("E0401") && text.contains("E0403"), "{text}");
+}
+
+#[test]
+fn json_messages_are_lsp_shaped_one_per_line() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let file = dir.path().join("bad.asm");
+    std::fs::write(
+        &file,
+        "part a {\n    shape box(1 mm, 2 mm, 3 mm)\n}\npart a {\n    shape box(1 mm, 2 mm, 3 mm)\n}\n",
+    )
+    .expect("write");
+    let out = asmc(&["check", "--message-format", "json", file.to_str().expect("utf-8")]);
+    assert_eq!(out.status.code(), Some(1));
+    let stdout = String::from_utf8(out.stdout).expect("utf-8");
+    let lines: Vec<serde_json::Value> =
+        stdout.lines().map(|l| serde_json::from_str(l).expect("one JSON object per line")).collect();
+    assert_eq!(lines.len(), 1, "{stdout}");
+    let d = &lines[0];
+    assert_eq!(d["code"], "E0302");
+    assert_eq!(d["severity"], 1);
+    assert_eq!(d["range"]["start"]["line"], 3);
+    assert_eq!(d["range"]["start"]["character"], 5);
+    assert_eq!(d["range"]["end"]["character"], 6);
+    assert!(d["file"].as_str().expect("file").ends_with("bad.asm"));
+    assert_eq!(d["relatedInformation"][0]["location"]["range"]["start"]["line"], 0);
+    assert!(d["message"].as_str().expect("message").contains("`a`"));
+}
+
+#[test]
+fn usage_and_io_errors_exit_2() {
+    assert_eq!(asmc(&["check", "does/not/exist.asm"]).status.code(), Some(2));
+    assert_eq!(asmc(&["compile", "does/not/exist.asm"]).status.code(), Some(2));
+    assert_eq!(asmc(&["frobnicate"]).status.code(), Some(2));
+    assert_eq!(asmc(&["check"]).status.code(), Some(2));
+    assert_eq!(asmc(&["compile", "examples/tower.asm", "--emit", "nonsense"]).status.code(), Some(2));
+    let out = asmc(&["check", "--message-format", "json", "does/not/exist.asm"]);
+    let line: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    assert_eq!(line["code"], "E0601");
+}
+
+#[test]
+fn compile_writes_the_resolved_model() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let out_file = dir.path().join("tower.json");
+    let out = asmc(&["compile", "examples/tower.asm", "-o", out_file.to_str().expect("utf-8")]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let model: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out_file).expect("written")).expect("JSON");
+    assert_eq!(model["format"], "asmc-model");
+    assert_eq!(model["assembly"], "tower");
+    let root = &model["assemblies"][0];
+    let instances = root["instances"].as_array().expect("instances");
+    assert_eq!(instances.len(), 7);
+    // `b` is a 2x4 brick one stud right of centre, one plate up: SI metres.
+    let b = instances.iter().find(|i| i["name"] == "b").expect("b");
+    assert_eq!(b["type"], "std::lego::brick_2x4");
+    let p = b["pose"]["position"].as_array().expect("position");
+    assert!((p[0].as_f64().expect("x") - 0.008).abs() < 1e-9);
+    assert!((p[2].as_f64().expect("z") - 0.0032).abs() < 1e-9);
+    assert_eq!(root["steps"].as_array().expect("steps").len(), 4);
+    assert_eq!(model["grasps"][2]["fallback"], true);
+    // Same input, same output.
+    let again = asmc(&["compile", "examples/tower.asm"]);
+    assert_eq!(again.stdout, std::fs::read(&out_file).expect("written"));
+}
+
+#[test]
+fn compile_without_a_cell_placement_says_so() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let file = dir.path().join("parts.asm");
+    std::fs::write(&file, "part a { shape box(1 mm, 2 mm, 3 mm) }\n").expect("write");
+    let path = file.to_str().expect("utf-8");
+    assert_eq!(asmc(&["check", path]).status.code(), Some(0));
+    let out = asmc(&["compile", path]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(stderr(&out).contains("E0510"));
+}
+
+#[test]
+fn explain_prints_the_registry_text() {
+    let out = asmc(&["explain", "E0504"]);
+    assert_eq!(out.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("cycle"));
+    assert_eq!(asmc(&["explain", "X9999"]).status.code(), Some(2));
+}

@@ -1,0 +1,4 @@
+// A part whose mesh file does not exist. Paths are relative to this file.
+part bracket {
+    shape mesh("meshes/bracket.stl", scale: 0.001)
+}
