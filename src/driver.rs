@@ -68,9 +68,24 @@ pub fn select_root(checked: &mut Checked, name: Option<&str>) -> Option<Diagnost
                 .help("name an assembly written `assembly NAME in CELL ...` in this file")
         }
         (None, []) => {
-            Diagnostic::new(Code::NoRootAssembly, file_start, "nothing to compile: no assembly is placed in a cell")
-                .label("in this file")
-                .help("write `assembly name in cell at (x, y, z) { ... }`")
+            let unplaced = entry.ast.items.iter().find_map(|item| match item {
+                ast::Item::Decl(d) if d.kind == ast::DeclKind::Assembly => d.name.as_ref(),
+                _ => None,
+            });
+            match unplaced {
+                Some(name) => Diagnostic::new(
+                    Code::NoRootAssembly,
+                    name.span,
+                    format!("nothing to compile: assembly `{}` is not placed in a cell", name.name),
+                )
+                .label("not placed in a cell")
+                .help(format!("place it: `assembly {} in CELL at (x, y, z) {{ ... }}`", name.name)),
+                None => {
+                    Diagnostic::new(Code::NoRootAssembly, file_start, "nothing to compile: this file has no assembly")
+                        .label("in this file")
+                        .help("write `assembly name in cell at (x, y, z) { ... }`")
+                }
+            }
         }
         (None, [first, rest @ ..]) => {
             let mut d = Diagnostic::new(

@@ -208,6 +208,8 @@ pub struct Cell {
     pub robot_base: Pose,
     pub home: Vec<f64>,
     pub grasps: Vec<GraspId>,
+    /// Where the cell lists its grasps.
+    pub grasps_span: Span,
     pub table: Option<Obstacle>,
     pub fixtures: Vec<Obstacle>,
     /// `cell_T_feeder`: where parts are picked up.
@@ -273,8 +275,11 @@ pub enum Objective {
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct MotionSettings {
-    pub range: f64,
-    pub resolution: f64,
+    /// RRT-Connect's step in joint space; `None`: chosen from the robot's joint ranges,
+    /// as OMPL does (a fifth of the space's extent).
+    pub range: Option<f64>,
+    /// Edge collision-check resolution in joint space; `None`: a hundredth of the extent.
+    pub resolution: Option<f64>,
     pub timeout: f64,
     pub seed: u64,
 }
@@ -293,7 +298,7 @@ impl Default for PlanSettings {
             sequencer: Sequencer::Exact { time_budget: 10.0, node_budget: 1_000_000 },
             objective: vec![Objective::Fallbacks, Objective::Cost, Objective::Travel],
             relax_steps: false,
-            motion: MotionSettings { range: 0.0, resolution: 0.0, timeout: 1.0, seed: 0 },
+            motion: MotionSettings { range: None, resolution: None, timeout: 1.0, seed: 0 },
         }
     }
 }

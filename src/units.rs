@@ -114,13 +114,6 @@ impl Dim {
     pub const ANGLE: Dim = Dim { length: 0, angle: 1, time: 0 };
     pub const TIME: Dim = Dim { length: 0, angle: 0, time: 1 };
 
-    pub fn mul(self, other: Dim) -> Dim {
-        Dim { length: self.length + other.length, angle: self.angle + other.angle, time: self.time + other.time }
-    }
-
-    pub fn div(self, other: Dim) -> Dim {
-        Dim { length: self.length - other.length, angle: self.angle - other.angle, time: self.time - other.time }
-    }
 
     /// The name of the dimension for messages: "a length", "an angle".
     pub fn described(self) -> String {
@@ -141,6 +134,22 @@ impl Dim {
             Dim::TIME => "s or ms",
             _ => "no unit",
         }
+    }
+}
+
+impl std::ops::Mul for Dim {
+    type Output = Dim;
+
+    fn mul(self, other: Dim) -> Dim {
+        Dim { length: self.length + other.length, angle: self.angle + other.angle, time: self.time + other.time }
+    }
+}
+
+impl std::ops::Div for Dim {
+    type Output = Dim;
+
+    fn div(self, other: Dim) -> Dim {
+        Dim { length: self.length - other.length, angle: self.angle - other.angle, time: self.time - other.time }
     }
 }
 
@@ -172,7 +181,7 @@ mod tests {
 
     #[test]
     fn dimensions_multiply() {
-        assert_eq!(Dim::LENGTH.div(Dim::LENGTH), Dim::COUNT);
-        assert_eq!(Dim::LENGTH.mul(Dim::LENGTH).to_string(), "length^2");
+        assert_eq!(Dim::LENGTH / Dim::LENGTH, Dim::COUNT);
+        assert_eq!((Dim::LENGTH * Dim::LENGTH).to_string(), "length^2");
     }
 }

@@ -14,11 +14,20 @@ use crate::units::Dim;
 
 const ASSEMBLY_PROPS: &[&str] = &["grid", "step", "assembly"];
 
+fn instance_name(stmt: &Stmt) -> Option<&str> {
+    match stmt {
+        Stmt::Instance { name, .. } => Some(name.name.as_str()),
+        _ => None,
+    }
+}
+
 /// A nested `assembly name { ... }` definition visible from an assembly body.
 #[derive(Clone, Copy)]
 struct NestedDef<'a> {
     name: &'a Ident,
     body: &'a Block,
+    /// The grid of the assembly that defines it, which it inherits.
+    grid: Option<[f64; 3]>,
 }
 
 /// An assembly to lower: a top-level item or a nested definition.
@@ -30,6 +39,8 @@ struct Source<'a> {
     placement: Option<&'a ast::InClause>,
     /// Nested definitions of enclosing assemblies, innermost last.
     outer: Vec<NestedDef<'a>>,
+    /// The enclosing assembly's grid, for nested definitions.
+    grid: Option<[f64; 3]>,
 }
 
 /// An instance while its assembly is being lowered.
@@ -52,6 +63,7 @@ impl<'p> Checker<'p> {
             body: decl.body.as_ref(),
             placement: decl.placement.as_ref(),
             outer: Vec::new(),
+            grid: None,
         };
         self.assembly(source, None)
     }
@@ -104,6 +116,43 @@ impl<'p> Checker<'p> {
         };
         let stmts: &[Stmt] = source.body.map_or(&[], |b| b.stmts.as_slice());
 
+        let mut grid = source.grid;
+        let mut own_grid = false;
+        for stmt in stmts {
+            if let Stmt::Prop { key, values, pose, block, span } = stmt
+                && key.name == "grid"
+            {
+                let prop = super::Prop { key, values, pose, block: block.as_ref(), span: *span };
+                if own_grid {
+                    self.report(
+                        Diagnostic::new(Code::DuplicateProperty, key.span, "`grid` given twice")
+                            .label("given again here")
+                            .help("an assembly has one grid"),
+                    );
+                    ok = false;
+                    continue;
+                }
+                match self
+                    .single(&prop, "a grid `(x, y, z)`")
+                    .and_then(|e| self.tuple(env, e, &[3], Dim::LENGTH, None, "a grid"))
+                {
+                    Some(v) if v.iter().all(|p| *p > 0.0) => {
+                        grid = Some([v[0], v[1], v[2]]);
+                        own_grid = true;
+                    }
+                    Some(_) => {
+                        self.report(
+                            Diagnostic::new(Code::NonPositive, prop.span, "grid pitches must be greater than zero")
+                                .label("zero or negative pitch")
+                                .help("e.g. `grid (1 stud, 1 stud, 1 plate)`"),
+                        );
+                        ok = false;
+                    }
+                    None => ok = false,
+                }
+            }
+        }
+
         // Nested definitions first: steps may place them before they are written.
         let mut scope = source.outer.clone();
         for stmt in stmts {
@@ -112,7 +161,9 @@ impl<'p> Checker<'p> {
             {
                 match (values.as_slice(), block) {
                     ([value], Some(body)) => match &value.kind {
-                        ExprKind::Path(p) if p.is_single() => scope.push(NestedDef { name: &p.segments[0], body }),
+                        ExprKind::Path(p) if p.is_single() => {
+                            scope.push(NestedDef { name: &p.segments[0], body, grid })
+                        }
                         _ => {
                             self.type_error::<()>(value, "a subassembly name", "something else");
                             ok = false;
@@ -133,40 +184,10 @@ impl<'p> Checker<'p> {
                 }
             }
         }
-        let mut grid = None;
-        for stmt in stmts {
-            if let Stmt::Prop { key, values, pose, block, span } = stmt
-                && key.name == "grid"
-            {
-                let prop = super::Prop { key, values, pose, block: block.as_ref(), span: *span };
-                if grid.is_some() {
-                    self.report(
-                        Diagnostic::new(Code::DuplicateProperty, key.span, "`grid` given twice")
-                            .label("given again here")
-                            .help("an assembly has one grid"),
-                    );
-                    ok = false;
-                    continue;
-                }
-                match self
-                    .single(&prop, "a grid `(x, y, z)`")
-                    .and_then(|e| self.tuple(env, e, &[3], Dim::LENGTH, None, "a grid"))
-                {
-                    Some(v) if v.iter().all(|p| *p > 0.0) => grid = Some([v[0], v[1], v[2]]),
-                    Some(_) => {
-                        self.report(
-                            Diagnostic::new(Code::NonPositive, prop.span, "grid pitches must be greater than zero")
-                                .label("zero or negative pitch")
-                                .help("e.g. `grid (1 stud, 1 stud, 1 plate)`"),
-                        );
-                        ok = false;
-                    }
-                    None => ok = false,
-                }
-            }
-        }
-
         let mut pending: Vec<Pending> = Vec::new();
+        // Instances whose type or pose had errors: already reported, so references to
+        // them are not reported again as unknown.
+        let mut broken: std::collections::HashSet<&str> = std::collections::HashSet::new();
         let mut steps: Vec<Step> = Vec::new();
         let mut references: Vec<(Ident, usize)> = Vec::new();
         let mut befores: Vec<(&Ident, &Ident, Span)> = Vec::new();
@@ -176,6 +197,7 @@ impl<'p> Checker<'p> {
                     if let Some(p) = self.instance(source, &scope, grid, stmt, None) {
                         pending.push(p);
                     } else {
+                        broken.extend(instance_name(stmt));
                         ok = false;
                     }
                 }
@@ -223,7 +245,10 @@ impl<'p> Checker<'p> {
                                 Stmt::Instance { span, .. } => {
                                     match self.instance(source, &scope, grid, inner, Some((index, *span))) {
                                         Some(p) => pending.push(p),
-                                        None => ok = false,
+                                        None => {
+                                            broken.extend(instance_name(inner));
+                                            ok = false;
+                                        }
                                     }
                                 }
                                 Stmt::Prop { key, values, pose, block: None, .. }
@@ -276,6 +301,9 @@ impl<'p> Checker<'p> {
         }
         let mut placed: Vec<Option<(usize, Span)>> = pending.iter().map(|p| p.step).collect();
         for (reference, step) in &references {
+            if broken.contains(reference.name.as_str()) {
+                continue;
+            }
             match by_name.get(reference.name.as_str()) {
                 Some(&i) => {
                     if let Some((_, first)) = placed[i] {
@@ -313,7 +341,7 @@ impl<'p> Checker<'p> {
             }
         }
         for (i, p) in pending.iter().enumerate() {
-            if placed[i].is_none() {
+            if placed[i].is_none() && by_name.get(p.name.name.as_str()) == Some(&i) {
                 self.report(
                     Diagnostic::new(
                         Code::PartInNoStep,
@@ -329,6 +357,9 @@ impl<'p> Checker<'p> {
 
         let mut before = Vec::new();
         for (first, then, span) in &befores {
+            if broken.contains(first.name.as_str()) || broken.contains(then.name.as_str()) {
+                continue;
+            }
             let a = self.before_operand(first, &by_name);
             let b = self.before_operand(then, &by_name);
             if let (Some(a), Some(b)) = (a, b) {
@@ -481,12 +512,16 @@ impl<'p> Checker<'p> {
         let Stmt::Instance { name, ty, args, pose, span } = stmt else { return None };
         let env = Env::module(source.module);
         if let Some(args) = args
-            && let Some(arg) = args.first()
+            && let (Some(first), Some(last)) = (args.first(), args.last())
         {
             self.report(
-                Diagnostic::new(Code::BadArguments, arg.span, "an instance takes no arguments")
-                    .label("unexpected")
-                    .help("declare the part type first: `part brick_2x4: brick(2, 4)`, then `a: brick_2x4`"),
+                Diagnostic::new(Code::BadArguments, first.span.to(last.span), "an instance takes no arguments")
+                    .label("unexpected arguments")
+                    .help(format!(
+                        "make a part type from the template first: `part my_part: {}(...)`, then `{}: my_part`",
+                        ty.to_text(),
+                        name.name
+                    )),
             );
             return None;
         }
@@ -507,27 +542,13 @@ impl<'p> Checker<'p> {
                 body: Some(def.body),
                 placement: None,
                 outer: scope[..=position].to_vec(),
+                grid: def.grid,
             };
             return self.assembly(nested, Some(ty.span)).map(InstanceKind::Subassembly);
         }
         match self.program.lookup(source.module, ty) {
             Lookup::Found(item) => match self.program.item_kind(item) {
-                ItemKind::Decl(DeclKind::Part) => {
-                    if self.decl(item).params.is_some() {
-                        self.report(
-                            Diagnostic::new(
-                                Code::WrongKind,
-                                ty.span,
-                                format!("`{}` is a part template, not a part type", ty.to_text()),
-                            )
-                            .label("needs arguments")
-                            .with_secondary(self.item_name_span(item), "defined here")
-                            .help(format!("declare a part type from it: `part my_part: {}(...)`", ty.to_text())),
-                        );
-                        return None;
-                    }
-                    self.part_type(item).map(InstanceKind::Part)
-                }
+                ItemKind::Decl(DeclKind::Part) => self.part_type_at(item, ty).map(InstanceKind::Part),
                 ItemKind::Decl(DeclKind::Assembly) => {
                     let decl = self.decl(item);
                     let name = decl.name.as_ref()?;
@@ -538,6 +559,7 @@ impl<'p> Checker<'p> {
                         body: decl.body.as_ref(),
                         placement: None,
                         outer: Vec::new(),
+                        grid: None,
                     };
                     self.assembly(nested, Some(ty.span)).map(InstanceKind::Subassembly)
                 }
@@ -555,6 +577,7 @@ impl<'p> Checker<'p> {
                     None
                 }
             },
+            Lookup::Poisoned => None,
             Lookup::Module(_) => {
                 self.report(
                     Diagnostic::new(
@@ -605,50 +628,63 @@ impl<'p> Checker<'p> {
         }
         for (part_type, span) in first_use {
             let part = self.model.part_type(part_type).clone();
-            let mut usable = 0;
-            let mut too_narrow = Vec::new();
+            let extent = part.bounds.extent();
+            let (mut usable, mut usable_preferred) = (0, 0);
+            let mut too_narrow: Vec<String> = Vec::new();
             for &g in &grasps {
-                let grasp = self.model.grasp(g).clone();
+                let grasp = self.model.grasp(g);
                 if let Some(parts) = &grasp.parts
                     && !parts.contains(&part_type)
                 {
                     continue;
                 }
-                let GraspKind::Pinch { axis } = grasp.kind else {
-                    usable += 1;
-                    continue;
+                let fits = match (&grasp.kind, &self.model.tool(grasp.tool).kind) {
+                    (GraspKind::Pinch { axis }, ToolKind::ParallelGripper { opening_max, .. }) => {
+                        let width = if *axis == Axis::X { extent.x } else { extent.y };
+                        let fits = width + 2.0 * grasp.clearance <= opening_max + 1e-12;
+                        if !fits {
+                            too_narrow.push(format!(
+                                "`{}` needs {:.1} mm (part {:.1} mm + {:.1} mm clearance each side) but opens {:.1} mm",
+                                grasp.name,
+                                (width + 2.0 * grasp.clearance) * 1e3,
+                                width * 1e3,
+                                grasp.clearance * 1e3,
+                                opening_max * 1e3
+                            ));
+                        }
+                        fits
+                    }
+                    _ => true,
                 };
-                let ToolKind::ParallelGripper { opening_max, .. } = self.model.tool(grasp.tool).kind else { continue };
-                let extent = part.bounds.extent();
-                let width = match axis {
-                    Axis::X => extent.x,
-                    Axis::Y => extent.y,
-                };
-                if width + 2.0 * grasp.clearance > opening_max + 1e-12 {
-                    too_narrow.push((grasp, width, opening_max));
-                } else {
+                if fits {
                     usable += 1;
+                    if !grasp.fallback {
+                        usable_preferred += 1;
+                    }
                 }
             }
-            for (grasp, width, opening) in &too_narrow {
-                self.report(
-                    Diagnostic::new(
-                        Code::GraspTooNarrow,
-                        span,
-                        format!("grasp `{}` cannot hold `{}`: it is {:.1} mm wide, the gripper opens {:.1} mm", grasp.name, part.name, width * 1e3, opening * 1e3),
-                    )
-                    .label(format!("a `{}`", part.name))
-                    .with_secondary(grasp.span, "this grasp")
-                    .help(format!("{:.1} mm of part plus {:.1} mm clearance on each side is more than the opening; the sequencer will not use this grasp for it", width * 1e3, grasp.clearance * 1e3)),
-                );
-            }
+            let cell = self.model.cell(cell);
             if usable == 0 {
-                self.report(
+                let mut help = "add a `top` grasp, or a gripper that opens wider, to the cell's `grasps`".to_string();
+                if !too_narrow.is_empty() {
+                    help = format!("{}; {help}", too_narrow.join("; "));
+                }
+                let diag =
                     Diagnostic::new(Code::NoGraspFits, span, format!("no grasp of the cell can hold `{}`", part.name))
                         .label(format!("a `{}`", part.name))
-                        .with_secondary(self.model.cell(cell).span, "the cell's grasps are listed here")
-                        .help("add a `top` grasp, or a gripper that opens wider, to the cell's `grasps`"),
-                );
+                        .with_secondary(cell.grasps_span, "the cell's grasps")
+                        .help(help);
+                self.report(diag);
+            } else if usable_preferred == 0 && !too_narrow.is_empty() {
+                let diag = Diagnostic::new(
+                    Code::GraspTooNarrow,
+                    span,
+                    format!("`{}` is too wide for every pinch: only fallback grasps can place it", part.name),
+                )
+                .label(format!("a `{}`", part.name))
+                .with_secondary(cell.grasps_span, "the cell's grasps")
+                .help(format!("{}; each of these parts will cost a fallback grasp", too_narrow.join("; ")));
+                self.report(diag);
             }
         }
     }

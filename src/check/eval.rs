@@ -106,11 +106,11 @@ impl Checker<'_> {
                     }
                     ast::BinOp::Mul => Some(Quantity {
                         value: a.value * b.value,
-                        dim: a.dim.mul(b.dim),
+                        dim: a.dim * b.dim,
                         polymorphic: a.polymorphic || b.polymorphic,
                     }),
                     ast::BinOp::Div => {
-                        Some(Quantity { value: a.value / b.value, dim: a.dim.div(b.dim), polymorphic: a.polymorphic })
+                        Some(Quantity { value: a.value / b.value, dim: a.dim / b.dim, polymorphic: a.polymorphic })
                     }
                 }
             }
@@ -149,6 +149,7 @@ impl Checker<'_> {
                     None
                 }
             },
+            Lookup::Poisoned => None,
             Lookup::Module(_) => {
                 self.report(
                     Diagnostic::new(
@@ -205,10 +206,26 @@ impl Checker<'_> {
             return Some(q.value);
         }
         if q.dim == Dim::COUNT {
+            let mut help = format!("write the unit: {}", dim.example_units());
+            if what == "a position" || what == "a level" {
+                help.push_str(
+                    "; or give the assembly a grid, e.g. `grid (1 stud, 1 stud, 1 plate)`, to count grid cells",
+                );
+            }
             self.report(
                 Diagnostic::new(Code::MissingUnit, span, format!("{what} needs a unit"))
                     .label(format!("a plain number, but {what} is {}", dim.described()))
-                    .help(format!("write the unit: {}", dim.example_units())),
+                    .help(help),
+            );
+        } else if dim == Dim::COUNT {
+            self.report(
+                Diagnostic::new(
+                    Code::UnitMismatch,
+                    span,
+                    format!("{what} is a plain number, found {}", q.dim.described()),
+                )
+                .label(format!("this is {}", q.dim.described()))
+                .help("remove the unit"),
             );
         } else {
             self.report(
@@ -231,7 +248,7 @@ impl Checker<'_> {
             self.report(
                 Diagnostic::new(Code::NonPositive, expr.span, format!("{what} must be greater than zero"))
                     .label(if value == 0.0 { "this is zero".to_string() } else { "this is negative".to_string() })
-                    .help("sizes and distances are strictly positive"),
+                    .help(format!("{what} is strictly positive")),
             );
             return None;
         }
@@ -279,7 +296,7 @@ impl Checker<'_> {
             None => format!("{what} is one of {}", options.join(", ")),
         };
         self.report(
-            Diagnostic::new(Code::UnknownName, path.span, format!("unknown {what} `{text}`"))
+            Diagnostic::new(Code::OutOfRange, path.span, format!("unknown {what} `{text}`"))
                 .label(format!("not a known {what}"))
                 .help(help),
         );
@@ -386,7 +403,11 @@ impl Checker<'_> {
             }
         }
         let mut translation = Vector3::zeros();
-        let mut two_components = false;
+        // Decided from the syntax, so an error inside the position does not also make
+        // `level` look like a second height.
+        let two_components = pose
+            .get(PoseClauseKind::At)
+            .is_some_and(|at| matches!(&at.value.kind, ExprKind::Tuple(items) if items.len() == 2));
         if let Some(at) = pose.get(PoseClauseKind::At) {
             match self.tuple(env, &at.value, &[2, 3], Dim::LENGTH, grid, "a position") {
                 Some(v) => {
@@ -394,8 +415,6 @@ impl Checker<'_> {
                     translation.y = v[1];
                     if v.len() == 3 {
                         translation.z = v[2];
-                    } else {
-                        two_components = true;
                     }
                 }
                 None => ok = false,
@@ -458,8 +477,8 @@ impl Checker<'_> {
                 Some(Shape::Cuboid { half_extents: Vector3::new(x?, y?, z?) / 2.0 })
             }
             "cylinder" => {
-                let args = self.bind_args(call, &["radius", "diameter", "height"], &["height"])?;
-                let radius = match (args[0], args[1]) {
+                let args = self.bind_args(call, &["radius", "height", "diameter"], &["height"])?;
+                let radius = match (args[0], args[2]) {
                     (Some(r), None) => self.positive(env, r, Dim::LENGTH, "a cylinder's radius"),
                     (None, Some(d)) => self.positive(env, d, Dim::LENGTH, "a cylinder's diameter").map(|d| d / 2.0),
                     _ => {
@@ -475,7 +494,7 @@ impl Checker<'_> {
                         None
                     }
                 };
-                let height = self.positive(env, args[2]?, Dim::LENGTH, "a cylinder's height");
+                let height = self.positive(env, args[1]?, Dim::LENGTH, "a cylinder's height");
                 Some(Shape::Cylinder { radius: radius?, half_height: height? / 2.0 })
             }
             "mesh" => {
@@ -534,7 +553,7 @@ impl Checker<'_> {
     /// A positive whole count.
     pub fn count(&mut self, env: Env, expr: &Expr, what: &str) -> Option<u32> {
         let value = self.quantity(env, expr, Dim::COUNT, what)?;
-        if value.fract() != 0.0 || value < 1.0 || value > 10_000.0 {
+        if value.fract() != 0.0 || !(1.0..=10_000.0).contains(&value) {
             if env.checking_template {
                 return Some(1);
             }
@@ -560,6 +579,8 @@ impl Checker<'_> {
         let mut ok = true;
         let name = call.callee.to_text();
         let mut positional = 0;
+        // Parameters that a misspelt argument was probably meant to be.
+        let mut misspelt: Vec<&str> = Vec::new();
         for arg in &call.args {
             let index = match &arg.name {
                 None => {
@@ -583,7 +604,9 @@ impl Checker<'_> {
                 Some(ident) => match params.iter().position(|p| *p == ident.name) {
                     Some(i) => i,
                     None => {
-                        let help = match closest(&ident.name, params.iter().copied()) {
+                        let suggestion = closest(&ident.name, params.iter().copied());
+                        misspelt.extend(suggestion);
+                        let help = match suggestion {
                             Some(s) => format!("did you mean `{s}`?"),
                             None => format!("the parameters of `{name}` are {}", params.join(", ")),
                         };
@@ -617,7 +640,7 @@ impl Checker<'_> {
             slots[index] = Some(&arg.value);
         }
         for (i, param) in params.iter().enumerate() {
-            if slots[i].is_none() && required.contains(param) {
+            if slots[i].is_none() && required.contains(param) && !misspelt.contains(param) {
                 self.report(
                     Diagnostic::new(Code::BadArguments, call.span, format!("`{name}` is missing `{param}`"))
                         .label(format!("needs `{param}`"))

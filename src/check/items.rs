@@ -67,7 +67,10 @@ impl Checker<'_> {
             };
             let args = self.template_args(module, base, template.module, params)?;
             let env = Env { module: template.module, params: Some(&args), checking_template: false };
+            let made_here = Span { start: base.path.span.start, ..base.span };
+            self.instantiating.push((made_here, self.program.qualified_name(item)));
             self.part_body(env, template_decl.body.as_ref(), &mut body);
+            self.instantiating.pop();
         }
         self.part_body(Env::module(module), decl.body.as_ref(), &mut body);
         let name_span = decl.name.as_ref().map_or(decl.span, |n| n.span);
@@ -101,14 +104,43 @@ impl Checker<'_> {
         Some(id)
     }
 
+    /// The part type named by `path`, which must not be a template.
+    pub fn part_type_at(&mut self, item: ItemRef, path: &ast::Path) -> Option<PartTypeId> {
+        if self.decl(item).params.is_some() {
+            self.report(
+                Diagnostic::new(
+                    Code::WrongKind,
+                    path.span,
+                    format!("`{}` is a part template, not a part type", path.to_text()),
+                )
+                .label("needs arguments")
+                .with_secondary(self.item_name_span(item), "defined here")
+                .help(format!("declare a part type from it first: `part my_part: {}(...)`", path.to_text())),
+            );
+            return None;
+        }
+        self.part_type(item)
+    }
+
     fn stand_in_params(&mut self, module: ModuleId, params: &[ast::Param]) -> HashMap<String, Quantity> {
         let mut values = HashMap::new();
         for param in params {
-            if let Some(dim) = self.param_dim(param) {
-                if let Some(default) = &param.default {
-                    self.quantity(Env::module(module), default, dim, &format!("the default of `{}`", param.name.name));
+            match self.param_dim(param) {
+                Some(dim) => {
+                    if let Some(default) = &param.default {
+                        self.quantity(
+                            Env::module(module),
+                            default,
+                            dim,
+                            &format!("the default of `{}`", param.name.name),
+                        );
+                    }
+                    values.insert(param.name.name.clone(), Quantity::new(1.0, dim));
                 }
-                values.insert(param.name.name.clone(), Quantity::new(1.0, dim));
+                // The type was reported; a stand-in that fits anything avoids follow-on errors.
+                None => {
+                    values.insert(param.name.name.clone(), Quantity { value: 1.0, dim: Dim::COUNT, polymorphic: true });
+                }
             }
         }
         values
@@ -146,8 +178,11 @@ impl Checker<'_> {
     ) -> Option<HashMap<String, Quantity>> {
         let names: Vec<&str> = params.iter().map(|p| p.name.name.as_str()).collect();
         let required: Vec<&str> = params.iter().filter(|p| p.default.is_none()).map(|p| p.name.name.as_str()).collect();
-        let call =
-            ast::Call { callee: base.path.clone(), args: base.args.clone().unwrap_or_default(), span: base.span };
+        let call = ast::Call {
+            callee: base.path.clone(),
+            args: base.args.clone().unwrap_or_default(),
+            span: Span { start: base.path.span.start, ..base.span },
+        };
         let slots = self.bind_args(&call, &names, &required)?;
         let mut values = HashMap::new();
         let mut ok = true;
@@ -156,7 +191,10 @@ impl Checker<'_> {
             let what = format!("`{}`", param.name.name);
             let value = match (slot, &param.default) {
                 (Some(expr), _) => self.quantity(Env::module(module), expr, dim, &what),
-                (None, Some(default)) => self.quantity(Env::module(template_module), default, dim, &what),
+                (None, Some(default)) => {
+                    let what = format!("the default of `{}`", param.name.name);
+                    self.quantity(Env::module(template_module), default, dim, &what)
+                }
                 (None, None) => None,
             };
             match value {
@@ -337,7 +375,7 @@ impl Checker<'_> {
         const PROPS: &[&str] = &["palm", "finger", "depth", "opening", "length", "mount"];
         let props = self.props(decl.body.as_ref(), PROPS, "a parallel gripper");
         let ctx = "this gripper";
-        let palm = props.required(self, "palm", span, ctx, "palm box(93 mm, 157 mm, 83 mm)");
+        let palm = props.required(self, "palm", span, ctx, "palm box(157 mm, 83 mm, 93 mm)");
         let finger = props.required(self, "finger", span, ctx, "finger box(3.2 mm, 20 mm, 70 mm)");
         let depth = props.required(self, "depth", span, ctx, "depth 60 mm");
         let opening = props.required(self, "opening", span, ctx, "opening 0 mm .. 58 mm");
@@ -471,7 +509,7 @@ impl Checker<'_> {
         let span = decl.name.as_ref().map_or(decl.span, |n| n.span);
         let kind = self.grasp_kind(decl, span);
         let props = self.props(decl.body.as_ref(), PROPS, "a grasp");
-        let tool_prop = props.required(self, "tool", span, "this grasp", "tool std::tools::pg70");
+        let tool_prop = props.required(self, "tool", span, "this grasp", "tool pg70` (with `use std::tools::pg70`)");
         let tool = tool_prop.and_then(|p| {
             let expr = self.single(&p, "a tool name")?;
             let ExprKind::Path(path) = &expr.kind else {
@@ -554,7 +592,8 @@ impl Checker<'_> {
                         parts_ok = false;
                         continue;
                     };
-                    match self.resolve_decl(item.module, path, DeclKind::Part).and_then(|i| self.part_type(i)) {
+                    match self.resolve_decl(item.module, path, DeclKind::Part).and_then(|i| self.part_type_at(i, path))
+                    {
                         Some(id) => ids.push(id),
                         None => parts_ok = false,
                     }
@@ -792,7 +831,13 @@ impl Checker<'_> {
         let env = Env::module(item.module);
         let span = decl.name.as_ref().map_or(decl.span, |n| n.span);
         let props = self.props(decl.body.as_ref(), PROPS, "a cell");
-        let robot_prop = props.required(self, "robot", span, "this cell", "robot std::robots::kr5_sixx at (0, 0, 0)");
+        let robot_prop = props.required(
+            self,
+            "robot",
+            span,
+            "this cell",
+            "robot kr5_sixx at (0, 0, 0)` (with `use std::robots::kr5_sixx`)",
+        );
         let grasps_prop = props.required(self, "grasps", span, "this cell", "grasps pinch_x, pinch_y, top");
         let feeder_prop = props.required(self, "feeder", span, "this cell", "feeder at (300 mm, -250 mm, 0)");
         let robot = robot_prop.and_then(|p| {
@@ -815,6 +860,7 @@ impl Checker<'_> {
             (None, Some((robot, _))) => Some(self.model.robot(robot).home.clone()),
             _ => None,
         };
+        let grasps_span = grasps_prop.map_or(span, |p| p.span);
         let grasps = grasps_prop.and_then(|p| {
             self.no_extras(&p, false);
             let mut ids = Vec::new();
@@ -866,6 +912,7 @@ impl Checker<'_> {
             robot_base,
             home,
             grasps,
+            grasps_span,
             table,
             fixtures,
             feeder,
@@ -904,7 +951,7 @@ impl Checker<'_> {
         }
     }
 
-    /// `table box(...) at (...)`, `fixture "fence" box(...) at (...)`.
+    /// `table box(...) at (...)`, `fixture "fence", box(...) at (...)`.
     fn obstacle(&mut self, env: Env, prop: &Prop, default_name: &str) -> Option<Obstacle> {
         self.no_extras(prop, true);
         let (name, shape_expr) = match prop.values {
@@ -914,7 +961,7 @@ impl Checker<'_> {
                 let expr = prop.values.first().cloned().unwrap_or_else(|| placeholder(prop.key.span));
                 return self.type_error(
                     &expr,
-                    "a shape, optionally after a name: `fixture \"fence\" box(...)`",
+                    "a shape, optionally after a name: `fixture \"fence\", box(...)`",
                     "something else",
                 );
             }
@@ -1002,7 +1049,15 @@ impl Checker<'_> {
                     }
                     if let Some(n) = slots[1] {
                         let v = self.positive(env, n, Dim::COUNT, "the node budget")?;
-                        node_budget = v.round() as u64;
+                        if v.fract() != 0.0 {
+                            self.report(
+                                Diagnostic::new(Code::OutOfRange, n.span, "the node budget must be a whole number")
+                                    .label("not whole")
+                                    .help("e.g. `nodes: 100_000`"),
+                            );
+                            return None;
+                        }
+                        node_budget = v as u64;
                     }
                 }
                 Some(Sequencer::Exact { time_budget, node_budget })
@@ -1047,16 +1102,12 @@ impl Checker<'_> {
         let mut settings = PlanSettings::default().motion;
         let mut ok = true;
         if let Some(e) = slots[0] {
-            settings.range = self.positive(env, e, Dim::ANGLE, "the range").unwrap_or_else(|| {
-                ok = false;
-                0.0
-            });
+            settings.range = self.positive(env, e, Dim::ANGLE, "the range");
+            ok &= settings.range.is_some();
         }
         if let Some(e) = slots[1] {
-            settings.resolution = self.positive(env, e, Dim::ANGLE, "the resolution").unwrap_or_else(|| {
-                ok = false;
-                0.0
-            });
+            settings.resolution = self.positive(env, e, Dim::ANGLE, "the resolution");
+            ok &= settings.resolution.is_some();
         }
         if let Some(e) = slots[2] {
             settings.timeout = self.positive(env, e, Dim::TIME, "the timeout").unwrap_or_else(|| {

@@ -41,6 +41,9 @@ pub struct Checker<'p> {
     /// Assemblies by the span of their name (nested ones have no item of their own).
     assemblies: HashMap<Span, Option<AssemblyId>>,
     assembly_stack: Vec<Span>,
+    /// Part types being made from templates, innermost last, with the span of the
+    /// template's use.
+    instantiating: Vec<(Span, String)>,
 }
 
 impl<'p> Checker<'p> {
@@ -59,10 +62,16 @@ impl<'p> Checker<'p> {
             cells: HashMap::new(),
             assemblies: HashMap::new(),
             assembly_stack: Vec::new(),
+            instantiating: Vec::new(),
         }
     }
 
-    pub fn report(&mut self, diagnostic: Diagnostic) {
+    pub fn report(&mut self, mut diagnostic: Diagnostic) {
+        // An error inside a template body is the user's arguments' doing: point at them.
+        if let Some((span, name)) = self.instantiating.last() {
+            diagnostic = diagnostic
+                .with_secondary(*span, format!("while making `{name}` from the template with these arguments"));
+        }
         self.diagnostics.push(diagnostic);
     }
 
@@ -169,6 +178,7 @@ impl<'p> Checker<'p> {
                 );
                 None
             }
+            Lookup::Poisoned => None,
             Lookup::Module(_) => {
                 self.report(
                     Diagnostic::new(
@@ -217,7 +227,7 @@ impl<'p> Checker<'p> {
             .label("this constant")
             .help("give one constant on the cycle a value that does not refer back");
             for &other in &self.const_stack[pos + 1..] {
-                diag = diag.with_secondary(self.item_name_span(other), "refers to this one, which refers back");
+                diag = diag.with_secondary(self.item_name_span(other), "part of the cycle");
             }
             if used_at != c.name.span {
                 diag = diag.with_secondary(used_at, "used here");
@@ -312,7 +322,11 @@ impl<'p> Checker<'p> {
                     Stmt::Before { .. } | Stmt::Instance { .. } => {
                         "instances and `before` belong in an `assembly`".to_string()
                     }
-                    Stmt::Call { .. } => "start the line with a property name, e.g. `shape box(...)`".to_string(),
+                    Stmt::Call { call, .. } => format!(
+                        "a call has no space before `(`; if `{}` is a property, put a space before its value: `{} (...)`",
+                        call.callee.to_text(),
+                        call.callee.to_text()
+                    ),
                     Stmt::Prop { .. } => format!("see docs/language.md for what {context} contains"),
                 }),
         );

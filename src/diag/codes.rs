@@ -104,8 +104,9 @@ codes! {
         "An expression evaluates to infinity or NaN, usually through a division by zero.";
     OutOfRange = "E0405", Error, "value out of range",
         "A value lies outside the range its property allows: an opening whose minimum exceeds \
-         its maximum, a contact height above the part, a negative cost, a home configuration \
-         with the wrong number of joints.";
+         its maximum, a contact fraction above 100 %, a negative cost, a home configuration \
+         with the wrong number of joints or outside the joint limits, or a word that is not one \
+         of the allowed values (a pinch axis other than `x` or `y`, an unknown objective).";
     TypeMismatch = "E0406", Error, "wrong type of value",
         "A value has the wrong shape: a tuple of two where a position of three is needed, a \
          string where a number is needed, a list where one value is needed.";
@@ -134,10 +135,11 @@ codes! {
     NoGraspFits = "E0508", Error, "no grasp can hold the part",
         "None of the cell's grasps can hold this part type: every pinch is narrower than the \
          part and there is no top grasp that applies. Add a wider gripper or a top grasp.";
-    GraspTooNarrow = "W0509", Warning, "pinch grasp too narrow for a part",
-        "A pinch grasp cannot be used on this part type because the part (plus clearance on \
-         both sides) is wider than the gripper's maximum opening. The sequencer will not use \
-         that grasp for it.";
+    GraspTooNarrow = "W0509", Warning, "pinch grasps too narrow for a part",
+        "Every pinch grasp of the cell is too narrow for this part type (the part plus the \
+         clearance on both sides is wider than the gripper's maximum opening), so each such \
+         part can only be placed with a fallback grasp. Pinches too narrow for a part while \
+         another pinch fits are not reported: the sequencer simply does not use them.";
     NoRootAssembly = "E0510", Error, "nothing to compile",
         "`asmc compile` needs exactly one assembly placed in a cell (`assembly name in cell`). \
          The file has none, or several and no `--assembly` option chose one.";

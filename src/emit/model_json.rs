@@ -79,8 +79,17 @@ pub struct PartTypeDoc {
     pub ldraw: Option<String>,
     pub body: Vec<SolidDoc>,
     pub studs: usize,
+    /// Extent of the body's bounding box.
     pub size: [f64; 3],
+    /// The body's bounding box in the part frame.
+    pub bounds: BoundsDoc,
     pub frames: Vec<FrameDoc>,
+}
+
+#[derive(Serialize)]
+pub struct BoundsDoc {
+    pub min: [f64; 3],
+    pub max: [f64; 3],
 }
 
 #[derive(Serialize)]
@@ -110,6 +119,8 @@ pub struct GraspDoc {
     pub clearance: f64,
     pub cost: f64,
     pub fallback: bool,
+    /// The part types it applies to; `null`: all.
+    pub parts: Option<Vec<String>>,
 }
 
 #[derive(Serialize)]
@@ -173,16 +184,26 @@ pub struct StepDoc {
 #[derive(Serialize)]
 pub struct PlanDoc {
     pub sequencer: String,
+    /// The exact sequencer's budget: seconds and search nodes (`null` for greedy).
+    pub budget: Option<BudgetDoc>,
     pub objective: Vec<&'static str>,
     pub relax_steps: bool,
     pub motion: MotionDoc,
 }
 
 #[derive(Serialize)]
+pub struct BudgetDoc {
+    pub time: f64,
+    pub nodes: u64,
+}
+
+#[derive(Serialize)]
 pub struct MotionDoc {
     pub planner: &'static str,
-    pub range: f64,
-    pub resolution: f64,
+    /// `null`: chosen from the robot's joint ranges.
+    pub range: Option<f64>,
+    /// `null`: chosen from the robot's joint ranges.
+    pub resolution: Option<f64>,
     pub timeout: f64,
     pub seed: u64,
 }
@@ -256,6 +277,7 @@ pub fn model_doc(model: &Model, sources: &SourceMap, source: &str) -> Option<Mod
                     body: p.body.iter().map(SolidDoc::new).collect(),
                     studs: p.studs.len(),
                     size: round3(&p.bounds.extent()),
+                    bounds: BoundsDoc { min: round3(&p.bounds.min), max: round3(&p.bounds.max) },
                     frames: p
                         .frames
                         .iter()
@@ -306,6 +328,10 @@ pub fn model_doc(model: &Model, sources: &SourceMap, source: &str) -> Option<Mod
                     clearance: round(grasp.clearance),
                     cost: grasp.cost,
                     fallback: grasp.fallback,
+                    parts: grasp
+                        .parts
+                        .as_ref()
+                        .map(|ids| ids.iter().map(|id| model.part_type(*id).name.clone()).collect()),
                 }
             })
             .collect(),
@@ -350,6 +376,12 @@ pub fn model_doc(model: &Model, sources: &SourceMap, source: &str) -> Option<Mod
             sequencer: match &model.plan.sequencer {
                 m::Sequencer::Greedy => "greedy".to_string(),
                 m::Sequencer::Exact { .. } => "exact".to_string(),
+            },
+            budget: match model.plan.sequencer {
+                m::Sequencer::Greedy => None,
+                m::Sequencer::Exact { time_budget, node_budget } => {
+                    Some(BudgetDoc { time: time_budget, nodes: node_budget })
+                }
             },
             objective: model
                 .plan

@@ -27,6 +27,9 @@ pub struct ItemRef {
 pub enum Binding {
     Item(ItemRef),
     Module(ModuleId),
+    /// A name whose definition or import failed and was reported: uses of it are not
+    /// reported again.
+    Poisoned,
 }
 
 /// What a name is bound to, and where it was bound (for duplicate diagnostics).
@@ -40,6 +43,8 @@ struct Bound {
 pub struct Scope {
     names: HashMap<String, Bound>,
     globs: Vec<ModuleId>,
+    /// A glob import failed: any name could have come from it.
+    poisoned_glob: bool,
 }
 
 pub struct LoadedModule {
@@ -84,6 +89,8 @@ impl ItemKind {
 }
 
 pub enum Lookup {
+    /// The name comes from a definition or import that already has an error.
+    Poisoned,
     Found(ItemRef),
     /// The path names a module, not an item.
     Module(ModuleId),
@@ -129,6 +136,7 @@ impl Program {
                 return match bound.binding {
                     Binding::Item(item) => Lookup::Found(item),
                     Binding::Module(m) => Lookup::Module(m),
+                    Binding::Poisoned => Lookup::Poisoned,
                 };
             }
             for &glob in &scope.globs {
@@ -136,11 +144,17 @@ impl Program {
                     return Lookup::Found(ItemRef { module: glob, index });
                 }
             }
+            if scope.poisoned_glob {
+                return Lookup::Poisoned;
+            }
             let mut candidates: Vec<&str> = scope.names.keys().map(String::as_str).collect();
             for &glob in &scope.globs {
                 candidates.extend(self.module(glob).locals.keys().map(String::as_str));
             }
             return Lookup::NotFound { suggestion: closest(first, candidates).map(str::to_string) };
+        }
+        if let Some(Bound { binding: Binding::Poisoned, .. }) = scope.names.get(first) {
+            return Lookup::Poisoned;
         }
         let Some(&Bound { binding: Binding::Module(mut current), .. }) = scope.names.get(first) else {
             let modules = scope.names.iter().filter(|(_, b)| matches!(b.binding, Binding::Module(_)));
@@ -187,7 +201,7 @@ pub fn load(world: &dyn World, entry: &Path, diagnostics: &mut Diagnostics) -> O
 pub fn load_text(world: &dyn World, entry: &Path, text: String, diagnostics: &mut Diagnostics) -> Program {
     let mut loader = Loader { world, sources: SourceMap::default(), modules: Vec::new(), by_path: HashMap::new() };
     let entry_id = loader.add_module(entry.display().to_string(), entry.to_path_buf(), text, diagnostics);
-    let mut stack = vec![entry_id];
+    let mut stack = vec![(entry_id, None)];
     loader.load_imports(entry_id, &mut stack, diagnostics);
     let mut program = Program { sources: loader.sources, modules: loader.modules, entry: entry_id };
     bind_scopes(&mut program, &loader.by_path, diagnostics);
@@ -221,7 +235,7 @@ impl Loader<'_> {
     }
 
     /// Depth-first, so that a module that imports one of its importers is a cycle.
-    fn load_imports(&mut self, id: ModuleId, stack: &mut Vec<ModuleId>, diagnostics: &mut Diagnostics) {
+    fn load_imports(&mut self, id: ModuleId, stack: &mut Vec<(ModuleId, Option<Span>)>, diagnostics: &mut Diagnostics) {
         let uses: Vec<ast::Use> = self.modules[id.0 as usize]
             .ast
             .items
@@ -234,21 +248,25 @@ impl Loader<'_> {
                 continue;
             };
             if let Some(&existing) = self.by_path.get(&path) {
-                if let Some(pos) = stack.iter().position(|&m| m == existing) {
-                    let chain: Vec<String> =
-                        stack[pos..].iter().map(|m| self.modules[m.0 as usize].name.clone()).collect();
-                    diagnostics.push(
-                        Diagnostic::new(
-                            Code::ImportCycle,
-                            use_item.module.span(),
-                            format!("import cycle: `{name}` imports this file back"),
-                        )
-                        .label("this import closes the cycle")
-                        .help(format!(
-                            "the chain is {} → {name}; move the shared items into a file both import",
-                            chain.join(" → ")
-                        )),
-                    );
+                if let Some(pos) = stack.iter().position(|&(m, _)| m == existing) {
+                    let display = |m: ModuleId| self.modules[m.0 as usize].path.display().to_string();
+                    let mut chain: Vec<String> = stack[pos..].iter().map(|&(m, _)| display(m)).collect();
+                    chain.push(display(existing));
+                    let mut diag = Diagnostic::new(
+                        Code::ImportCycle,
+                        use_item.module.span(),
+                        format!("import cycle: this imports `{}`, which imports this file", display(existing)),
+                    )
+                    .label("this import closes the cycle");
+                    for &(_, via) in &stack[pos + 1..] {
+                        if let Some(via) = via {
+                            diag = diag.with_secondary(via, "imported here");
+                        }
+                    }
+                    diagnostics.push(diag.help(format!(
+                        "the chain is {}; move the shared items into a file both import",
+                        chain.join(" → ")
+                    )));
                 }
                 continue;
             }
@@ -264,7 +282,7 @@ impl Loader<'_> {
                 }
             };
             let child = self.add_module(name, path, text, diagnostics);
-            stack.push(child);
+            stack.push((child, Some(use_item.module.span())));
             self.load_imports(child, stack, diagnostics);
             stack.pop();
         }
@@ -289,7 +307,8 @@ impl Loader<'_> {
                     None => {
                         let wanted = path.segments.get(1).map_or(text.as_str(), |s| s.name.as_str());
                         let names: Vec<&str> = stdlib::module_names().collect();
-                        let mut diag = Diagnostic::new(Code::UnknownModule, path.span, format!("no module `{text}`"))
+                        let module_span = path.segments[0].span.to(path.segments[path.segments.len().min(2) - 1].span);
+                        let mut diag = Diagnostic::new(Code::UnknownModule, module_span, format!("no module `{text}`"))
                             .label("not a standard-library module");
                         diag = match closest(wanted, names.iter().copied()) {
                             Some(s) if path.segments[0].name == "std" => diag.help(format!("did you mean `std::{s}`?")),
@@ -351,66 +370,112 @@ fn bind_scopes(program: &mut Program, by_path: &HashMap<PathBuf, ModuleId>, diag
         let id = ModuleId(index as u32);
         let mut scope = Scope::default();
         let module = &program.modules[index];
-        for (item_index, item) in module.ast.items.iter().enumerate() {
-            if let Some(name) = item_name(item) {
-                let binding = Binding::Item(ItemRef { module: id, index: item_index as u32 });
-                bind(&mut scope, &name.name, binding, name.span, diagnostics);
-            }
+        for name in &module.ast.unparsed_names {
+            bind(&mut scope, &name.name, Binding::Poisoned, name.span, diagnostics);
         }
-        for item in &module.ast.items {
-            let ast::Item::Use(use_item) = item else { continue };
-            let target = match &use_item.module {
+        // In source order, so "first defined here" is the one written first.
+        for (item_index, item) in module.ast.items.iter().enumerate() {
+            let use_item = match item {
+                ast::Item::Use(use_item) => use_item,
+                other => {
+                    if let Some(name) = item_name(other) {
+                        let binding = Binding::Item(ItemRef { module: id, index: item_index as u32 });
+                        bind(&mut scope, &name.name, binding, name.span, diagnostics);
+                    }
+                    continue;
+                }
+            };
+            let (target, item_in_path) = match &use_item.module {
                 ast::ModuleRef::Std(path)
                     if (2..=3).contains(&path.segments.len()) && path.segments[0].name == "std" =>
                 {
-                    stdlib::module_path(&path.segments[1].name).and_then(|p| by_path.get(&p).copied())
+                    let target = stdlib::module_path(&path.segments[1].name).and_then(|p| by_path.get(&p).copied());
+                    (target, path.segments.get(2))
                 }
-                ast::ModuleRef::Std(_) => None,
+                ast::ModuleRef::Std(_) => (None, None),
                 ast::ModuleRef::File { path, .. } => {
                     let base = module.path.parent().unwrap_or(Path::new(""));
-                    by_path.get(&normalize(&base.join(path))).copied()
+                    (by_path.get(&normalize(&base.join(path))).copied(), None)
                 }
             };
-            let Some(target) = target else { continue };
-            // `use std::robots::kr5_sixx` imports one item.
-            let single;
-            let tail = match (&use_item.module, &use_item.tail) {
-                (ast::ModuleRef::Std(path), ast::UseTail::Module) if path.segments.len() == 3 => {
-                    single = ast::UseTail::List(vec![path.segments[2].clone()]);
-                    &single
+            let Some(target) = target else {
+                // The failed import was reported; what it would have bound is poisoned.
+                match (&use_item.tail, item_in_path) {
+                    (_, Some(item)) => bind(&mut scope, &item.name, Binding::Poisoned, item.span, diagnostics),
+                    (ast::UseTail::Module, None) => {
+                        let name = module_binding_name(&use_item.module);
+                        bind(&mut scope, &name, Binding::Poisoned, use_item.module.span(), diagnostics);
+                    }
+                    (ast::UseTail::Alias(alias), None) => {
+                        bind(&mut scope, &alias.name, Binding::Poisoned, alias.span, diagnostics)
+                    }
+                    (ast::UseTail::List(names), None) => {
+                        for name in names {
+                            bind(&mut scope, &name.name, Binding::Poisoned, name.span, diagnostics);
+                        }
+                    }
+                    (ast::UseTail::Glob(_), None) => scope.poisoned_glob = true,
                 }
-                (_, tail) => tail,
+                continue;
             };
-            match tail {
-                ast::UseTail::Module => {
+            let target_module = &program.modules[target.0 as usize];
+            let item_binding = |name: &ast::Ident, diagnostics: &mut Diagnostics| -> Option<Binding> {
+                match target_module.locals.get(&name.name) {
+                    Some(&item_index) => Some(Binding::Item(ItemRef { module: target, index: item_index })),
+                    None if target_module.ast.unparsed_names.iter().any(|n| n.name == name.name) => {
+                        Some(Binding::Poisoned)
+                    }
+                    None => {
+                        let mut diag = Diagnostic::new(
+                            Code::UnknownImport,
+                            name.span,
+                            format!("`{}` has no item `{}`", target_module.name, name.name),
+                        )
+                        .label("not defined there");
+                        diag = match closest(&name.name, target_module.locals.keys().map(String::as_str)) {
+                            Some(s) => diag.help(format!("did you mean `{s}`?")),
+                            None => diag.help(format!("see the items of `{}` in its file", target_module.name)),
+                        };
+                        diagnostics.push(diag);
+                        Some(Binding::Poisoned)
+                    }
+                }
+            };
+            match (&use_item.tail, item_in_path) {
+                // `use std::robots::kr5_sixx [as arm]` imports one item.
+                (ast::UseTail::Module, Some(item)) => {
+                    if let Some(binding) = item_binding(item, diagnostics) {
+                        bind(&mut scope, &item.name, binding, item.span, diagnostics);
+                    }
+                }
+                (ast::UseTail::Alias(alias), Some(item)) => {
+                    if let Some(binding) = item_binding(item, diagnostics) {
+                        bind(&mut scope, &alias.name, binding, alias.span, diagnostics);
+                    }
+                }
+                (_, Some(item)) => {
+                    diagnostics.push(
+                        Diagnostic::new(
+                            Code::UnknownModule,
+                            item.span,
+                            format!("`{}` is an item, not a module", item.name),
+                        )
+                        .label("cannot import from an item")
+                        .help(format!("import the item itself: `use {}`", use_item.module_text())),
+                    );
+                }
+                (ast::UseTail::Module, None) => {
                     let name = module_binding_name(&use_item.module);
                     bind(&mut scope, &name, Binding::Module(target), use_item.module.span(), diagnostics);
                 }
-                ast::UseTail::Alias(alias) => {
+                (ast::UseTail::Alias(alias), None) => {
                     bind(&mut scope, &alias.name, Binding::Module(target), alias.span, diagnostics);
                 }
-                ast::UseTail::Glob(_) => scope.globs.push(target),
-                ast::UseTail::List(names) => {
-                    let target_module = &program.modules[target.0 as usize];
+                (ast::UseTail::Glob(_), None) => scope.globs.push(target),
+                (ast::UseTail::List(names), None) => {
                     for name in names {
-                        match target_module.locals.get(&name.name) {
-                            Some(&item_index) => {
-                                let binding = Binding::Item(ItemRef { module: target, index: item_index });
-                                bind(&mut scope, &name.name, binding, name.span, diagnostics);
-                            }
-                            None => {
-                                let mut diag = Diagnostic::new(
-                                    Code::UnknownImport,
-                                    name.span,
-                                    format!("`{}` has no item `{}`", target_module.name, name.name),
-                                )
-                                .label("not defined there");
-                                diag = match closest(&name.name, target_module.locals.keys().map(String::as_str)) {
-                                    Some(s) => diag.help(format!("did you mean `{s}`?")),
-                                    None => diag.help(format!("see the items of `{}` in its file", target_module.name)),
-                                };
-                                diagnostics.push(diag);
-                            }
+                        if let Some(binding) = item_binding(name, diagnostics) {
+                            bind(&mut scope, &name.name, binding, name.span, diagnostics);
                         }
                     }
                 }
@@ -422,7 +487,7 @@ fn bind_scopes(program: &mut Program, by_path: &HashMap<PathBuf, ModuleId>, diag
 
 fn bind(scope: &mut Scope, name: &str, binding: Binding, span: Span, diagnostics: &mut Diagnostics) {
     if let Some(previous) = scope.names.get(name) {
-        if previous.binding == binding {
+        if previous.binding == binding || previous.binding == Binding::Poisoned || binding == Binding::Poisoned {
             return;
         }
         diagnostics.push(

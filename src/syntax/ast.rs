@@ -38,6 +38,9 @@ impl Path {
 pub struct Module {
     pub file: FileId,
     pub items: Vec<Item>,
+    /// Names of items that had syntax errors: they exist, so uses of them are not
+    /// reported again as unknown.
+    pub unparsed_names: Vec<Ident>,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -62,6 +65,16 @@ pub struct Use {
     pub module: ModuleRef,
     pub tail: UseTail,
     pub span: Span,
+}
+
+impl Use {
+    /// The module (or item) path as written: `std::lego::brick_2x4`, `"pegs.asm"`.
+    pub fn module_text(&self) -> String {
+        match &self.module {
+            ModuleRef::Std(p) => p.to_text(),
+            ModuleRef::File { path, .. } => format!("\"{path}\""),
+        }
+    }
 }
 
 #[derive(Clone, Debug, PartialEq)]

@@ -28,7 +28,7 @@ pub fn parse(file: FileId, text: &str) -> (Module, Vec<Diagnostic>) {
             for pair in pairs {
                 lower.file_items(pair, &mut items);
             }
-            (Module { file, items }, Vec::new())
+            (Module { file, items, unparsed_names: Vec::new() }, Vec::new())
         }
         Err(first_error) => recover(file, text, first_error),
     }
@@ -38,6 +38,7 @@ pub fn parse(file: FileId, text: &str) -> (Module, Vec<Diagnostic>) {
 fn recover(file: FileId, text: &str, first_error: pest::error::Error<Rule>) -> (Module, Vec<Diagnostic>) {
     let mut items = Vec::new();
     let mut errors = Vec::new();
+    let mut unparsed_names = Vec::new();
     let starts = item_starts(text);
     for (i, &start) in starts.iter().enumerate() {
         let end = starts.get(i + 1).copied().unwrap_or(text.len());
@@ -49,7 +50,10 @@ fn recover(file: FileId, text: &str, first_error: pest::error::Error<Rule>) -> (
                     lower.file_items(pair, &mut items);
                 }
             }
-            Err(error) => errors.push(syntax_diagnostic(file, chunk, start, &error)),
+            Err(error) => {
+                errors.push(syntax_diagnostic(file, chunk, start, &error));
+                unparsed_names.extend(declared_name(file, chunk, start));
+            }
         }
     }
     if errors.is_empty() {
@@ -57,7 +61,25 @@ fn recover(file: FileId, text: &str, first_error: pest::error::Error<Rule>) -> (
         errors.push(syntax_diagnostic(file, text, 0, &first_error));
         items.clear();
     }
-    (Module { file, items }, errors)
+    (Module { file, items, unparsed_names }, errors)
+}
+
+/// The name a chunk that failed to parse declares: `part NAME ...`, `const NAME = ...`.
+fn declared_name(file: FileId, chunk: &str, base: usize) -> Option<Ident> {
+    let trimmed = chunk.trim_start();
+    let offset = chunk.len() - trimmed.len();
+    let keyword: String = trimmed.chars().take_while(|c| c.is_ascii_alphanumeric() || *c == '_').collect();
+    if keyword == "use" || !ITEM_KEYWORDS.contains(&keyword.as_str()) {
+        return None;
+    }
+    let rest = &trimmed[keyword.len()..];
+    let name_start = offset + keyword.len() + (rest.len() - rest.trim_start().len());
+    let name: String = chunk[name_start..].chars().take_while(|c| c.is_ascii_alphanumeric() || *c == '_').collect();
+    if name.is_empty() || name.starts_with(|c: char| c.is_ascii_digit()) {
+        return None;
+    }
+    let span = Span::new(file, base + name_start, base + name_start + name.len());
+    Some(Ident { name, span })
 }
 
 /// Byte offsets where a top-level item may start: lines that begin in column 0 with an
@@ -105,27 +127,81 @@ fn syntax_diagnostic(file: FileId, chunk: &str, base: usize, error: &pest::error
         InputLocation::Pos(p) => (p, p),
         InputLocation::Span((s, e)) => (s, e),
     };
+    let open = open_brackets(&chunk[..start]);
+    let rest_is_blank = chunk[start..].lines().all(|l| {
+        let code = l.split("//").next().unwrap_or("");
+        code.trim().is_empty()
+    });
+    if rest_is_blank && let Some(&(bracket, at)) = open.last() {
+        let close = closing(bracket);
+        return Diagnostic::new(
+            Code::Syntax,
+            Span::new(file, base + at, base + at + 1),
+            format!("`{bracket}` is never closed"),
+        )
+        .label(format!("this `{bracket}` has no matching `{close}`"))
+        .help(format!("add the `{close}` that ends it"));
+    }
     let found = describe_found(chunk, start);
     let token_end = if end > start { end } else { start + found_len(chunk, start) };
-    let expected = match &error.variant {
+    let mut expected = match &error.variant {
         ErrorVariant::ParsingError { positives, .. } => describe_expected(positives),
         ErrorVariant::CustomError { message } => message.clone(),
     };
+    // pest lists rules, not literal tokens: inside brackets the likely fix is a comma or
+    // the closing bracket.
+    if let Some(&(bracket, _)) = open.last()
+        && bracket != '{'
+        && expected.contains("an operator")
+    {
+        expected = format!("`,` or `{}` (or {expected})", closing(bracket));
+    }
     let span = Span::new(file, base + start, base + token_end);
     Diagnostic::new(Code::Syntax, span, format!("expected {expected}, found {found}"))
         .label(format!("expected {expected}"))
         .help(syntax_help(chunk, start))
 }
 
+fn closing(bracket: char) -> char {
+    match bracket {
+        '(' => ')',
+        '[' => ']',
+        _ => '}',
+    }
+}
+
+/// The brackets left open at the end of `text`, with their offsets; strings and comments
+/// are skipped.
+fn open_brackets(text: &str) -> Vec<(char, usize)> {
+    let mut stack = Vec::new();
+    let mut in_string = false;
+    let mut chars = text.char_indices().peekable();
+    while let Some((i, c)) = chars.next() {
+        match c {
+            '\n' => in_string = false,
+            '"' => in_string = !in_string,
+            '\\' if in_string => {
+                chars.next();
+            }
+            '/' if !in_string && chars.peek().is_some_and(|(_, n)| *n == '/') => {
+                while chars.peek().is_some_and(|(_, n)| *n != '\n') {
+                    chars.next();
+                }
+            }
+            '{' | '(' | '[' if !in_string => stack.push((c, i)),
+            '}' | ')' | ']' if !in_string => {
+                stack.pop();
+            }
+            _ => {}
+        }
+    }
+    stack
+}
+
 fn syntax_help(chunk: &str, at: usize) -> String {
     let rest = &chunk[at..];
     if rest.starts_with('(') && chunk[..at].ends_with(' ') {
         return "a call has no space before `(`: write `name(...)`".to_string();
-    }
-    let open = chunk[..at].matches('{').count();
-    let close = chunk[..at].matches('}').count();
-    if open > close && rest.trim().is_empty() {
-        return "a `{` is not closed: add the matching `}`".to_string();
     }
     "statements end at the end of a line (or `;`); see docs/language.md for the grammar".to_string()
 }
@@ -164,6 +240,7 @@ fn rule_name(rule: Rule) -> &'static str {
         Rule::module => "a module path or file name",
         Rule::use_list => "`::{...}`",
         Rule::use_glob => "`::*`",
+        Rule::use_one => "`::name`",
         Rule::use_alias | Rule::kw_as => "`as`",
         Rule::const_item | Rule::kw_const => "`const`",
         Rule::decl | Rule::decl_kw => "a declaration",
@@ -276,6 +353,7 @@ impl Lower {
             Some(t) => match t.as_rule() {
                 Rule::use_list => UseTail::List(t.into_inner().map(|p| self.ident(p)).collect()),
                 Rule::use_glob => UseTail::Glob(self.span(&t)),
+                Rule::use_one => UseTail::List(t.into_inner().map(|p| self.ident(p)).collect()),
                 Rule::use_alias => {
                     let alias = t.into_inner().find(|p| p.as_rule() == Rule::ident).expect("grammar: alias");
                     UseTail::Alias(self.ident(alias))

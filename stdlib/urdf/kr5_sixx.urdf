@@ -6,7 +6,8 @@
   limits recorded in FACTS.md, which come from the public a-price/KR5sixxR650WP_description
   URDF). No file of that package and no KUKA CAD data is copied here; the collision and
   visual shapes are our own PRIMITIVES (boxes and cylinders, no meshes), sized so that they
-  enclose the real arm's body (checked against the bounding extents of the upstream meshes).
+  enclose the real arm's body (checked against surface samples of the upstream meshes:
+  everything is enclosed to within about 1 mm, except link_6's small spigot, see below).
 
   Conventions
   - Joint names, origins, axes, zero pose and signs follow that description (all joint
@@ -17,10 +18,13 @@
     efforts are our estimates (the description has none).
   - "flange" is a massless frame like ROS-Industrial's tool0: origin on the flange face,
     +z pointing out of the face.
-  - Masses total 29 kg (the link masses are rounded CAD masses, the base takes the rest);
+  - Masses total 29 kg (links 1-6: the description's CAD-derived masses, rounded; the base
+    takes the rest);
     inertia tensors are those of the primitives with uniform density.
   - Collision primitives of neighbouring links overlap at the joints (use an
     allowed-collision matrix); links two or more joints apart are clear at q = 0.
+    Beyond about |A5| = 95 deg the flange disc (66 mm) grazes the inside of the forearm
+    fork (58 mm slot) by up to 4 mm; the upstream meshes do the same beyond about 100 deg.
 
   SPDX-License-Identifier: MIT OR Apache-2.0
 -->
@@ -30,7 +34,7 @@
   <material name="kuka_black"><color rgba="0.15 0.15 0.15 1"/></material>
   <material name="kuka_grey"><color rgba="0.6 0.6 0.62 1"/></material>
 
-  <!-- base: 217 x 217 mm foot up to the A1 turntable (z = 0.211), plus the connector housing at the back (-x) -->
+  <!-- base: 218 x 218 mm foot up to the A1 turntable (z = 0.211), plus the connector housing at the back (-x) -->
   <link name="base_link">
     <inertial>
       <origin xyz="-0.017114 0 0.1055" rpy="0 0 0"/>
@@ -300,7 +304,7 @@
     <limit lower="-6.2482787221397" upper="6.2482787221397" effort="12" velocity="11.5192"/>
   </joint>
 
-  <!-- tool flange disc, 65 mm across, from the face of link_5 (x = 0) to the flange face (x = 0.028); its 10 mm, 30 mm-diameter spigot (x = -0.010 .. 0) sits inside link_5's nose box at every A6 angle -->
+  <!-- tool flange disc (65 mm across; radius 33 mm here), from the face of link_5 (x = 0) to the flange face (x = 0.028); its 10 mm long, 30 mm diameter spigot (x = -0.010 .. 0) sits inside link_5's nose box at every A6 angle -->
   <link name="link_6">
     <inertial>
       <origin xyz="0.014 0 0" rpy="0 0 0"/>

@@ -1,10 +1,9 @@
-// Importing one item from a file as `use "file.asm"::item`, the way
-// `use std::robots::kr5_sixx` imports one item of a standard module. A file import
-// takes a list, `use "file.asm"::{item}`.
-use "aux/cell.asm"::bench
+// Importing one item from a file, `use "file.asm"::item`, as `use std::robots::kr5_sixx`
+// imports one item of a standard module; here the item is misspelt.
+use "aux/cell.asm"::bnech
 use std::lego::brick_2x4
 
-assembly single in bench at (420 mm, 0, 0) {
+assembly single in bnech at (420 mm, 0, 0) {
     step {
         a: brick_2x4 at (0, 0, 0)
     }
