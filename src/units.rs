@@ -114,7 +114,6 @@ impl Dim {
     pub const ANGLE: Dim = Dim { length: 0, angle: 1, time: 0 };
     pub const TIME: Dim = Dim { length: 0, angle: 0, time: 1 };
 
-
     /// The name of the dimension for messages: "a length", "an angle".
     pub fn described(self) -> String {
         match self {
