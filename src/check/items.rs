@@ -781,7 +781,13 @@ impl Checker<'_> {
                 Diagnostic::new(
                     Code::OutOfRange,
                     expr.span,
-                    format!("`{what}` has {} values but the robot has {} movable joints", items.len(), joints.len()),
+                    format!(
+                        "`{what}` has {} value{} but the robot has {} movable joint{}",
+                        items.len(),
+                        if items.len() == 1 { "" } else { "s" },
+                        joints.len(),
+                        if joints.len() == 1 { "" } else { "s" }
+                    ),
                 )
                 .label(format!("expected {} values", joints.len()))
                 .help(format!("one value per joint: {}", names.join(", "))),
