@@ -630,7 +630,7 @@ impl<'p> Checker<'p> {
             let part = self.model.part_type(part_type).clone();
             let extent = part.bounds.extent();
             let (mut usable, mut usable_preferred) = (0, 0);
-            let mut too_narrow: Vec<String> = Vec::new();
+            let mut unusable: Vec<String> = Vec::new();
             for &g in &grasps {
                 let grasp = self.model.grasp(g);
                 if let Some(parts) = &grasp.parts
@@ -638,12 +638,23 @@ impl<'p> Checker<'p> {
                 {
                     continue;
                 }
+                if let ContactHeight::Absolute(height) = grasp.contact
+                    && height > extent.z + 1e-12
+                {
+                    unusable.push(format!(
+                        "`{}` holds parts {:.1} mm up but the part is {:.1} mm high",
+                        grasp.name,
+                        height * 1e3,
+                        extent.z * 1e3
+                    ));
+                    continue;
+                }
                 let fits = match (&grasp.kind, &self.model.tool(grasp.tool).kind) {
                     (GraspKind::Pinch { axis }, ToolKind::ParallelGripper { opening_max, .. }) => {
                         let width = if *axis == Axis::X { extent.x } else { extent.y };
                         let fits = width + 2.0 * grasp.clearance <= opening_max + 1e-12;
                         if !fits {
-                            too_narrow.push(format!(
+                            unusable.push(format!(
                                 "`{}` needs {:.1} mm (part {:.1} mm + {:.1} mm clearance each side) but opens {:.1} mm",
                                 grasp.name,
                                 (width + 2.0 * grasp.clearance) * 1e3,
@@ -666,8 +677,8 @@ impl<'p> Checker<'p> {
             let cell = self.model.cell(cell);
             if usable == 0 {
                 let mut help = "add a `top` grasp, or a gripper that opens wider, to the cell's `grasps`".to_string();
-                if !too_narrow.is_empty() {
-                    help = format!("{}; {help}", too_narrow.join("; "));
+                if !unusable.is_empty() {
+                    help = format!("{}; {help}", unusable.join("; "));
                 }
                 let diag =
                     Diagnostic::new(Code::NoGraspFits, span, format!("no grasp of the cell can hold `{}`", part.name))
@@ -675,15 +686,15 @@ impl<'p> Checker<'p> {
                         .with_secondary(cell.grasps_span, "the cell's grasps")
                         .help(help);
                 self.report(diag);
-            } else if usable_preferred == 0 && !too_narrow.is_empty() {
+            } else if usable_preferred == 0 && !unusable.is_empty() {
                 let diag = Diagnostic::new(
                     Code::GraspTooNarrow,
                     span,
-                    format!("`{}` is too wide for every pinch: only fallback grasps can place it", part.name),
+                    format!("no pinch of the cell can hold `{}`: only fallback grasps can place it", part.name),
                 )
                 .label(format!("a `{}`", part.name))
                 .with_secondary(cell.grasps_span, "the cell's grasps")
-                .help(format!("{}; each of these parts will cost a fallback grasp", too_narrow.join("; ")));
+                .help(format!("{}; each of these parts will cost a fallback grasp", unusable.join("; ")));
                 self.report(diag);
             }
         }

@@ -134,12 +134,14 @@ codes! {
         "Two part instances or subassembly placements in one assembly have the same name.";
     NoGraspFits = "E0508", Error, "no grasp can hold the part",
         "None of the cell's grasps can hold this part type: every pinch is narrower than the \
-         part and there is no top grasp that applies. Add a wider gripper or a top grasp.";
-    GraspTooNarrow = "W0509", Warning, "pinch grasps too narrow for a part",
-        "Every pinch grasp of the cell is too narrow for this part type (the part plus the \
-         clearance on both sides is wider than the gripper's maximum opening), so each such \
-         part can only be placed with a fallback grasp. Pinches too narrow for a part while \
-         another pinch fits are not reported: the sequencer simply does not use them.";
+         part (or grips it above its top) and there is no top grasp that applies. The help line \
+         gives each grasp's reason. Add a wider gripper or a top grasp.";
+    GraspTooNarrow = "W0509", Warning, "only fallback grasps fit a part",
+        "No preferred (non-fallback) grasp of the cell can hold this part type, so every such \
+         part will be placed with a fallback grasp. A pinch cannot hold a part that, with the \
+         clearance on both sides, is wider than the gripper's maximum opening, nor a part lower \
+         than the grasp's contact height. A pinch that cannot hold a part while another \
+         preferred grasp can is not reported: the sequencer simply does not use it.";
     NoRootAssembly = "E0510", Error, "nothing to compile",
         "`asmc compile` needs exactly one assembly placed in a cell (`assembly name in cell`). \
          The file has none, or several and no `--assembly` option chose one.";

@@ -217,7 +217,8 @@ fn describe_found(chunk: &str, at: usize) -> String {
     match &chunk[at..at + len] {
         "" => "end of file".to_string(),
         "\n" => "end of line".to_string(),
-        token => format!("`{}`", token.escape_debug()),
+        token if token.chars().any(char::is_control) => format!("`{}`", token.escape_debug()),
+        token => format!("`{token}`"),
     }
 }
 
