@@ -90,6 +90,19 @@ impl<'p> Checker<'p> {
         if let Some(id) = self.assemblies.get(&key) {
             return *id;
         }
+        if self.assembly_stack.len() >= super::MAX_DEPTH {
+            self.report(
+                Diagnostic::new(
+                    Code::RecursiveAssembly,
+                    used_at.unwrap_or(key),
+                    format!("subassemblies nested more than {} deep", super::MAX_DEPTH),
+                )
+                .label("too deep")
+                .help("flatten some levels of subassemblies"),
+            );
+            self.assemblies.insert(key, None);
+            return None;
+        }
         self.assembly_stack.push(key);
         let id = self.lower_assembly(&source);
         self.assembly_stack.pop();

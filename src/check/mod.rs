@@ -26,6 +26,10 @@ pub fn check(program: &Program, world: &dyn World, diagnostics: &mut Diagnostics
     checker.model
 }
 
+/// How deep constants may refer to constants and assemblies contain assemblies: chains
+/// beyond this are reported instead of exhausting the stack.
+pub const MAX_DEPTH: usize = 128;
+
 pub struct Checker<'p> {
     pub program: &'p Program,
     world: &'p dyn World,
@@ -236,6 +240,19 @@ impl<'p> Checker<'p> {
             for &other in &self.const_stack[pos..] {
                 self.consts.insert(other, None);
             }
+            return None;
+        }
+        if self.const_stack.len() >= MAX_DEPTH {
+            self.report(
+                Diagnostic::new(
+                    Code::ConstCycle,
+                    c.name.span,
+                    format!("constants refer to each other more than {MAX_DEPTH} deep"),
+                )
+                .label("this one is too deep")
+                .help("give some constant on the chain a direct value"),
+            );
+            self.consts.insert(item, None);
             return None;
         }
         self.const_stack.push(item);

@@ -5,6 +5,7 @@ use pest::Parser;
 use pest::error::{ErrorVariant, InputLocation};
 use pest::iterators::Pair;
 use pest::pratt_parser::{Assoc, Op, PrattParser};
+use std::cell::RefCell;
 use std::sync::LazyLock;
 
 use super::ast::*;
@@ -21,17 +22,64 @@ const ITEM_KEYWORDS: &[&str] = &["use", "const", "part", "tool", "grasp", "robot
 /// Parses one file. Always returns a module (possibly missing the items that had
 /// errors) and the syntax errors found.
 pub fn parse(file: FileId, text: &str) -> (Module, Vec<Diagnostic>) {
+    // The parser and every later stage recurse over the tree; bounding its depth keeps
+    // hostile input from exhausting the stack.
+    if let Some(at) = nesting_too_deep(text) {
+        let width = text[at..].chars().next().map_or(0, char::len_utf8);
+        let error = Diagnostic::new(
+            Code::Syntax,
+            Span::new(file, at, at + width),
+            format!("brackets nested more than {MAX_NESTING} deep"),
+        )
+        .label("too deep")
+        .help("split the expression, or name parts of it with `const`");
+        return (Module { file, items: Vec::new(), unparsed_names: Vec::new() }, vec![error]);
+    }
     match AsmParser::parse(Rule::file, text) {
         Ok(pairs) => {
             let mut items = Vec::new();
-            let lower = Lower { file, base: 0 };
+            let lower = Lower { file, base: 0, errors: RefCell::new(Vec::new()) };
             for pair in pairs {
                 lower.file_items(pair, &mut items);
             }
-            (Module { file, items, unparsed_names: Vec::new() }, Vec::new())
+            (Module { file, items, unparsed_names: Vec::new() }, lower.errors.into_inner())
         }
         Err(first_error) => recover(file, text, first_error),
     }
+}
+
+const MAX_NESTING: usize = 64;
+/// Operands (and prefix signs) in one arithmetic expression.
+const MAX_OPERANDS: usize = 64;
+
+/// The offset of the first bracket nested deeper than [`MAX_NESTING`].
+fn nesting_too_deep(text: &str) -> Option<usize> {
+    let mut depth = 0usize;
+    let mut in_string = false;
+    let mut chars = text.char_indices().peekable();
+    while let Some((i, c)) = chars.next() {
+        match c {
+            '\n' => in_string = false,
+            '"' => in_string = !in_string,
+            '\\' if in_string => {
+                chars.next();
+            }
+            '/' if !in_string && chars.peek().is_some_and(|(_, n)| *n == '/') => {
+                while chars.peek().is_some_and(|(_, n)| *n != '\n') {
+                    chars.next();
+                }
+            }
+            '{' | '(' | '[' if !in_string => {
+                depth += 1;
+                if depth > MAX_NESTING {
+                    return Some(i);
+                }
+            }
+            '}' | ')' | ']' if !in_string => depth = depth.saturating_sub(1),
+            _ => {}
+        }
+    }
+    None
 }
 
 /// Splits the text at the starts of top-level items and parses each chunk alone.
@@ -45,10 +93,11 @@ fn recover(file: FileId, text: &str, first_error: pest::error::Error<Rule>) -> (
         let chunk = &text[start..end];
         match AsmParser::parse(Rule::file, chunk) {
             Ok(pairs) => {
-                let lower = Lower { file, base: start };
+                let lower = Lower { file, base: start, errors: RefCell::new(Vec::new()) };
                 for pair in pairs {
                     lower.file_items(pair, &mut items);
                 }
+                errors.extend(lower.errors.into_inner());
             }
             Err(error) => {
                 errors.push(syntax_diagnostic(file, chunk, start, &error));
@@ -289,6 +338,8 @@ static PRATT: LazyLock<PrattParser<Rule>> = LazyLock::new(|| {
 struct Lower {
     file: FileId,
     base: usize,
+    /// Limits exceeded while lowering (the grammar cannot express them).
+    errors: RefCell<Vec<Diagnostic>>,
 }
 
 impl Lower {
@@ -554,6 +605,15 @@ impl Lower {
 
     /// Operators and operands in source order; a lone operand needs no precedence parsing.
     fn arith(&self, mut items: Vec<Pair<Rule>>) -> Expr {
+        if items.len() > 2 * MAX_OPERANDS {
+            let span = self.span(&items[0]).to(self.span(&items[items.len() - 1]));
+            self.errors.borrow_mut().push(
+                Diagnostic::new(Code::Syntax, span, format!("this expression has more than {MAX_OPERANDS} operands"))
+                    .label("too long")
+                    .help("split it into constants with `const`"),
+            );
+            return Expr { kind: ExprKind::Number { value: 0.0, text: "0".to_string(), unit: None }, span };
+        }
         if items.len() == 1 {
             let only = items.pop().expect("one item");
             let rule = only.as_rule();
@@ -678,6 +738,21 @@ mod tests {
         assert_eq!(errors.len(), 2, "{errors:#?}");
         assert_eq!(module.items.len(), 1);
         assert!(errors.iter().all(|e| e.code == Code::Syntax));
+    }
+
+    #[test]
+    fn hostile_nesting_and_length_are_errors_not_stack_overflows() {
+        let deep = format!("const a = {}1{}\n", "(".repeat(100_000), ")".repeat(100_000));
+        let (_, errors) = parse(FileId(0), &deep);
+        assert_eq!(errors.len(), 1);
+        assert!(errors[0].message.contains("nested"));
+        let long = format!("const a = {}1\n", "1 + ".repeat(100_000));
+        let (_, errors) = parse(FileId(0), &long);
+        assert_eq!(errors.len(), 1);
+        assert!(errors[0].message.contains("operands"), "{errors:?}");
+        let signs = format!("const a = {}1\n", "-".repeat(100_000));
+        let (_, errors) = parse(FileId(0), &signs);
+        assert_eq!(errors.len(), 1);
     }
 
     #[test]
