@@ -154,6 +154,8 @@ impl Printer<'_> {
                     UseTail::Module => String::new(),
                     UseTail::Alias(a) => format!(" as {}", a.name),
                     UseTail::Glob(_) => "::*".to_string(),
+                    UseTail::Single { item, alias: None } => format!("::{}", item.name),
+                    UseTail::Single { item, alias: Some(a) } => format!("::{} as {}", item.name, a.name),
                     UseTail::List(names) => {
                         format!("::{{{}}}", names.iter().map(|n| n.name.as_str()).collect::<Vec<_>>().join(", "))
                     }
@@ -340,6 +342,12 @@ mod tests {
     fn semicolons_become_lines_and_comments_before_closing_brace_stay() {
         let text = "plan { sequencer greedy; relax_steps\n  // later\n}\n";
         assert_eq!(fmt(text), "plan {\n    sequencer greedy\n    relax_steps\n    // later\n}\n");
+    }
+
+    #[test]
+    fn single_item_imports_keep_their_form() {
+        let text = "use std::robots::kr5_sixx as arm\nuse \"cell.asm\"::bench\nuse std::lego::{brick_2x4, plate_6x6}\n";
+        assert_eq!(fmt(text), text);
     }
 
     #[test]

@@ -197,6 +197,12 @@ fn fmt(files: &[PathBuf], check_only: bool) -> u8 {
 }
 
 fn compile(file: &Path, output: Option<&Path>, emit: Emit, assembly: Option<&str>, format: MessageFormat) -> u8 {
+    if format == MessageFormat::Json && output.is_none() {
+        eprintln!(
+            "error: with `--message-format json` diagnostics go to standard output; give `-o FILE` for the compiled output"
+        );
+        return EXIT_USAGE;
+    }
     let world = FsWorld;
     let text = match read_source(file) {
         Ok(text) => text,

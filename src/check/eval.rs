@@ -581,8 +581,23 @@ impl Checker<'_> {
         let mut positional = 0;
         // Parameters that a misspelt argument was probably meant to be.
         let mut misspelt: Vec<&str> = Vec::new();
+        let mut seen_named = false;
         for arg in &call.args {
+            seen_named |= arg.name.is_some();
             let index = match &arg.name {
+                None if seen_named => {
+                    self.report(
+                        Diagnostic::new(
+                            Code::BadArguments,
+                            arg.span,
+                            format!("a positional argument of `{name}` after a named one"),
+                        )
+                        .label("positional after named")
+                        .help("give positional arguments first, or name this one too"),
+                    );
+                    ok = false;
+                    continue;
+                }
                 None => {
                     let i = positional;
                     positional += 1;

@@ -172,6 +172,8 @@ pub struct InstanceDoc {
     pub type_name: String,
     pub pose: PoseDoc,
     pub step: usize,
+    /// The file and 1-based line that declare the instance.
+    pub file: String,
     pub line: usize,
 }
 
@@ -353,6 +355,7 @@ pub fn model_doc(model: &Model, sources: &SourceMap, source: &str) -> Option<Mod
                             type_name: type_name(&inst.kind),
                             pose: PoseDoc::new(&inst.pose),
                             step: inst.step,
+                            file: sources.get(inst.span.file).path.display().to_string(),
                             line: sources.line_number(inst.span),
                         })
                         .collect(),

@@ -296,8 +296,8 @@ impl Loader<'_> {
     ) -> Option<(String, PathBuf)> {
         match module {
             ast::ModuleRef::Std(path) => {
-                let text = path.segments.iter().take(2).map(|s| s.name.as_str()).collect::<Vec<_>>().join("::");
-                let found = if (2..=3).contains(&path.segments.len()) && path.segments[0].name == "std" {
+                let text = path.to_text();
+                let found = if path.segments.len() == 2 && path.segments[0].name == "std" {
                     stdlib::module_path(&path.segments[1].name)
                 } else {
                     None
@@ -385,46 +385,43 @@ fn bind_scopes(program: &mut Program, by_path: &HashMap<PathBuf, ModuleId>, diag
                     continue;
                 }
             };
-            let (target, item_in_path) = match &use_item.module {
-                ast::ModuleRef::Std(path)
-                    if (2..=3).contains(&path.segments.len()) && path.segments[0].name == "std" =>
-                {
-                    let target = stdlib::module_path(&path.segments[1].name).and_then(|p| by_path.get(&p).copied());
-                    (target, path.segments.get(2))
+            let target = match &use_item.module {
+                ast::ModuleRef::Std(path) if path.segments.len() == 2 && path.segments[0].name == "std" => {
+                    stdlib::module_path(&path.segments[1].name).and_then(|p| by_path.get(&p).copied())
                 }
-                ast::ModuleRef::Std(_) => (None, None),
+                ast::ModuleRef::Std(_) => None,
                 ast::ModuleRef::File { path, .. } => {
                     let base = module.path.parent().unwrap_or(Path::new(""));
-                    (by_path.get(&normalize(&base.join(path))).copied(), None)
+                    by_path.get(&normalize(&base.join(path))).copied()
                 }
             };
             let Some(target) = target else {
                 // The failed import was reported; what it would have bound is poisoned.
-                match (&use_item.tail, item_in_path) {
-                    (_, Some(item)) => bind(&mut scope, &item.name, Binding::Poisoned, item.span, diagnostics),
-                    (ast::UseTail::Module, None) => {
+                match &use_item.tail {
+                    ast::UseTail::Module => {
                         let name = module_binding_name(&use_item.module);
                         bind(&mut scope, &name, Binding::Poisoned, use_item.module.span(), diagnostics);
                     }
-                    (ast::UseTail::Alias(alias), None) => {
+                    ast::UseTail::Alias(alias) | ast::UseTail::Single { alias: Some(alias), .. } => {
                         bind(&mut scope, &alias.name, Binding::Poisoned, alias.span, diagnostics)
                     }
-                    (ast::UseTail::List(names), None) => {
+                    ast::UseTail::Single { item, alias: None } => {
+                        bind(&mut scope, &item.name, Binding::Poisoned, item.span, diagnostics)
+                    }
+                    ast::UseTail::List(names) => {
                         for name in names {
                             bind(&mut scope, &name.name, Binding::Poisoned, name.span, diagnostics);
                         }
                     }
-                    (ast::UseTail::Glob(_), None) => scope.poisoned_glob = true,
+                    ast::UseTail::Glob(_) => scope.poisoned_glob = true,
                 }
                 continue;
             };
             let target_module = &program.modules[target.0 as usize];
-            let item_binding = |name: &ast::Ident, diagnostics: &mut Diagnostics| -> Option<Binding> {
+            let item_binding = |name: &ast::Ident, diagnostics: &mut Diagnostics| -> Binding {
                 match target_module.locals.get(&name.name) {
-                    Some(&item_index) => Some(Binding::Item(ItemRef { module: target, index: item_index })),
-                    None if target_module.ast.unparsed_names.iter().any(|n| n.name == name.name) => {
-                        Some(Binding::Poisoned)
-                    }
+                    Some(&item_index) => Binding::Item(ItemRef { module: target, index: item_index }),
+                    None if target_module.ast.unparsed_names.iter().any(|n| n.name == name.name) => Binding::Poisoned,
                     None => {
                         let mut diag = Diagnostic::new(
                             Code::UnknownImport,
@@ -437,46 +434,28 @@ fn bind_scopes(program: &mut Program, by_path: &HashMap<PathBuf, ModuleId>, diag
                             None => diag.help(format!("see the items of `{}` in its file", target_module.name)),
                         };
                         diagnostics.push(diag);
-                        Some(Binding::Poisoned)
+                        Binding::Poisoned
                     }
                 }
             };
-            match (&use_item.tail, item_in_path) {
-                // `use std::robots::kr5_sixx [as arm]` imports one item.
-                (ast::UseTail::Module, Some(item)) => {
-                    if let Some(binding) = item_binding(item, diagnostics) {
-                        bind(&mut scope, &item.name, binding, item.span, diagnostics);
-                    }
+            match &use_item.tail {
+                ast::UseTail::Single { item, alias } => {
+                    let binding = item_binding(item, diagnostics);
+                    let bound_as = alias.as_ref().unwrap_or(item);
+                    bind(&mut scope, &bound_as.name, binding, bound_as.span, diagnostics);
                 }
-                (ast::UseTail::Alias(alias), Some(item)) => {
-                    if let Some(binding) = item_binding(item, diagnostics) {
-                        bind(&mut scope, &alias.name, binding, alias.span, diagnostics);
-                    }
-                }
-                (_, Some(item)) => {
-                    diagnostics.push(
-                        Diagnostic::new(
-                            Code::UnknownModule,
-                            item.span,
-                            format!("`{}` is an item, not a module", item.name),
-                        )
-                        .label("cannot import from an item")
-                        .help(format!("import the item itself: `use {}`", use_item.module_text())),
-                    );
-                }
-                (ast::UseTail::Module, None) => {
+                ast::UseTail::Module => {
                     let name = module_binding_name(&use_item.module);
                     bind(&mut scope, &name, Binding::Module(target), use_item.module.span(), diagnostics);
                 }
-                (ast::UseTail::Alias(alias), None) => {
+                ast::UseTail::Alias(alias) => {
                     bind(&mut scope, &alias.name, Binding::Module(target), alias.span, diagnostics);
                 }
-                (ast::UseTail::Glob(_), None) => scope.globs.push(target),
-                (ast::UseTail::List(names), None) => {
+                ast::UseTail::Glob(_) => scope.globs.push(target),
+                ast::UseTail::List(names) => {
                     for name in names {
-                        if let Some(binding) = item_binding(name, diagnostics) {
-                            bind(&mut scope, &name.name, binding, name.span, diagnostics);
-                        }
+                        let binding = item_binding(name, diagnostics);
+                        bind(&mut scope, &name.name, binding, name.span, diagnostics);
                     }
                 }
             }

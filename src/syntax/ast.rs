@@ -104,6 +104,8 @@ pub enum UseTail {
     List(Vec<Ident>),
     /// `use std::lego::*`
     Glob(Span),
+    /// `use std::robots::kr5_sixx`, `use "cell.asm"::bench as b`: one item.
+    Single { item: Ident, alias: Option<Ident> },
 }
 
 #[derive(Clone, Debug, PartialEq)]

@@ -405,13 +405,33 @@ impl Lower {
             Some(t) => match t.as_rule() {
                 Rule::use_list => UseTail::List(t.into_inner().map(|p| self.ident(p)).collect()),
                 Rule::use_glob => UseTail::Glob(self.span(&t)),
-                Rule::use_one => UseTail::List(t.into_inner().map(|p| self.ident(p)).collect()),
+                Rule::use_one => {
+                    let mut parts = t.into_inner();
+                    let item = self.ident(parts.next().expect("grammar: use_one item"));
+                    let alias = parts
+                        .next()
+                        .and_then(|a| a.into_inner().find(|p| p.as_rule() == Rule::ident))
+                        .map(|a| self.ident(a));
+                    UseTail::Single { item, alias }
+                }
                 Rule::use_alias => {
                     let alias = t.into_inner().find(|p| p.as_rule() == Rule::ident).expect("grammar: alias");
                     UseTail::Alias(self.ident(alias))
                 }
                 other => unreachable!("use tail is {other:?}"),
             },
+        };
+        // `use std::robots::kr5_sixx [as arm]` names one item of a module.
+        let (module, tail) = match (module, tail) {
+            (ModuleRef::Std(mut path), tail @ (UseTail::Module | UseTail::Alias(_)))
+                if path.segments.len() == 3 && path.segments[0].name == "std" =>
+            {
+                let item = path.segments.pop().expect("three segments");
+                path.span = path.segments[0].span.to(path.segments[1].span);
+                let alias = if let UseTail::Alias(a) = tail { Some(a) } else { None };
+                (ModuleRef::Std(path), UseTail::Single { item, alias })
+            }
+            other => other,
         };
         Use { module, tail, span }
     }
