@@ -34,30 +34,48 @@
   <material name="kuka_black"><color rgba="0.15 0.15 0.15 1"/></material>
   <material name="kuka_grey"><color rgba="0.6 0.6 0.62 1"/></material>
 
-  <!-- base: 218 x 218 mm foot up to the A1 turntable (z = 0.211), plus the connector housing at the back (-x) -->
+  <!-- base: 201 mm square foot plate, round column (up to the A1 turntable at z = 0.211), connector housing and a lug at the back (-x) -->
   <link name="base_link">
     <inertial>
-      <origin xyz="-0.017114 0 0.1055" rpy="0 0 0"/>
+      <origin xyz="-0.016289 0 0.092493" rpy="0 0 0"/>
       <mass value="11.7"/>
-      <inertia ixx="0.0856246" ixy="0" ixz="0" iyy="0.10861" iyz="0" izz="0.107418"/>
+      <inertia ixx="0.0785711" ixy="0" ixz="-0.00333555" iyy="0.0987399" iyz="0" izz="0.084219"/>
     </inertial>
-    <visual name="base_foot">
+    <visual name="base_plate">
+      <origin xyz="0 0 0.0125" rpy="0 0 0"/>
+      <geometry><box size="0.201 0.201 0.025"/></geometry>
+      <material name="kuka_black"/>
+    </visual>
+    <visual name="base_column">
       <origin xyz="0 0 0.1055" rpy="0 0 0"/>
-      <geometry><box size="0.218 0.218 0.211"/></geometry>
+      <geometry><cylinder radius="0.1085" length="0.211"/></geometry>
       <material name="kuka_black"/>
     </visual>
     <visual name="base_connector">
-      <origin xyz="-0.138 0 0.1055" rpy="0 0 0"/>
-      <geometry><box size="0.058 0.116 0.211"/></geometry>
+      <origin xyz="-0.1285 0 0.065" rpy="0 0 0"/>
+      <geometry><box size="0.077 0.116 0.13"/></geometry>
       <material name="kuka_black"/>
     </visual>
-    <collision name="base_foot">
+    <visual name="base_lug">
+      <origin xyz="-0.1085 0 0.1705" rpy="0 0 0"/>
+      <geometry><box size="0.037 0.048 0.081"/></geometry>
+      <material name="kuka_black"/>
+    </visual>
+    <collision name="base_plate">
+      <origin xyz="0 0 0.0125" rpy="0 0 0"/>
+      <geometry><box size="0.201 0.201 0.025"/></geometry>
+    </collision>
+    <collision name="base_column">
       <origin xyz="0 0 0.1055" rpy="0 0 0"/>
-      <geometry><box size="0.218 0.218 0.211"/></geometry>
+      <geometry><cylinder radius="0.1085" length="0.211"/></geometry>
     </collision>
     <collision name="base_connector">
-      <origin xyz="-0.138 0 0.1055" rpy="0 0 0"/>
-      <geometry><box size="0.058 0.116 0.211"/></geometry>
+      <origin xyz="-0.1285 0 0.065" rpy="0 0 0"/>
+      <geometry><box size="0.077 0.116 0.13"/></geometry>
+    </collision>
+    <collision name="base_lug">
+      <origin xyz="-0.1085 0 0.1705" rpy="0 0 0"/>
+      <geometry><box size="0.037 0.048 0.081"/></geometry>
     </collision>
   </link>
 
@@ -70,30 +88,48 @@
     <limit lower="-2.9670597283903604" upper="2.9670597283903604" effort="150" velocity="6.545"/>
   </joint>
 
-  <!-- A1 turret (rotating column) and, above it, the A2 gearbox housing, set forward (+x) -->
+  <!-- A1 turret and, above it, the A2 gearbox housing, set forward (+x); its sloping back is modelled as steps -->
   <link name="link_1">
     <inertial>
-      <origin xyz="0.034206 -0.002788 0.089556" rpy="0 0 0"/>
+      <origin xyz="0.036613 -0.007083 0.08322" rpy="0 0 0"/>
       <mass value="5.8"/>
-      <inertia ixx="0.0486217" ixy="0.000255364" ixz="-0.00504344" iyy="0.0566942" iyz="0.00102578" izz="0.0512905"/>
+      <inertia ixx="0.0454769" ixy="0.0010973" ixz="-0.0101384" iyy="0.0533446" iyz="0.00245178" izz="0.0478026"/>
     </inertial>
     <visual name="link_1_turret">
-      <origin xyz="0.0205 0 0.0345" rpy="0 0 0"/>
-      <geometry><box size="0.259 0.222 0.111"/></geometry>
+      <origin xyz="0.008 0 0.0195" rpy="0 0 0"/>
+      <geometry><box size="0.234 0.222 0.081"/></geometry>
       <material name="kuka_orange"/>
     </visual>
-    <visual name="link_1_a2_housing">
-      <origin xyz="0.05 -0.006 0.153" rpy="0 0 0"/>
-      <geometry><box size="0.222 0.198 0.126"/></geometry>
+    <visual name="link_1_housing_low">
+      <origin xyz="0.0355 -0.006 0.08" rpy="0 0 0"/>
+      <geometry><box size="0.249 0.198 0.04"/></geometry>
+      <material name="kuka_orange"/>
+    </visual>
+    <visual name="link_1_housing_mid">
+      <origin xyz="0.0585 -0.0155 0.12" rpy="0 0 0"/>
+      <geometry><box size="0.205 0.179 0.04"/></geometry>
+      <material name="kuka_orange"/>
+    </visual>
+    <visual name="link_1_housing_top">
+      <origin xyz="0.0755 -0.0155 0.178" rpy="0 0 0"/>
+      <geometry><box size="0.171 0.179 0.076"/></geometry>
       <material name="kuka_orange"/>
     </visual>
     <collision name="link_1_turret">
-      <origin xyz="0.0205 0 0.0345" rpy="0 0 0"/>
-      <geometry><box size="0.259 0.222 0.111"/></geometry>
+      <origin xyz="0.008 0 0.0195" rpy="0 0 0"/>
+      <geometry><box size="0.234 0.222 0.081"/></geometry>
     </collision>
-    <collision name="link_1_a2_housing">
-      <origin xyz="0.05 -0.006 0.153" rpy="0 0 0"/>
-      <geometry><box size="0.222 0.198 0.126"/></geometry>
+    <collision name="link_1_housing_low">
+      <origin xyz="0.0355 -0.006 0.08" rpy="0 0 0"/>
+      <geometry><box size="0.249 0.198 0.04"/></geometry>
+    </collision>
+    <collision name="link_1_housing_mid">
+      <origin xyz="0.0585 -0.0155 0.12" rpy="0 0 0"/>
+      <geometry><box size="0.205 0.179 0.04"/></geometry>
+    </collision>
+    <collision name="link_1_housing_top">
+      <origin xyz="0.0755 -0.0155 0.178" rpy="0 0 0"/>
+      <geometry><box size="0.171 0.179 0.076"/></geometry>
     </collision>
   </link>
 
@@ -109,9 +145,9 @@
   <!-- upper arm (270 mm between the A2 and A3 axes): round hubs on both axes joined by a beam; it sits beside the column at +y -->
   <link name="link_2">
     <inertial>
-      <origin xyz="0.00322 0.03788 0.12013" rpy="0 0 0"/>
+      <origin xyz="0.004608 0.037492 0.120052" rpy="0 0 0"/>
       <mass value="4.6"/>
-      <inertia ixx="0.0669266" ixy="-0.000105452" ixz="-0.000220239" iyy="0.0724346" iyz="0.000870792" izz="0.0152115"/>
+      <inertia ixx="0.0690453" ixy="-0.000159132" ixz="-8.09456e-05" iyy="0.0734856" iyz="0.000920959" izz="0.0142111"/>
     </inertial>
     <visual name="link_2_a2_hub">
       <origin xyz="0 0.035 0" rpy="1.5707963267948966 0 0"/>
@@ -119,8 +155,13 @@
       <material name="kuka_orange"/>
     </visual>
     <visual name="link_2_beam">
-      <origin xyz="0.007 0.045 0.135" rpy="0 0 0"/>
-      <geometry><box size="0.174 0.102 0.27"/></geometry>
+      <origin xyz="0.012 0.045 0.135" rpy="0 0 0"/>
+      <geometry><box size="0.152 0.102 0.27"/></geometry>
+      <material name="kuka_orange"/>
+    </visual>
+    <visual name="link_2_fillet">
+      <origin xyz="-0.07 0.045 0.2425" rpy="0 0 0"/>
+      <geometry><box size="0.012 0.102 0.055"/></geometry>
       <material name="kuka_orange"/>
     </visual>
     <visual name="link_2_a3_hub">
@@ -133,8 +174,12 @@
       <geometry><cylinder radius="0.094" length="0.122"/></geometry>
     </collision>
     <collision name="link_2_beam">
-      <origin xyz="0.007 0.045 0.135" rpy="0 0 0"/>
-      <geometry><box size="0.174 0.102 0.27"/></geometry>
+      <origin xyz="0.012 0.045 0.135" rpy="0 0 0"/>
+      <geometry><box size="0.152 0.102 0.27"/></geometry>
+    </collision>
+    <collision name="link_2_fillet">
+      <origin xyz="-0.07 0.045 0.2425" rpy="0 0 0"/>
+      <geometry><box size="0.012 0.102 0.055"/></geometry>
     </collision>
     <collision name="link_2_a3_hub">
       <origin xyz="0 0.027 0.27" rpy="1.5707963267948966 0 0"/>
