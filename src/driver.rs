@@ -102,3 +102,19 @@ pub fn select_root(checked: &mut Checked, name: Option<&str>) -> Option<Diagnost
     };
     Some(diagnostic)
 }
+
+/// The checked model with its geometry and graph (the stages after `check`).
+pub struct Analyzed {
+    pub geometry: crate::geometry::Geometry,
+    pub graph: crate::graph::Graph,
+}
+
+/// Runs geometry and graph on the chosen root; their diagnostics join `checked`'s.
+pub fn analyze(world: &dyn World, checked: &mut Checked) -> Option<Analyzed> {
+    let root = checked.model.root?;
+    let mut diagnostics = Diagnostics::default();
+    let geometry = crate::geometry::build(&checked.model, root, world, &mut diagnostics);
+    let graph = crate::graph::build(&checked.model, &geometry);
+    checked.diagnostics.extend(diagnostics.into_sorted());
+    Some(Analyzed { geometry, graph })
+}

@@ -11,6 +11,9 @@ pub mod emit;
 
 pub mod format;
 pub mod generate;
+pub mod geometry;
+pub mod graph;
+pub mod mesh;
 pub mod model;
 pub mod resolve;
 pub mod source;

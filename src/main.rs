@@ -30,6 +30,13 @@ enum MessageFormat {
 }
 
 #[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
+enum GraphFormat {
+    Json,
+    /// Graphviz; render with `dot -Tsvg`.
+    Dot,
+}
+
+#[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
 enum Emit {
     /// The checked, resolved model as JSON.
     Model,
@@ -66,6 +73,18 @@ enum Command {
         #[arg(long, value_enum, default_value = "human")]
         message_format: MessageFormat,
     },
+    /// Build the precedence/collision graph of the assembly placed in a cell.
+    Graph {
+        file: PathBuf,
+        #[arg(long, value_enum, default_value = "json")]
+        format: GraphFormat,
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+        #[arg(long)]
+        assembly: Option<String>,
+        #[arg(long, value_enum, default_value = "human")]
+        message_format: MessageFormat,
+    },
     /// Explain a diagnostic code, e.g. `asmc explain E0301`.
     Explain { code: String },
 }
@@ -77,6 +96,9 @@ fn main() -> ExitCode {
         Command::Fmt { files, check } => fmt(&files, check),
         Command::Compile { file, output, emit, assembly, message_format } => {
             compile(&file, output.as_deref(), emit, assembly.as_deref(), message_format)
+        }
+        Command::Graph { file, format, output, assembly, message_format } => {
+            graph(&file, format, output.as_deref(), assembly.as_deref(), message_format)
         }
         Command::Explain { code } => explain(&code),
     };
@@ -229,6 +251,65 @@ fn compile(file: &Path, output: Option<&Path>, emit: Emit, assembly: Option<&str
             text
         }
     };
+    match output {
+        Some(path) => {
+            if let Err(error) = std::fs::write(path, text) {
+                eprintln!("error[{}]: cannot write {}: {error}", Code::Io.as_str(), path.display());
+                return EXIT_USAGE;
+            }
+        }
+        None => print!("{text}"),
+    }
+    0
+}
+
+fn graph(
+    file: &Path,
+    format: GraphFormat,
+    output: Option<&Path>,
+    assembly: Option<&str>,
+    messages: MessageFormat,
+) -> u8 {
+    if messages == MessageFormat::Json && output.is_none() {
+        eprintln!(
+            "error: with `--message-format json` diagnostics go to standard output; give `-o FILE` for the graph"
+        );
+        return EXIT_USAGE;
+    }
+    let world = FsWorld;
+    let text = match read_source(file) {
+        Ok(text) => text,
+        Err(error) => {
+            io_error(file, &error, messages);
+            return EXIT_USAGE;
+        }
+    };
+    let mut checked = driver::check_text(&world, file, text);
+    let extra: Vec<Diagnostic> = driver::select_root(&mut checked, assembly).into_iter().collect();
+    let analyzed = if checked.has_errors() || !extra.is_empty() { None } else { driver::analyze(&world, &mut checked) };
+    report(&checked, &extra, messages);
+    let Some(analyzed) = analyzed.filter(|_| !checked.has_errors()) else {
+        return EXIT_INPUT;
+    };
+    let text = match format {
+        GraphFormat::Json => {
+            let doc = asmc::emit::graph_doc::graph_doc(
+                &checked.model,
+                &analyzed.geometry,
+                &analyzed.graph,
+                &checked.program.sources,
+                &file.display().to_string(),
+            );
+            let mut text = serde_json::to_string_pretty(&doc).unwrap_or_default();
+            text.push('\n');
+            text
+        }
+        GraphFormat::Dot => asmc::emit::graph_doc::graph_dot(&checked.model, &analyzed.graph),
+    };
+    write_output(output, &text)
+}
+
+fn write_output(output: Option<&Path>, text: &str) -> u8 {
     match output {
         Some(path) => {
             if let Err(error) = std::fs::write(path, text) {

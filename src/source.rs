@@ -41,6 +41,11 @@ impl Span {
 /// standard library; implementors should delegate those to [`stdlib::read`].
 pub trait World {
     fn read(&self, path: &Path) -> io::Result<String>;
+
+    /// Binary files (meshes).
+    fn read_bytes(&self, path: &Path) -> io::Result<Vec<u8>> {
+        self.read(path).map(String::into_bytes)
+    }
 }
 
 /// The file system, plus the embedded standard library.
@@ -53,6 +58,13 @@ impl World for FsWorld {
             return Ok(text.to_string());
         }
         std::fs::read_to_string(path)
+    }
+
+    fn read_bytes(&self, path: &Path) -> io::Result<Vec<u8>> {
+        if let Some(text) = stdlib::read(path) {
+            return Ok(text.as_bytes().to_vec());
+        }
+        std::fs::read(path)
     }
 }
 

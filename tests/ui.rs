@@ -1,5 +1,5 @@
 //! UI tests: every `tests/ui/*.asm` is checked (and, if its first line is
-//! `// mode: compile`, also prepared for compilation) and its diagnostics are compared
+//! `// mode: compile`, also given the compiler's later stages: root selection, geometry) and its diagnostics are compared
 //! with the snapshot `tests/ui/NAME.stderr` beside it. Run with `ASMC_BLESS=1` to write
 //! the snapshots after reviewing the changes.
 
@@ -33,6 +33,9 @@ fn render(input: &Path) -> (String, Vec<Code>) {
     let mut diagnostics = checked.diagnostics.clone();
     if compile {
         diagnostics.extend(driver::select_root(&mut checked, None));
+        if !checked.has_errors() && driver::analyze(&FsWorld, &mut checked).is_some() {
+            diagnostics = checked.diagnostics.clone();
+        }
     }
     let mut out = String::new();
     for d in &diagnostics {

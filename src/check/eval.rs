@@ -505,7 +505,7 @@ impl Checker<'_> {
                     None => 1.0,
                 };
                 let path = self.relative_path(env.module, &file);
-                self.require_file(&path, args[0]?.span, "mesh file");
+                self.require_binary_file(&path, args[0]?.span, "mesh file");
                 Some(Shape::Mesh { path, scale })
             }
             _ => {

@@ -284,6 +284,20 @@ impl<'p> Checker<'p> {
         }
     }
 
+    pub fn require_binary_file(&mut self, path: &Path, span: Span, what: &str) -> bool {
+        match self.world.read_bytes(path) {
+            Ok(_) => true,
+            Err(error) => {
+                self.report(
+                    Diagnostic::new(Code::FileNotFound, span, format!("cannot read {what} `{}`", path.display()))
+                        .label(error.to_string())
+                        .help("paths are relative to the file that names them"),
+                );
+                false
+            }
+        }
+    }
+
     /// Groups a block's properties by key, reporting unknown keys and statements that
     /// do not belong in this kind of block.
     pub fn props<'b>(&mut self, block: Option<&'b Block>, allowed: &[&'static str], context: &str) -> Props<'b> {

@@ -155,6 +155,14 @@ codes! {
         "A grasp's kind needs another kind of tool: a `pinch` needs a `parallel_gripper`, a \
          `top` grasp a `press` tool or a gripper.";
 
+    PartsOverlap = "E0701", Error, "parts overlap",
+        "Two part instances (or a part and a fixture of the cell) share space. Parts may touch \
+         (LEGO bodies are 0.2 mm undersize, so neighbours on the stud grid are 0.2 mm apart), \
+         but not intersect by more than 0.05 mm. Both parts are labelled.";
+    PartFloats = "E0702", Error, "part rests on nothing",
+        "A part's underside is neither on the build surface (z = 0 of its assembly) nor on the \
+         top of another part, so it would fall when released. Put it on the surface or on a part.";
+
     Io = "E0601", Error, "cannot read input",
         "An input file given on the command line cannot be read.";
 }

@@ -1,4 +1,5 @@
 //! The last stage: the serialised forms of compiler results. Only this module defines
 //! output types; the model itself stays free to change.
 
+pub mod graph_doc;
 pub mod model_json;

@@ -1,0 +1,535 @@
+//! Stage 4: shapes in space. Every part instance becomes a collision body in its
+//! assembly's frame; every grasp of a part becomes the tool's volume at that grasp, swept
+//! along its approach; supports, overlaps and floating parts are found with a spatial
+//! index, never by testing all pairs.
+//!
+//! Frames: each assembly is built in its own frame (a subassembly on its build fixture),
+//! whose z = 0 plane is the surface it is built on. Poses here are `assembly_T_*`.
+
+mod index;
+
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+use parry3d_f64::query::intersection_test;
+use parry3d_f64::shape::SharedShape;
+use std::collections::HashMap;
+
+pub use index::GridIndex;
+
+use crate::diag::{Code, Diagnostic, Diagnostics};
+use crate::model::*;
+use crate::source::{Span, World};
+
+/// Surfaces closer than this touch; only deeper intersections are collisions. LEGO
+/// bodies are 0.2 mm undersize, so neighbours on the grid are 0.2 mm apart.
+pub const TOLERANCE: f64 = 5e-5;
+
+/// A convex primitive placed in an assembly frame.
+#[derive(Clone)]
+pub struct Primitive {
+    pub pose: Isometry3<f64>,
+    pub shape: SharedShape,
+}
+
+/// A union of primitives with its bounds.
+#[derive(Clone)]
+pub struct Volume {
+    pub primitives: Vec<Primitive>,
+    pub aabb: Aabb,
+}
+
+impl Volume {
+    fn new(primitives: Vec<Primitive>) -> Volume {
+        let mut aabb = empty_aabb();
+        for p in &primitives {
+            let b = p.shape.compute_aabb(&p.pose);
+            aabb.min = aabb.min.inf(&b.mins.coords);
+            aabb.max = aabb.max.sup(&b.maxs.coords);
+        }
+        Volume { primitives, aabb }
+    }
+
+    /// Whether the two volumes share more than a touching contact.
+    pub fn intersects(&self, other: &Volume) -> bool {
+        if !index::overlaps(&self.aabb, &other.aabb) {
+            return false;
+        }
+        self.primitives.iter().any(|a| {
+            other.primitives.iter().any(|b| intersection_test(&a.pose, &*a.shape, &b.pose, &*b.shape).unwrap_or(true))
+        })
+    }
+}
+
+fn empty_aabb() -> Aabb {
+    Aabb { min: Vector3::repeat(f64::INFINITY), max: Vector3::repeat(f64::NEG_INFINITY) }
+}
+
+/// Why a grasp cannot be used on a part at all, whatever the order.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Dropped {
+    /// The part plus clearance is wider than the gripper opens.
+    TooWide { needed: f64, opening: f64 },
+    /// The contact height lies above the part.
+    AbovePart { contact: f64, height: f64 },
+    /// The tool's volume hits a fixture of the cell or the build surface.
+    HitsObstacle { name: String },
+}
+
+/// One way to hold a part, with the space the tool sweeps.
+#[derive(Clone)]
+pub struct GraspOption {
+    pub grasp: GraspId,
+    /// The tool at the grasp, swept along the approach, in the assembly frame.
+    pub volume: Volume,
+    /// `assembly_T_tcp` at the placed pose.
+    pub tcp: Pose,
+    /// Distance between the fingers (0 for a press).
+    pub opening: f64,
+    /// Direction the part moves while placed, in the assembly frame.
+    pub approach: Vector3<f64>,
+    /// Where the tool touches the part: two finger contacts, or one point on top.
+    pub contacts: Vec<Point3<f64>>,
+}
+
+/// A part (or a placed subassembly, as one rigid unit) in its assembly.
+pub struct Placed {
+    pub instance: usize,
+    /// The collision body, shrunk by [`TOLERANCE`].
+    pub body: Volume,
+    /// Bounds of the body, unshrunk, in the assembly frame.
+    pub bounds: Aabb,
+    /// The body swept up along its insertion (straight down) over the approach distance.
+    pub sweep: Volume,
+    pub grasps: Vec<GraspOption>,
+    pub dropped: Vec<(GraspId, Dropped)>,
+    /// Rests on the build surface.
+    pub on_base: bool,
+    /// Instances this one rests on.
+    pub supporters: Vec<usize>,
+}
+
+pub struct AssemblyGeometry {
+    pub assembly: AssemblyId,
+    /// Indexed like the assembly's instances.
+    pub parts: Vec<Placed>,
+    /// The parts' bounds, for neighbour queries.
+    pub index: GridIndex,
+}
+
+/// Geometry of the root assembly and every subassembly it contains, root first.
+pub struct Geometry {
+    pub assemblies: Vec<AssemblyGeometry>,
+}
+
+impl Geometry {
+    pub fn get(&self, id: AssemblyId) -> Option<&AssemblyGeometry> {
+        self.assemblies.iter().find(|a| a.assembly == id)
+    }
+}
+
+/// Builds the geometry of `root` and its subassemblies, reporting overlapping and
+/// floating parts and meshes that cannot be read.
+pub fn build(model: &Model, root: AssemblyId, world: &dyn World, diagnostics: &mut Diagnostics) -> Geometry {
+    let mut builder = Builder { model, world, local: HashMap::new(), sub_local: HashMap::new(), diagnostics };
+    let mut order = vec![root];
+    let mut i = 0;
+    while i < order.len() {
+        for instance in &model.assembly(order[i]).instances {
+            if let InstanceKind::Subassembly(s) = instance.kind
+                && !order.contains(&s)
+            {
+                order.push(s);
+            }
+        }
+        i += 1;
+    }
+    let assemblies = order.iter().map(|&a| builder.assembly(a, a == root)).collect();
+    Geometry { assemblies }
+}
+
+/// A body in its own frame: primitives and bounds.
+#[derive(Clone)]
+struct Local {
+    primitives: Vec<Primitive>,
+    bounds: Aabb,
+}
+
+struct Builder<'a> {
+    model: &'a Model,
+    world: &'a dyn World,
+    local: HashMap<PartTypeId, Local>,
+    sub_local: HashMap<AssemblyId, Local>,
+    diagnostics: &'a mut Diagnostics,
+}
+
+impl Builder<'_> {
+    fn part_local(&mut self, id: PartTypeId) -> Local {
+        if let Some(local) = self.local.get(&id) {
+            return local.clone();
+        }
+        let part = self.model.part_type(id);
+        let mut primitives = Vec::new();
+        for solid in &part.body {
+            if let Some(p) = self.primitive(solid, part.span) {
+                primitives.push(p);
+            }
+        }
+        let local = Local { bounds: part.bounds, primitives };
+        self.local.insert(id, local.clone());
+        local
+    }
+
+    fn sub_local(&mut self, id: AssemblyId) -> Local {
+        if let Some(local) = self.sub_local.get(&id) {
+            return local.clone();
+        }
+        let mut primitives = Vec::new();
+        let mut bounds = empty_aabb();
+        for instance in &self.model.assembly(id).instances {
+            let inner = self.instance_local(&instance.kind);
+            let b = transformed_bounds(&inner.bounds, &instance.pose);
+            bounds.min = bounds.min.inf(&b.min);
+            bounds.max = bounds.max.sup(&b.max);
+            primitives.extend(
+                inner.primitives.into_iter().map(|p| Primitive { pose: instance.pose * p.pose, shape: p.shape }),
+            );
+        }
+        let local = Local { bounds, primitives };
+        self.sub_local.insert(id, local.clone());
+        local
+    }
+
+    fn instance_local(&mut self, kind: &InstanceKind) -> Local {
+        match kind {
+            InstanceKind::Part(t) => self.part_local(*t),
+            InstanceKind::Subassembly(a) => self.sub_local(*a),
+        }
+    }
+
+    /// A model solid as a parry shape, shrunk by the tolerance.
+    fn primitive(&mut self, solid: &Solid, span: Span) -> Option<Primitive> {
+        let shrink = |v: f64| (v - TOLERANCE).max(TOLERANCE / 2.0);
+        let shape = match &solid.shape {
+            Shape::Cuboid { half_extents } => {
+                SharedShape::cuboid(shrink(half_extents.x), shrink(half_extents.y), shrink(half_extents.z))
+            }
+            Shape::Cylinder { radius, half_height } => {
+                // parry's cylinders run along y; ours along z.
+                let along_z = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2);
+                let shape = SharedShape::cylinder(shrink(*half_height), shrink(*radius));
+                return Some(Primitive {
+                    pose: solid.pose * Isometry3::from_parts(Translation3::identity(), along_z),
+                    shape,
+                });
+            }
+            Shape::Mesh { path, scale } => {
+                let points = match self.world.read_bytes(path).map(|bytes| crate::mesh::stl_points(&bytes)) {
+                    Ok(Ok(points)) => points,
+                    Ok(Err(error)) => {
+                        self.mesh_error(span, path, &error);
+                        return None;
+                    }
+                    Err(error) => {
+                        self.mesh_error(span, path, &error.to_string());
+                        return None;
+                    }
+                };
+                let points: Vec<Point3<f64>> = points.iter().map(|p| Point3::from(p.coords * *scale)).collect();
+                match SharedShape::convex_hull(&points) {
+                    Some(shape) => shape,
+                    None => {
+                        self.mesh_error(span, path, "its points are all in one plane");
+                        return None;
+                    }
+                }
+            }
+        };
+        Some(Primitive { pose: solid.pose, shape })
+    }
+
+    fn mesh_error(&mut self, span: Span, path: &std::path::Path, error: &str) {
+        self.diagnostics.push(
+            Diagnostic::new(Code::FileNotFound, span, format!("cannot use mesh `{}`: {error}", path.display()))
+                .label("this part's mesh")
+                .help("meshes are STL files (binary or ASCII), in metres unless `scale` says otherwise"),
+        );
+    }
+
+    fn assembly(&mut self, id: AssemblyId, is_root: bool) -> AssemblyGeometry {
+        let model = self.model;
+        let assembly = model.assembly(id);
+        let grasp_ids: Vec<GraspId> = match model.root.and_then(|r| model.assembly(r).placement) {
+            Some((cell, _)) => model.cell(cell).grasps.clone(),
+            None => Vec::new(),
+        };
+        let obstacles = if is_root { self.obstacles(id) } else { Vec::new() };
+        let mut parts: Vec<Placed> = Vec::with_capacity(assembly.instances.len());
+        for (i, instance) in assembly.instances.iter().enumerate() {
+            let local = self.instance_local(&instance.kind);
+            let primitives: Vec<Primitive> = local
+                .primitives
+                .iter()
+                .map(|p| Primitive { pose: instance.pose * p.pose, shape: p.shape.clone() })
+                .collect();
+            let body = Volume::new(primitives);
+            let bounds = transformed_bounds(&local.bounds, &instance.pose);
+            let distance = grasp_ids.iter().map(|g| model.grasp(*g).distance).fold(0.0, f64::max);
+            let sweep = sweep_box(&local.bounds, &instance.pose, &Vector3::new(0.0, 0.0, -1.0), distance);
+            let part_type = match instance.kind {
+                InstanceKind::Part(t) => Some(t),
+                InstanceKind::Subassembly(_) => None,
+            };
+            let mut grasps = Vec::new();
+            let mut dropped = Vec::new();
+            for &g in &grasp_ids {
+                let grasp = model.grasp(g);
+                if let (Some(parts), Some(t)) = (&grasp.parts, part_type)
+                    && !parts.contains(&t)
+                {
+                    continue;
+                }
+                match grasp_option(model, g, &local.bounds, &instance.pose) {
+                    Ok(option) => match obstacles.iter().find(|(_, v)| v.intersects(&option.volume)) {
+                        Some((name, _)) => dropped.push((g, Dropped::HitsObstacle { name: name.clone() })),
+                        None if option.volume.aabb.min.z < -TOLERANCE => {
+                            dropped.push((g, Dropped::HitsObstacle { name: "the build surface".to_string() }))
+                        }
+                        None => grasps.push(option),
+                    },
+                    Err(reason) => dropped.push((g, reason)),
+                }
+            }
+            let on_base = bounds.min.z.abs() <= 2.0 * TOLERANCE;
+            parts.push(Placed { instance: i, body, bounds, sweep, grasps, dropped, on_base, supporters: Vec::new() });
+        }
+        let index = GridIndex::new(parts.iter().map(|p| p.bounds).collect());
+        self.supports_and_overlaps(assembly, &mut parts, &index, &obstacles);
+        AssemblyGeometry { assembly: id, parts, index }
+    }
+
+    /// The cell's table and fixtures in the root assembly's frame.
+    fn obstacles(&mut self, root: AssemblyId) -> Vec<(String, Volume)> {
+        let Some((cell, cell_t_assembly)) = self.model.assembly(root).placement else { return Vec::new() };
+        let assembly_t_cell = cell_t_assembly.inverse();
+        let cell = self.model.cell(cell);
+        let mut out = Vec::new();
+        for obstacle in cell.table.iter().chain(cell.fixtures.iter()) {
+            if let Some(p) = self.primitive(&obstacle.solid, obstacle.span) {
+                let placed = Primitive { pose: assembly_t_cell * p.pose, shape: p.shape };
+                out.push((obstacle.name.clone(), Volume::new(vec![placed])));
+            }
+        }
+        out
+    }
+
+    fn supports_and_overlaps(
+        &mut self,
+        assembly: &Assembly,
+        parts: &mut [Placed],
+        index: &GridIndex,
+        obstacles: &[(String, Volume)],
+    ) {
+        for b in 0..parts.len() {
+            let probe = support_probe(&parts[b].bounds);
+            let mut supporters = Vec::new();
+            for a in index.query(&probe.aabb) {
+                if a != b
+                    && parts[a].bounds.max.z <= parts[b].bounds.min.z + TOLERANCE
+                    && probe.intersects(&parts[a].body)
+                {
+                    supporters.push(a);
+                }
+            }
+            parts[b].supporters = supporters;
+            for a in index.query(&parts[b].bounds) {
+                if a > b && parts[a].body.intersects(&parts[b].body) {
+                    let (ia, ib) = (&assembly.instances[a], &assembly.instances[b]);
+                    self.diagnostics.push(
+                        Diagnostic::new(
+                            Code::PartsOverlap,
+                            ib.span,
+                            format!("`{}` and `{}` overlap", ib.name, ia.name),
+                        )
+                        .label(format!("`{}`", ib.name))
+                        .with_secondary(ia.span, format!("overlaps `{}`", ib.name))
+                        .help("move one of them; parts may touch but not share space"),
+                    );
+                }
+            }
+            for (name, volume) in obstacles {
+                if name != "table" && volume.intersects(&parts[b].body) {
+                    let ib = &assembly.instances[b];
+                    self.diagnostics.push(
+                        Diagnostic::new(
+                            Code::PartsOverlap,
+                            ib.span,
+                            format!("`{}` overlaps the cell's `{name}`", ib.name),
+                        )
+                        .label(format!("`{}`", ib.name))
+                        .help("move the part or the fixture"),
+                    );
+                }
+            }
+            if !parts[b].on_base && parts[b].supporters.is_empty() {
+                let ib = &assembly.instances[b];
+                let bottom = parts[b].bounds.min.z;
+                self.diagnostics.push(
+                    Diagnostic::new(Code::PartFloats, ib.span, format!("`{}` rests on nothing", ib.name))
+                        .label(format!("its underside is {:.1} mm up, with no part below it", bottom * 1e3))
+                        .help("put it on the build surface (z = 0) or on top of another part"),
+                );
+            }
+        }
+    }
+}
+
+/// A thin slab just below the part's underside: what it intersects, the part rests on.
+fn support_probe(bounds: &Aabb) -> Volume {
+    let inset = 2.0 * TOLERANCE;
+    let min = Vector3::new(bounds.min.x + inset, bounds.min.y + inset, bounds.min.z - 4.0 * TOLERANCE);
+    let max = Vector3::new(bounds.max.x - inset, bounds.max.y - inset, bounds.min.z - 2.0 * TOLERANCE);
+    let half = ((max - min) / 2.0).map(|v| v.max(TOLERANCE / 4.0));
+    let centre = (min + max) / 2.0;
+    Volume::new(vec![Primitive {
+        pose: Isometry3::translation(centre.x, centre.y, centre.z),
+        shape: SharedShape::cuboid(half.x, half.y, half.z),
+    }])
+}
+
+fn corners(bounds: &Aabb) -> [Point3<f64>; 8] {
+    let (lo, hi) = (bounds.min, bounds.max);
+    std::array::from_fn(|i| {
+        Point3::new(
+            if i & 1 == 0 { lo.x } else { hi.x },
+            if i & 2 == 0 { lo.y } else { hi.y },
+            if i & 4 == 0 { lo.z } else { hi.z },
+        )
+    })
+}
+
+fn transformed_bounds(bounds: &Aabb, pose: &Pose) -> Aabb {
+    let mut out = empty_aabb();
+    for c in corners(bounds) {
+        let p = pose * c;
+        out.min = out.min.inf(&p.coords);
+        out.max = out.max.sup(&p.coords);
+    }
+    out
+}
+
+/// The convex hull of a box (in `pose`'s frame) at its place and `distance` back along
+/// `direction` (the direction it moves while placed, in the assembly frame).
+fn sweep_box(bounds: &Aabb, pose: &Pose, direction: &Vector3<f64>, distance: f64) -> Volume {
+    let shrunk = Aabb { min: bounds.min.add_scalar(TOLERANCE), max: bounds.max.add_scalar(-TOLERANCE) };
+    let mut points: Vec<Point3<f64>> = corners(&shrunk).iter().map(|c| pose * c).collect();
+    let back = -direction * distance;
+    points.extend(points.clone().into_iter().map(|p| p + back));
+    hull_volume(&points)
+}
+
+fn hull_volume(points: &[Point3<f64>]) -> Volume {
+    match SharedShape::convex_hull(points) {
+        Some(shape) => Volume::new(vec![Primitive { pose: Isometry3::identity(), shape }]),
+        None => Volume::new(Vec::new()),
+    }
+}
+
+/// A box of the tool in the TCP frame: centre and half extents.
+type ToolBox = (Vector3<f64>, Vector3<f64>);
+
+/// The tool of `grasp` holding a part with `bounds` (part frame) placed at `pose`.
+pub fn grasp_option(model: &Model, grasp_id: GraspId, bounds: &Aabb, pose: &Pose) -> Result<GraspOption, Dropped> {
+    let grasp = model.grasp(grasp_id);
+    let tool = model.tool(grasp.tool);
+    let extent = bounds.extent();
+    let centre = (bounds.min + bounds.max) / 2.0;
+    let contact_z = match grasp.contact {
+        ContactHeight::Fraction(f) => bounds.min.z + f * extent.z,
+        ContactHeight::Absolute(h) => {
+            if h > extent.z + 1e-12 {
+                return Err(Dropped::AbovePart { contact: h, height: extent.z });
+            }
+            bounds.min.z + h
+        }
+    };
+    let approach = grasp.approach;
+    // The closing axis in the part frame, made square to the approach.
+    let (axis, width) = match grasp.kind {
+        GraspKind::Pinch { axis: Axis::X } => (Vector3::x(), extent.x),
+        GraspKind::Pinch { axis: Axis::Y } => (Vector3::y(), extent.y),
+        GraspKind::Top => (Vector3::x(), extent.x),
+    };
+    let mut x_axis = axis - approach * axis.dot(&approach);
+    if x_axis.norm() < 1e-9 {
+        x_axis = approach.cross(&Vector3::y());
+    }
+    let x_axis = x_axis.normalize();
+    let y_axis = approach.cross(&x_axis);
+    let rotation =
+        UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_basis_unchecked(&[x_axis, y_axis, approach]));
+    let (tcp_point, solids, opening, contacts_local): (Point3<f64>, Vec<ToolBox>, f64, Vec<Point3<f64>>) =
+        match (&grasp.kind, &tool.kind) {
+            (
+                GraspKind::Pinch { .. },
+                ToolKind::ParallelGripper { palm, finger, depth, opening_min, opening_max, .. },
+            ) => {
+                let needed = width + 2.0 * grasp.clearance;
+                if needed > opening_max + 1e-12 {
+                    return Err(Dropped::TooWide { needed, opening: *opening_max });
+                }
+                let opening = needed.max(*opening_min);
+                let tcp = Point3::new(centre.x, centre.y, contact_z);
+                let fx = opening / 2.0 + finger.x / 2.0;
+                let solids = vec![
+                    (Vector3::new(0.0, 0.0, -(depth + palm.z / 2.0)), *palm / 2.0),
+                    (Vector3::new(fx, 0.0, -finger.z / 2.0), *finger / 2.0),
+                    (Vector3::new(-fx, 0.0, -finger.z / 2.0), *finger / 2.0),
+                ];
+                let contacts = vec![tcp - axis * (width / 2.0), tcp + axis * (width / 2.0)];
+                (tcp, solids, opening, contacts)
+            }
+            (GraspKind::Top, ToolKind::ParallelGripper { palm, finger, depth, opening_min, .. }) => {
+                let tcp = Point3::new(centre.x, centre.y, bounds.max.z);
+                let fx = opening_min / 2.0 + finger.x / 2.0;
+                let solids = vec![
+                    (Vector3::new(0.0, 0.0, -(depth + palm.z / 2.0)), *palm / 2.0),
+                    (Vector3::new(fx, 0.0, -finger.z / 2.0), *finger / 2.0),
+                    (Vector3::new(-fx, 0.0, -finger.z / 2.0), *finger / 2.0),
+                ];
+                (tcp, solids, *opening_min, vec![tcp])
+            }
+            (GraspKind::Top, ToolKind::Press { body_radius, body_height, tip_radius, tip_height, .. }) => {
+                let tcp = Point3::new(centre.x, centre.y, bounds.max.z);
+                let solids = vec![
+                    (
+                        Vector3::new(0.0, 0.0, -tip_height / 2.0),
+                        Vector3::new(*tip_radius, *tip_radius, tip_height / 2.0),
+                    ),
+                    (
+                        Vector3::new(0.0, 0.0, -(tip_height + body_height / 2.0)),
+                        Vector3::new(*body_radius, *body_radius, body_height / 2.0),
+                    ),
+                ];
+                (tcp, solids, 0.0, vec![tcp])
+            }
+            // The checker rejects a pinch on a press tool.
+            (GraspKind::Pinch { .. }, ToolKind::Press { .. }) => {
+                return Err(Dropped::TooWide { needed: width, opening: 0.0 });
+            }
+        };
+    let part_t_tcp = Isometry3::from_parts(Translation3::from(tcp_point.coords), rotation);
+    let assembly_t_tcp = pose * part_t_tcp;
+    let direction = pose.rotation * approach;
+    let mut primitives = Vec::new();
+    for (centre, half) in solids {
+        let local = Aabb { min: centre - half, max: centre + half };
+        primitives.extend(sweep_box(&local, &assembly_t_tcp, &direction, grasp.distance).primitives);
+    }
+    Ok(GraspOption {
+        grasp: grasp_id,
+        volume: Volume::new(primitives),
+        tcp: assembly_t_tcp,
+        opening,
+        approach: direction,
+        contacts: contacts_local.iter().map(|c| pose * c).collect(),
+    })
+}

@@ -1,0 +1,79 @@
+//! Stage 5: the precedence/collision graph. Nodes are the instances of each assembly;
+//! edges say which must come before which, and why.
+
+use crate::geometry::{AssemblyGeometry, Geometry};
+use crate::model::{AssemblyId, GraspId, Model};
+
+#[derive(Copy, Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum EdgeKind {
+    /// `to` rests on `from`: `to` needs at least one of its supporters placed first.
+    Support,
+    /// `from`'s insertion sweep hits `to`: `from` must come before `to`.
+    Blocks,
+    /// Grasp `grasp` of `from` hits `to`: if `from` uses it, `from` must come first.
+    Grasp,
+    /// The file says `from before to`.
+    Before,
+}
+
+impl EdgeKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            EdgeKind::Support => "support",
+            EdgeKind::Blocks => "blocks",
+            EdgeKind::Grasp => "grasp",
+            EdgeKind::Before => "before",
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub struct Edge {
+    pub kind: EdgeKind,
+    pub from: usize,
+    pub to: usize,
+    pub grasp: Option<GraspId>,
+}
+
+pub struct AssemblyGraph {
+    pub assembly: AssemblyId,
+    /// Sorted, without duplicates.
+    pub edges: Vec<Edge>,
+}
+
+pub struct Graph {
+    /// Root first, then subassemblies, as in the geometry.
+    pub assemblies: Vec<AssemblyGraph>,
+}
+
+pub fn build(model: &Model, geometry: &Geometry) -> Graph {
+    Graph { assemblies: geometry.assemblies.iter().map(|g| assembly_graph(model, g)).collect() }
+}
+
+fn assembly_graph(model: &Model, geometry: &AssemblyGeometry) -> AssemblyGraph {
+    let parts = &geometry.parts;
+    let mut edges = Vec::new();
+    for (b, part) in parts.iter().enumerate() {
+        for &a in &part.supporters {
+            edges.push(Edge { kind: EdgeKind::Support, from: a, to: b, grasp: None });
+        }
+        for a in geometry.index.query(&part.sweep.aabb) {
+            if a != b && part.sweep.intersects(&parts[a].body) {
+                edges.push(Edge { kind: EdgeKind::Blocks, from: b, to: a, grasp: None });
+            }
+        }
+        for option in &part.grasps {
+            for a in geometry.index.query(&option.volume.aabb) {
+                if a != b && option.volume.intersects(&parts[a].body) {
+                    edges.push(Edge { kind: EdgeKind::Grasp, from: b, to: a, grasp: Some(option.grasp) });
+                }
+            }
+        }
+    }
+    for constraint in &model.assembly(geometry.assembly).before {
+        edges.push(Edge { kind: EdgeKind::Before, from: constraint.first, to: constraint.then, grasp: None });
+    }
+    edges.sort();
+    edges.dedup();
+    AssemblyGraph { assembly: geometry.assembly, edges }
+}
