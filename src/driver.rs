@@ -118,3 +118,69 @@ pub fn analyze(world: &dyn World, checked: &mut Checked) -> Option<Analyzed> {
     checked.diagnostics.extend(diagnostics.into_sorted());
     Some(Analyzed { geometry, graph })
 }
+
+/// A sequenced, verified build of the root assembly.
+pub struct Planned {
+    pub analyzed: Analyzed,
+    pub sequence: crate::sequence::Sequence,
+}
+
+/// Geometry, graph, sequence and verification. Infeasible steps and (never expected)
+/// verification failures become diagnostics; `None` when there is nothing valid to write.
+pub fn plan(world: &dyn World, checked: &mut Checked, sequencer: Option<crate::model::Sequencer>) -> Option<Planned> {
+    let analyzed = analyze(world, checked)?;
+    if checked.has_errors() {
+        return None;
+    }
+    let which = sequencer.unwrap_or_else(|| checked.model.plan.sequencer.clone());
+    let sequence = crate::sequence::sequence(&checked.model, &analyzed.geometry, &analyzed.graph, &which);
+    let model = &checked.model;
+    let mut diagnostics: Vec<Diagnostic> =
+        sequence.infeasible.iter().map(|inf| infeasible_diagnostic(model, inf)).collect();
+    if diagnostics.is_empty() {
+        let input = crate::verify::PlanInput {
+            assemblies: sequence
+                .assemblies
+                .iter()
+                .map(|a| (a.assembly, a.actions.iter().map(|x| (x.instance, x.grasp)).collect()))
+                .collect(),
+        };
+        diagnostics.extend(crate::verify::verify(model, &analyzed.geometry, &input));
+    }
+    let failed = !diagnostics.is_empty();
+    checked.diagnostics.extend(diagnostics);
+    if failed { None } else { Some(Planned { analyzed, sequence }) }
+}
+
+fn infeasible_diagnostic(model: &crate::model::Model, inf: &crate::sequence::Infeasible) -> Diagnostic {
+    let assembly = model.assembly(inf.assembly);
+    let step = assembly.steps.get(inf.step);
+    let step_name = step.and_then(|s| s.name.clone()).map(|n| format!(" \"{n}\"")).unwrap_or_default();
+    let names: Vec<String> = inf.parts.iter().map(|(i, _)| format!("`{}`", assembly.instances[*i].name)).collect();
+    let (first, why) = &inf.parts[0];
+    let proved = if inf.minimal { "" } else { " (not proved minimal)" };
+    let mut d = Diagnostic::new(
+        Code::NoValidOrder,
+        assembly.instances[*first].span,
+        format!(
+            "step {}{step_name} of `{}` cannot be built: no order places {}{proved}",
+            inf.step + 1,
+            assembly.name,
+            names.join(", ")
+        ),
+    )
+    .label(why.clone());
+    for (i, why) in &inf.parts[1..] {
+        d = d.with_secondary(assembly.instances[*i].span, why.clone());
+    }
+    let has_before = assembly.before.iter().any(|b| inf.parts.iter().any(|(i, _)| *i == b.first || *i == b.then));
+    let help = if has_before {
+        "drop or reverse a `before` constraint among these parts, or let a part move to another step".to_string()
+    } else if inf.parts.iter().any(|(_, why)| why.contains("later step") || why.contains("earlier step")) {
+        "move a part to another step, or let the sequencer cross step boundaries (`relax_steps` in the plan)"
+            .to_string()
+    } else {
+        "add a grasp that reaches these parts (a `top` grasp with a press tool reaches parts no pinch can), or change the step".to_string()
+    };
+    d.help(help)
+}

@@ -8,7 +8,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 
 use asmc::diag::{self, Code, Diagnostic, Severity};
 use asmc::driver::{self, Checked};
-use asmc::emit::model_json;
+use asmc::emit::{model_json, plan_doc};
 use asmc::format;
 use asmc::source::FsWorld;
 
@@ -38,8 +38,18 @@ enum GraphFormat {
 
 #[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
 enum Emit {
+    /// The verified build plan as JSON.
+    Plan,
+    /// The instructions' statements in build order, each with its grasp index.
+    PlanText,
     /// The checked, resolved model as JSON.
     Model,
+}
+
+#[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
+enum SequencerArg {
+    Exact,
+    Greedy,
 }
 
 #[derive(Subcommand)]
@@ -65,9 +75,28 @@ enum Command {
         /// Where to write the output (default: standard output).
         #[arg(short, long)]
         output: Option<PathBuf>,
-        #[arg(long, value_enum, default_value = "model")]
+        #[arg(long, value_enum, default_value = "plan")]
         emit: Emit,
         /// Which assembly to compile when the file places several in cells.
+        #[arg(long)]
+        assembly: Option<String>,
+        /// Override the file's sequencer.
+        #[arg(long, value_enum)]
+        sequencer: Option<SequencerArg>,
+        /// Stop after sequencing (motion planning is not part of this release yet, so this
+        /// is what compile does either way).
+        #[arg(long)]
+        no_motion: bool,
+        /// Write stage timings (seconds) as JSON here; they never go into the plan.
+        #[arg(long)]
+        timings: Option<PathBuf>,
+        #[arg(long, value_enum, default_value = "human")]
+        message_format: MessageFormat,
+    },
+    /// Check a plan file against the assembly it claims to build.
+    Verify {
+        file: PathBuf,
+        plan: PathBuf,
         #[arg(long)]
         assembly: Option<String>,
         #[arg(long, value_enum, default_value = "human")]
@@ -94,8 +123,12 @@ fn main() -> ExitCode {
     let code = match cli.command {
         Command::Check { files, message_format } => check(&files, message_format),
         Command::Fmt { files, check } => fmt(&files, check),
-        Command::Compile { file, output, emit, assembly, message_format } => {
-            compile(&file, output.as_deref(), emit, assembly.as_deref(), message_format)
+        Command::Compile { file, output, emit, assembly, sequencer, no_motion: _, timings, message_format } => {
+            let options = CompileOptions { emit, assembly, sequencer, timings };
+            compile(&file, output.as_deref(), &options, message_format)
+        }
+        Command::Verify { file, plan, assembly, message_format } => {
+            verify(&file, &plan, assembly.as_deref(), message_format)
         }
         Command::Graph { file, format, output, assembly, message_format } => {
             graph(&file, format, output.as_deref(), assembly.as_deref(), message_format)
@@ -218,7 +251,14 @@ fn fmt(files: &[PathBuf], check_only: bool) -> u8 {
     exit
 }
 
-fn compile(file: &Path, output: Option<&Path>, emit: Emit, assembly: Option<&str>, format: MessageFormat) -> u8 {
+struct CompileOptions {
+    emit: Emit,
+    assembly: Option<String>,
+    sequencer: Option<SequencerArg>,
+    timings: Option<PathBuf>,
+}
+
+fn compile(file: &Path, output: Option<&Path>, options: &CompileOptions, format: MessageFormat) -> u8 {
     if format == MessageFormat::Json && output.is_none() {
         eprintln!(
             "error: with `--message-format json` diagnostics go to standard output; give `-o FILE` for the compiled output"
@@ -233,34 +273,130 @@ fn compile(file: &Path, output: Option<&Path>, emit: Emit, assembly: Option<&str
             return EXIT_USAGE;
         }
     };
+    let started = std::time::Instant::now();
     let mut checked = driver::check_text(&world, file, text);
-    let extra: Vec<Diagnostic> = driver::select_root(&mut checked, assembly).into_iter().collect();
-    report(&checked, &extra, format);
+    let extra: Vec<Diagnostic> = driver::select_root(&mut checked, options.assembly.as_deref()).into_iter().collect();
+    let checked_at = started.elapsed().as_secs_f64();
     if checked.has_errors() || !extra.is_empty() {
+        report(&checked, &extra, format);
         return EXIT_INPUT;
     }
-    let text = match emit {
+    let source = file.display().to_string();
+    let text = match options.emit {
         Emit::Model => {
-            let Some(doc) =
-                model_json::model_doc(&checked.model, &checked.program.sources, &file.display().to_string())
-            else {
+            report(&checked, &extra, format);
+            let Some(doc) = model_json::model_doc(&checked.model, &checked.program.sources, &source) else {
                 return EXIT_INPUT;
             };
-            let mut text = serde_json::to_string_pretty(&doc).unwrap_or_default();
-            text.push('\n');
-            text
+            to_json(&doc)
         }
-    };
-    match output {
-        Some(path) => {
-            if let Err(error) = std::fs::write(path, text) {
-                eprintln!("error[{}]: cannot write {}: {error}", Code::Io.as_str(), path.display());
-                return EXIT_USAGE;
+        Emit::Plan | Emit::PlanText => {
+            let sequencer = options.sequencer.map(|s| match (s, &checked.model.plan.sequencer) {
+                (SequencerArg::Greedy, _) => asmc::model::Sequencer::Greedy,
+                (SequencerArg::Exact, exact @ asmc::model::Sequencer::Exact { .. }) => exact.clone(),
+                (SequencerArg::Exact, asmc::model::Sequencer::Greedy) => asmc::model::PlanSettings::default().sequencer,
+            });
+            let planned = driver::plan(&world, &mut checked, sequencer);
+            report(&checked, &extra, format);
+            let Some(planned) = planned else { return EXIT_INPUT };
+            let total = started.elapsed().as_secs_f64();
+            let stats = &planned.sequence;
+            eprintln!(
+                "planned {} actions, {} fallback grasps ({}, {}) in {:.3} s",
+                stats.assemblies.iter().map(|a| a.actions.len()).sum::<usize>(),
+                stats.fallbacks(),
+                stats.sequencer,
+                if stats.optimal {
+                    "proved optimal"
+                } else if stats.budget_exhausted {
+                    "budget exhausted, best found"
+                } else {
+                    "not proved optimal"
+                },
+                total
+            );
+            if let Some(path) = &options.timings {
+                let timings = serde_json::json!({ "check": checked_at, "total": total });
+                if let Err(error) = std::fs::write(path, format!("{timings}\n")) {
+                    eprintln!("error[{}]: cannot write {}: {error}", Code::Io.as_str(), path.display());
+                    return EXIT_USAGE;
+                }
+            }
+            let doc = plan_doc::plan_doc(
+                &checked.model,
+                &planned.analyzed.geometry,
+                &planned.sequence,
+                &checked.program.sources,
+                &source,
+            );
+            if options.emit == Emit::PlanText {
+                let grasps = cell_grasp_names(&checked.model);
+                plan_doc::plan_text(&checked.model, &doc, &checked.program.sources, &grasps)
+            } else {
+                to_json(&doc)
             }
         }
-        None => print!("{text}"),
+    };
+    write_output(output, &text)
+}
+
+fn cell_grasp_names(model: &asmc::model::Model) -> Vec<String> {
+    let Some((cell, _)) = model.root.and_then(|r| model.assembly(r).placement) else { return Vec::new() };
+    model.cell(cell).grasps.iter().map(|g| model.grasp(*g).name.clone()).collect()
+}
+
+fn to_json<T: serde::Serialize>(doc: &T) -> String {
+    let mut text = serde_json::to_string_pretty(doc).unwrap_or_default();
+    text.push('\n');
+    text
+}
+
+fn verify(file: &Path, plan: &Path, assembly: Option<&str>, format: MessageFormat) -> u8 {
+    let world = FsWorld;
+    let (text, plan_text) = match (read_source(file), std::fs::read_to_string(plan)) {
+        (Ok(t), Ok(p)) => (t, p),
+        (Err(error), _) => {
+            io_error(file, &error, format);
+            return EXIT_USAGE;
+        }
+        (_, Err(error)) => {
+            io_error(plan, &error, format);
+            return EXIT_USAGE;
+        }
+    };
+    let doc: plan_doc::PlanDoc = match serde_json::from_str(&plan_text) {
+        Ok(doc) => doc,
+        Err(error) => {
+            eprintln!("error[{}]: {} is not an asmc plan: {error}", Code::Io.as_str(), plan.display());
+            return EXIT_USAGE;
+        }
+    };
+    let mut checked = driver::check_text(&world, file, text);
+    let extra: Vec<Diagnostic> = driver::select_root(&mut checked, assembly).into_iter().collect();
+    let analyzed = if checked.has_errors() || !extra.is_empty() { None } else { driver::analyze(&world, &mut checked) };
+    let Some(analyzed) = analyzed.filter(|_| !checked.has_errors()) else {
+        report(&checked, &extra, format);
+        return EXIT_INPUT;
+    };
+    let input = match plan_doc::plan_input(&checked.model, &doc) {
+        Ok(input) => input,
+        Err(errors) => {
+            for e in errors {
+                eprintln!("error[{}]: {e}", Code::PlanInvalid.as_str());
+            }
+            return EXIT_INPUT;
+        }
+    };
+    let violations = asmc::verify::verify(&checked.model, &analyzed.geometry, &input);
+    report(&checked, &violations, format);
+    if violations.is_empty() {
+        if format == MessageFormat::Human {
+            eprintln!("{}: the plan is valid ({} actions)", plan.display(), doc.actions.len());
+        }
+        0
+    } else {
+        EXIT_INPUT
     }
-    0
 }
 
 fn graph(

@@ -125,7 +125,7 @@ fn usage_and_io_errors_exit_2() {
 fn compile_writes_the_resolved_model() {
     let dir = tempfile::tempdir().expect("tempdir");
     let out_file = dir.path().join("tower.json");
-    let out = asmc(&["compile", "examples/tower.asm", "-o", out_file.to_str().expect("utf-8")]);
+    let out = asmc(&["compile", "examples/tower.asm", "--emit", "model", "-o", out_file.to_str().expect("utf-8")]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     let model: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&out_file).expect("written")).expect("JSON");
@@ -143,7 +143,7 @@ fn compile_writes_the_resolved_model() {
     assert_eq!(root["steps"].as_array().expect("steps").len(), 4);
     assert_eq!(model["grasps"][2]["fallback"], true);
     // Same input, same output.
-    let again = asmc(&["compile", "examples/tower.asm"]);
+    let again = asmc(&["compile", "examples/tower.asm", "--emit", "model"]);
     assert_eq!(again.stdout, std::fs::read(&out_file).expect("written"));
 }
 

@@ -1,5 +1,6 @@
 //! UI tests: every `tests/ui/*.asm` is checked (and, if its first line is
-//! `// mode: compile`, also given the compiler's later stages: root selection, geometry) and its diagnostics are compared
+//! `// mode: compile`, also given the compiler's later stages: root selection, geometry,
+//! sequencing and verification; `// verify: FILE` verifies that plan file instead) and its diagnostics are compared
 //! with the snapshot `tests/ui/NAME.stderr` beside it. Run with `ASMC_BLESS=1` to write
 //! the snapshots after reviewing the changes.
 
@@ -33,8 +34,16 @@ fn render(input: &Path) -> (String, Vec<Code>) {
     let mut diagnostics = checked.diagnostics.clone();
     if compile {
         diagnostics.extend(driver::select_root(&mut checked, None));
-        if !checked.has_errors() && driver::analyze(&FsWorld, &mut checked).is_some() {
+        if !checked.has_errors() && checked.model.root.is_some() {
+            let planned = driver::plan(&FsWorld, &mut checked, None);
             diagnostics = checked.diagnostics.clone();
+            // `// verify: FILE` checks that plan file (relative to tests/ui) instead.
+            if let (Some(planned), Some(plan)) = (planned, text_directive(input, "// verify: ")) {
+                let text = std::fs::read_to_string(input.parent().expect("dir").join(plan)).expect("plan file");
+                let doc: asmc::emit::plan_doc::PlanDoc = serde_json::from_str(&text).expect("a plan document");
+                let plan = asmc::emit::plan_doc::plan_input(&checked.model, &doc).expect("names resolve");
+                diagnostics.extend(asmc::verify::verify(&checked.model, &planned.analyzed.geometry, &plan));
+            }
         }
     }
     let mut out = String::new();
@@ -42,6 +51,11 @@ fn render(input: &Path) -> (String, Vec<Code>) {
         out.push_str(&diag::render_human(d, &checked.program.sources, false));
     }
     (out, diagnostics.iter().map(|d| d.code).collect())
+}
+
+fn text_directive(input: &Path, prefix: &str) -> Option<String> {
+    let text = std::fs::read_to_string(input).ok()?;
+    text.lines().find_map(|l| l.strip_prefix(prefix).map(|v| v.trim().to_string()))
 }
 
 #[test]

@@ -163,6 +163,17 @@ codes! {
         "A part's underside is neither on the build surface (z = 0 of its assembly) nor on the \
          top of another part, so it would fall when released. Put it on the surface or on a part.";
 
+    NoValidOrder = "E0801", Error, "no valid build order",
+        "No order of a step's parts, with any choice of grasps, places every part supported, \
+         without lowering it through a part already placed and without the tool hitting one. \
+         The parts labelled form the smallest such set found (proved minimal when the message \
+         says so); each label says what stands in its way. Relax a `before` constraint or a step \
+         boundary, or add a grasp that fits (a `top` tool reaches parts no pinch can).";
+    PlanInvalid = "E0802", Error, "plan fails verification",
+        "A plan (from `asmc verify`, or one the sequencer produced) breaks a rule: a part placed \
+         twice or never, out of step order, unsupported when placed, lowered through a placed \
+         part, or held by a tool that hits a placed part. asmc never writes such a plan.";
+
     Io = "E0601", Error, "cannot read input",
         "An input file given on the command line cannot be read.";
 }

@@ -21,7 +21,7 @@ pub struct ModelDoc {
     pub plan: PlanDoc,
 }
 
-#[derive(Serialize)]
+#[derive(Serialize, serde::Deserialize)]
 pub struct PoseDoc {
     pub position: [f64; 3],
     /// `[x, y, z, w]`, as ROS writes quaternions.

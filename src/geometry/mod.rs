@@ -97,6 +97,8 @@ pub struct Placed {
     pub body: Volume,
     /// Bounds of the body, unshrunk, in the assembly frame.
     pub bounds: Aabb,
+    /// Bounds of the body in its own frame (the part's, or the subassembly's).
+    pub local_bounds: Aabb,
     /// The body swept up along its insertion (straight down) over the approach distance.
     pub sweep: Volume,
     pub grasps: Vec<GraspOption>,
@@ -299,7 +301,18 @@ impl Builder<'_> {
                 }
             }
             let on_base = bounds.min.z.abs() <= 2.0 * TOLERANCE;
-            parts.push(Placed { instance: i, body, bounds, sweep, grasps, dropped, on_base, supporters: Vec::new() });
+            let local_bounds = local.bounds;
+            parts.push(Placed {
+                instance: i,
+                body,
+                bounds,
+                local_bounds,
+                sweep,
+                grasps,
+                dropped,
+                on_base,
+                supporters: Vec::new(),
+            });
         }
         let index = GridIndex::new(parts.iter().map(|p| p.bounds).collect());
         self.supports_and_overlaps(assembly, &mut parts, &index, &obstacles);
@@ -383,7 +396,7 @@ impl Builder<'_> {
 }
 
 /// A thin slab just below the part's underside: what it intersects, the part rests on.
-fn support_probe(bounds: &Aabb) -> Volume {
+pub fn support_probe(bounds: &Aabb) -> Volume {
     let inset = 2.0 * TOLERANCE;
     let min = Vector3::new(bounds.min.x + inset, bounds.min.y + inset, bounds.min.z - 4.0 * TOLERANCE);
     let max = Vector3::new(bounds.max.x - inset, bounds.max.y - inset, bounds.min.z - 2.0 * TOLERANCE);

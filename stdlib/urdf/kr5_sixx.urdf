@@ -34,12 +34,12 @@
   <material name="kuka_black"><color rgba="0.15 0.15 0.15 1"/></material>
   <material name="kuka_grey"><color rgba="0.6 0.6 0.62 1"/></material>
 
-  <!-- base: 201 mm square foot plate, round column (up to the A1 turntable at z = 0.211), connector housing and a lug at the back (-x) -->
+  <!-- base: 201 mm square foot plate, round column, the slightly wider A1 turntable ring (top at z = 0.211), and a connector housing and a lug at the back (-x) -->
   <link name="base_link">
     <inertial>
-      <origin xyz="-0.016289 0 0.092493" rpy="0 0 0"/>
+      <origin xyz="-0.017664 0 0.093971" rpy="0 0 0"/>
       <mass value="11.7"/>
-      <inertia ixx="0.0785711" ixy="0" ixz="-0.00333555" iyy="0.0987399" iyz="0" izz="0.084219"/>
+      <inertia ixx="0.0776231" ixy="0" ixz="-0.0039225" iyy="0.0992108" iyz="0" izz="0.0802416"/>
     </inertial>
     <visual name="base_plate">
       <origin xyz="0 0 0.0125" rpy="0 0 0"/>
@@ -47,8 +47,13 @@
       <material name="kuka_black"/>
     </visual>
     <visual name="base_column">
-      <origin xyz="0 0 0.1055" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.1085" length="0.211"/></geometry>
+      <origin xyz="0 0 0.075" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.1005" length="0.15"/></geometry>
+      <material name="kuka_black"/>
+    </visual>
+    <visual name="base_turntable">
+      <origin xyz="0 0 0.1805" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.1085" length="0.061"/></geometry>
       <material name="kuka_black"/>
     </visual>
     <visual name="base_connector">
@@ -66,8 +71,12 @@
       <geometry><box size="0.201 0.201 0.025"/></geometry>
     </collision>
     <collision name="base_column">
-      <origin xyz="0 0 0.1055" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.1085" length="0.211"/></geometry>
+      <origin xyz="0 0 0.075" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.1005" length="0.15"/></geometry>
+    </collision>
+    <collision name="base_turntable">
+      <origin xyz="0 0 0.1805" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.1085" length="0.061"/></geometry>
     </collision>
     <collision name="base_connector">
       <origin xyz="-0.1285 0 0.065" rpy="0 0 0"/>

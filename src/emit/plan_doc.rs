@@ -1,0 +1,202 @@
+//! The plan document (`asmc compile`, `--emit plan`), its text form (`--emit plan-text`),
+//! and reading a plan file back for `asmc verify`.
+
+use serde::{Deserialize, Serialize};
+use std::fmt::Write;
+
+use super::model_json::PoseDoc;
+use crate::geometry::Geometry;
+use crate::model::{AssemblyId, InstanceKind, Model};
+use crate::sequence::Sequence;
+use crate::source::SourceMap;
+use crate::verify::PlanInput;
+
+#[derive(Serialize, Deserialize)]
+pub struct PlanDoc {
+    pub format: String,
+    pub version: u32,
+    pub source: String,
+    /// `cell_T_assembly` of the root assembly.
+    #[serde(default)]
+    pub assembly_pose: Option<PoseDoc>,
+    pub actions: Vec<ActionDoc>,
+    #[serde(default)]
+    pub stats: Option<StatsDoc>,
+}
+
+#[derive(Serialize, Deserialize)]
+pub struct ActionDoc {
+    pub index: usize,
+    /// `part` or `subassembly` (placing a whole subassembly).
+    pub kind: String,
+    /// The (sub)assembly this action builds.
+    pub assembly: String,
+    /// Unique in the plan: parts of a placed subassembly are `placement.part`.
+    pub part: String,
+    pub part_type: String,
+    /// 1-based step of `assembly`.
+    pub step: usize,
+    #[serde(default)]
+    pub step_name: Option<String>,
+    pub grasp: String,
+    pub fallback: bool,
+    pub source: SourceDoc,
+    /// `assembly_T_tcp` at the placed pose, in the frame of `assembly`.
+    pub grasp_pose: PoseDoc,
+    /// Distance between the fingers, metres (0 for a press).
+    pub opening: f64,
+    /// Direction the part moves while placed, in the frame of `assembly`.
+    pub approach: [f64; 3],
+}
+
+#[derive(Serialize, Deserialize)]
+pub struct SourceDoc {
+    pub file: String,
+    pub line: usize,
+}
+
+#[derive(Serialize, Deserialize)]
+pub struct StatsDoc {
+    pub parts: usize,
+    pub fallbacks: usize,
+    /// Whether the number of fallbacks, then the total grasp cost, is proved minimal.
+    pub optimal: bool,
+    pub sequencer: String,
+    /// The search budget ran out; the plan is the best found.
+    pub budget_exhausted: bool,
+    /// Search nodes expanded.
+    pub nodes: u64,
+}
+
+fn round(v: f64) -> f64 {
+    let r = (v * 1e9).round() / 1e9;
+    if r == 0.0 { 0.0 } else { r }
+}
+
+pub fn plan_doc(model: &Model, geometry: &Geometry, sequence: &Sequence, sources: &SourceMap, source: &str) -> PlanDoc {
+    let mut actions = Vec::new();
+    let root = model.root.expect("a plan has a root");
+    flatten(model, geometry, sequence, sources, root, "", &mut actions);
+    PlanDoc {
+        format: "asmc-plan".to_string(),
+        version: 1,
+        source: source.to_string(),
+        assembly_pose: model.assembly(root).placement.map(|(_, pose)| PoseDoc::new(&pose)),
+        stats: Some(StatsDoc {
+            parts: actions.len(),
+            fallbacks: actions.iter().filter(|a| a.fallback).count(),
+            optimal: sequence.optimal,
+            sequencer: sequence.sequencer.to_string(),
+            budget_exhausted: sequence.budget_exhausted,
+            nodes: sequence.nodes,
+        }),
+        actions,
+    }
+}
+
+fn flatten(
+    model: &Model,
+    geometry: &Geometry,
+    sequence: &Sequence,
+    sources: &SourceMap,
+    id: AssemblyId,
+    prefix: &str,
+    out: &mut Vec<ActionDoc>,
+) {
+    let (Some(plan), Some(geo)) = (sequence.get(id), geometry.get(id)) else { return };
+    let assembly = model.assembly(id);
+    for action in &plan.actions {
+        let instance = &assembly.instances[action.instance];
+        let name = format!("{prefix}{}", instance.name);
+        let (kind, part_type) = match instance.kind {
+            InstanceKind::Part(t) => ("part", model.part_type(t).name.clone()),
+            InstanceKind::Subassembly(s) => {
+                flatten(model, geometry, sequence, sources, s, &format!("{name}."), out);
+                ("subassembly", model.assembly(s).name.clone())
+            }
+        };
+        let option = &geo.parts[action.instance].grasps[action.option];
+        out.push(ActionDoc {
+            index: out.len(),
+            kind: kind.to_string(),
+            assembly: assembly.name.clone(),
+            part: name,
+            part_type,
+            step: instance.step + 1,
+            step_name: assembly.steps.get(instance.step).and_then(|s| s.name.clone()),
+            grasp: model.grasp(action.grasp).name.clone(),
+            fallback: action.fallback,
+            source: SourceDoc {
+                file: sources.get(instance.span.file).path.display().to_string(),
+                line: sources.line_number(instance.span),
+            },
+            grasp_pose: PoseDoc::new(&option.tcp),
+            opening: round(option.opening),
+            approach: [round(option.approach.x), round(option.approach.y), round(option.approach.z)],
+        });
+    }
+}
+
+/// The instructions' own statements in build order, each ending with the index of its
+/// grasp in the cell's list, as the reference design printed them.
+pub fn plan_text(model: &Model, doc: &PlanDoc, sources: &SourceMap, cell_grasps: &[String]) -> String {
+    let mut out = String::new();
+    let mut current: Option<(String, usize)> = None;
+    for action in &doc.actions {
+        let key = (action.assembly.clone(), action.step);
+        if current.as_ref() != Some(&key) {
+            let name = action.step_name.as_ref().map(|n| format!(" \"{n}\"")).unwrap_or_default();
+            let _ = writeln!(out, "// {} step {}{name}", action.assembly, action.step);
+            current = Some(key);
+        }
+        let statement =
+            find_statement(model, sources, action).unwrap_or_else(|| format!("{}: {}", action.part, action.part_type));
+        let index = cell_grasps.iter().position(|g| *g == action.grasp).unwrap_or(0);
+        let _ = writeln!(out, "{statement} {index}");
+    }
+    out
+}
+
+fn find_statement(model: &Model, sources: &SourceMap, action: &ActionDoc) -> Option<String> {
+    let assembly = model.assemblies.iter().find(|a| a.name == action.assembly)?;
+    let local = action.part.rsplit('.').next()?;
+    let instance = assembly.instances.iter().find(|i| i.name == local)?;
+    let text = sources.text(instance.span).split_whitespace().collect::<Vec<_>>().join(" ");
+    Some(if action.part != local { text.replacen(local, &action.part, 1) } else { text })
+}
+
+/// A plan file's actions as the verifier's input; names that match nothing are returned
+/// as errors.
+pub fn plan_input(model: &Model, doc: &PlanDoc) -> Result<PlanInput, Vec<String>> {
+    // (assembly, copy prefix such as `west.`, its actions)
+    type Copy = (AssemblyId, String, Vec<(usize, crate::model::GraspId)>);
+    let mut assemblies: Vec<Copy> = Vec::new();
+    let mut errors = Vec::new();
+    for action in &doc.actions {
+        let Some(id) = model.assemblies.iter().position(|a| a.name == action.assembly).map(|i| AssemblyId(i as u32))
+        else {
+            errors.push(format!("action {}: no assembly `{}`", action.index, action.assembly));
+            continue;
+        };
+        let local = action.part.rsplit('.').next().unwrap_or(&action.part);
+        let copy = action.part[..action.part.len() - local.len()].to_string();
+        let Some(instance) = model.assembly(id).instances.iter().position(|i| i.name == local) else {
+            errors.push(format!("action {}: `{}` has no part `{local}`", action.index, action.assembly));
+            continue;
+        };
+        let Some(grasp) =
+            model.grasps.iter().position(|g| g.name == action.grasp).map(|g| crate::model::GraspId(g as u32))
+        else {
+            errors.push(format!("action {}: no grasp `{}`", action.index, action.grasp));
+            continue;
+        };
+        match assemblies.iter_mut().find(|(a, c, _)| *a == id && *c == copy) {
+            Some((_, _, list)) => list.push((instance, grasp)),
+            None => assemblies.push((id, copy, vec![(instance, grasp)])),
+        }
+    }
+    if !errors.is_empty() {
+        return Err(errors);
+    }
+    Ok(PlanInput { assemblies: assemblies.into_iter().map(|(a, _, list)| (a, list)).collect() })
+}

@@ -1,0 +1,118 @@
+//! Stage 6: the order. For each assembly, step by step, choose a total order of the
+//! step's parts and one grasp for each, such that every part is supported when placed,
+//! no part is lowered through a part already placed, and no chosen grasp's tool hits a
+//! part already placed. `exact` minimises fallback grasps, then grasp cost (travel breaks
+//! ties); `greedy` is the reference design's ORDERACTIONS, kept as a baseline.
+//!
+//! Within a step, parts that do not interact (no precedence, no grasp conflict between
+//! them) are independent, so each connected component is solved on its own: exactly by
+//! dynamic programming over placed-sets when it is small enough, else by a heuristic that
+//! places the most constrained part first; the result says which.
+
+mod search;
+
+use std::time::Instant;
+
+use crate::geometry::Geometry;
+use crate::graph::Graph;
+use crate::model::{AssemblyId, GraspId, Model, Sequencer};
+
+/// One placement: an instance of an assembly and the grasp option used.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Action {
+    pub instance: usize,
+    /// Index into the instance's `Placed::grasps`.
+    pub option: usize,
+    pub grasp: GraspId,
+    pub fallback: bool,
+}
+
+/// The sequence of one assembly, in build order.
+pub struct AssemblyPlan {
+    pub assembly: AssemblyId,
+    pub actions: Vec<Action>,
+}
+
+/// Why a step cannot be built: the smallest set of parts found that cannot all be placed,
+/// each with what stands in its way.
+#[derive(Clone, Debug)]
+pub struct Infeasible {
+    pub assembly: AssemblyId,
+    pub step: usize,
+    /// Instances, with a sentence each.
+    pub parts: Vec<(usize, String)>,
+    /// Whether the set was proved minimal (removing any one part makes the rest buildable).
+    pub minimal: bool,
+}
+
+pub struct Sequence {
+    pub assemblies: Vec<AssemblyPlan>,
+    pub infeasible: Vec<Infeasible>,
+    pub sequencer: &'static str,
+    /// Every component was solved exactly within the budget.
+    pub optimal: bool,
+    /// The budget ran out somewhere; the best plan found is used.
+    pub budget_exhausted: bool,
+    pub nodes: u64,
+}
+
+impl Sequence {
+    pub fn get(&self, id: AssemblyId) -> Option<&AssemblyPlan> {
+        self.assemblies.iter().find(|a| a.assembly == id)
+    }
+    pub fn fallbacks(&self) -> usize {
+        self.assemblies.iter().flat_map(|a| &a.actions).filter(|a| a.fallback).count()
+    }
+}
+
+pub fn sequence(model: &Model, geometry: &Geometry, graph: &Graph, which: &Sequencer) -> Sequence {
+    let started = Instant::now();
+    let mut budget = search::Budget::new(which, started);
+    let mut out = Sequence {
+        assemblies: Vec::new(),
+        infeasible: Vec::new(),
+        sequencer: match which {
+            Sequencer::Greedy => "greedy",
+            Sequencer::Exact { .. } => "exact",
+        },
+        optimal: matches!(which, Sequencer::Exact { .. }),
+        budget_exhausted: false,
+        nodes: 0,
+    };
+    for (geo, g) in geometry.assemblies.iter().zip(&graph.assemblies) {
+        let mut actions = Vec::new();
+        let mut placed = vec![false; geo.parts.len()];
+        let assembly = model.assembly(geo.assembly);
+        for (step_index, step) in assembly.steps.iter().enumerate() {
+            let problem = search::StepProblem::new(model, geo, g, &step.members, &placed);
+            match problem.solve(model, which, &mut budget) {
+                Ok(solution) => {
+                    out.optimal &= solution.optimal;
+                    for action in solution.actions {
+                        placed[action.instance] = true;
+                        actions.push(action);
+                    }
+                }
+                Err(parts) => {
+                    let minimal = parts.1;
+                    out.optimal = false;
+                    out.infeasible.push(Infeasible {
+                        assembly: geo.assembly,
+                        step: step_index,
+                        parts: parts.0,
+                        minimal,
+                    });
+                    // Later steps are still sequenced, as if this step had been built.
+                    for &m in &step.members {
+                        placed[m] = true;
+                    }
+                }
+            }
+        }
+        out.assemblies.push(AssemblyPlan { assembly: geo.assembly, actions });
+    }
+    out.budget_exhausted = budget.exhausted;
+    out.optimal &= !budget.exhausted;
+    out.nodes = budget.nodes;
+    out
+}

@@ -1,0 +1,554 @@
+//! The search inside one step: problem set-up, the exact dynamic programme, the
+//! most-constrained-first heuristic and the reference greedy.
+
+use std::collections::HashMap;
+use std::time::Instant;
+
+use nalgebra::Vector3;
+
+use super::Action;
+use crate::geometry::AssemblyGeometry;
+use crate::graph::{AssemblyGraph, EdgeKind};
+use crate::model::{GraspId, Model, Sequencer};
+
+/// Largest component solved exactly (placed-sets are `u64` masks).
+const EXACT_LIMIT: usize = 64;
+
+pub struct Budget {
+    node_budget: u64,
+    deadline: Option<Instant>,
+    pub nodes: u64,
+    pub exhausted: bool,
+}
+
+impl Budget {
+    pub fn new(which: &Sequencer, started: Instant) -> Budget {
+        match which {
+            Sequencer::Exact { time_budget, node_budget } => Budget {
+                node_budget: *node_budget,
+                deadline: started.checked_add(std::time::Duration::from_secs_f64(time_budget.max(0.0))),
+                nodes: 0,
+                exhausted: false,
+            },
+            Sequencer::Greedy => Budget { node_budget: u64::MAX, deadline: None, nodes: 0, exhausted: false },
+        }
+    }
+
+    /// Counts a node; false once the budget is spent. The clock is read every 4096 nodes
+    /// so that timing cannot make two runs differ except when a deadline is hit.
+    fn tick(&mut self) -> bool {
+        self.nodes += 1;
+        if self.nodes > self.node_budget {
+            self.exhausted = true;
+        }
+        if self.nodes.is_multiple_of(4096)
+            && let Some(deadline) = self.deadline
+            && Instant::now() > deadline
+        {
+            self.exhausted = true;
+        }
+        !self.exhausted
+    }
+}
+
+#[derive(Clone, Debug)]
+struct Opt {
+    option: usize,
+    grasp: GraspId,
+    fallback: bool,
+    cost: f64,
+    /// Local parts that, if placed first, make this option collide.
+    conflicts: Vec<usize>,
+}
+
+#[derive(Clone, Debug)]
+struct Part {
+    instance: usize,
+    /// Usable options, most preferred first.
+    options: Vec<Opt>,
+    /// Local parts that must be placed before this one.
+    preds: Vec<usize>,
+    /// Local supporters.
+    supporters: Vec<usize>,
+    /// On the build surface, or on a part of an earlier step.
+    supported: bool,
+    position: Vector3<f64>,
+}
+
+pub struct StepProblem {
+    parts: Vec<Part>,
+    names: Vec<String>,
+    /// Parts that cannot be placed in any order, with the reason.
+    dead: Vec<(usize, String)>,
+}
+
+pub struct Solution {
+    pub actions: Vec<Action>,
+    pub optimal: bool,
+}
+
+/// `(fallbacks, cost)`, compared in that order.
+#[derive(Copy, Clone, Debug, PartialEq)]
+struct Score {
+    fallbacks: u32,
+    cost: f64,
+}
+
+impl Score {
+    const ZERO: Score = Score { fallbacks: 0, cost: 0.0 };
+
+    fn add(self, o: &Opt) -> Score {
+        Score { fallbacks: self.fallbacks + o.fallback as u32, cost: self.cost + o.cost }
+    }
+
+    fn better(self, other: Score) -> bool {
+        self.fallbacks < other.fallbacks || (self.fallbacks == other.fallbacks && self.cost < other.cost - 1e-9)
+    }
+
+    fn same(self, other: Score) -> bool {
+        self.fallbacks == other.fallbacks && (self.cost - other.cost).abs() <= 1e-9
+    }
+}
+
+impl StepProblem {
+    pub fn new(
+        model: &Model,
+        geo: &AssemblyGeometry,
+        graph: &AssemblyGraph,
+        members: &[usize],
+        placed: &[bool],
+    ) -> StepProblem {
+        let assembly = model.assembly(geo.assembly);
+        let local: HashMap<usize, usize> = members.iter().enumerate().map(|(l, &i)| (i, l)).collect();
+        let name = |i: usize| assembly.instances[i].name.clone();
+        let mut grasp_hits: HashMap<(usize, GraspId), Vec<usize>> = HashMap::new();
+        let mut preds: Vec<Vec<usize>> = vec![Vec::new(); members.len()];
+        let mut dead: Vec<(usize, String)> = Vec::new();
+        for e in &graph.edges {
+            match e.kind {
+                EdgeKind::Grasp => {
+                    if let Some(g) = e.grasp {
+                        grasp_hits.entry((e.from, g)).or_default().push(e.to);
+                    }
+                }
+                EdgeKind::Blocks | EdgeKind::Before => {
+                    let what = if e.kind == EdgeKind::Blocks {
+                        format!("`{}` cannot be lowered into place once `{}` is there", name(e.from), name(e.to))
+                    } else {
+                        format!("the file says `{} before {}`", name(e.from), name(e.to))
+                    };
+                    match (local.get(&e.from), local.get(&e.to)) {
+                        (Some(&a), Some(&b)) => preds[b].push(a),
+                        (Some(&a), None) if placed[e.to] => {
+                            dead.push((a, format!("{what}, and an earlier step places `{}`", name(e.to))))
+                        }
+                        (None, Some(&b)) if !placed[e.from] => {
+                            dead.push((b, format!("{what}, but `{}` comes in a later step", name(e.from))))
+                        }
+                        _ => {}
+                    }
+                }
+                EdgeKind::Support => {}
+            }
+        }
+        let mut parts = Vec::with_capacity(members.len());
+        for (l, &i) in members.iter().enumerate() {
+            let placed_part = &geo.parts[i];
+            let mut options = Vec::new();
+            let mut killed = Vec::new();
+            for (oi, option) in placed_part.grasps.iter().enumerate() {
+                let hits = grasp_hits.get(&(i, option.grasp)).map(Vec::as_slice).unwrap_or(&[]);
+                let grasp = model.grasp(option.grasp);
+                if let Some(&earlier) = hits.iter().find(|&&a| placed[a]) {
+                    killed.push(format!("`{}` hits `{}`", short(&grasp.name), name(earlier)));
+                    continue;
+                }
+                let conflicts = hits.iter().filter_map(|a| local.get(a).copied()).collect();
+                options.push(Opt {
+                    option: oi,
+                    grasp: option.grasp,
+                    fallback: grasp.fallback,
+                    cost: grasp.cost,
+                    conflicts,
+                });
+            }
+            options.sort_by(|a, b| {
+                (a.fallback, a.cost).partial_cmp(&(b.fallback, b.cost)).unwrap_or(std::cmp::Ordering::Equal)
+            });
+            if options.is_empty() {
+                let mut reason = "no grasp can hold it".to_string();
+                if !killed.is_empty() {
+                    reason = format!("every grasp hits a part of an earlier step: {}", killed.join(", "));
+                }
+                for (g, why) in &placed_part.dropped {
+                    reason.push_str(&format!(
+                        "; `{}` {}",
+                        short(&model.grasp(*g).name),
+                        crate::emit::graph_doc::describe_dropped(why)
+                    ));
+                }
+                dead.push((l, reason));
+            }
+            let supported = placed_part.on_base || placed_part.supporters.iter().any(|&s| placed[s]);
+            let supporters: Vec<usize> = placed_part.supporters.iter().filter_map(|s| local.get(s).copied()).collect();
+            if !supported && supporters.is_empty() {
+                dead.push((l, format!("`{}` rests only on parts of later steps", name(i))));
+            }
+            let b = placed_part.bounds;
+            parts.push(Part {
+                instance: i,
+                options,
+                preds: std::mem::take(&mut preds[l]),
+                supporters,
+                supported,
+                position: (b.min + b.max) / 2.0,
+            });
+        }
+        dead.sort_by_key(|(l, _)| *l);
+        dead.dedup_by_key(|(l, _)| *l);
+        let names = members.iter().map(|&i| name(i)).collect();
+        StepProblem { parts, names, dead }
+    }
+
+    /// The step's order, or the parts that cannot all be placed (and whether that set is
+    /// proved minimal).
+    pub fn solve(
+        &self,
+        model: &Model,
+        which: &Sequencer,
+        budget: &mut Budget,
+    ) -> Result<Solution, (Vec<(usize, String)>, bool)> {
+        if !self.dead.is_empty() {
+            return Err((self.dead.iter().map(|(l, why)| (self.parts[*l].instance, why.clone())).collect(), true));
+        }
+        let all: Vec<usize> = (0..self.parts.len()).collect();
+        if matches!(which, Sequencer::Greedy) {
+            return match self.greedy(&all) {
+                Some(order) => Ok(Solution { actions: self.actions(&order), optimal: false }),
+                None => Err((self.explain(model, &all), false)),
+            };
+        }
+        let mut actions = Vec::new();
+        let mut optimal = true;
+        for component in self.components() {
+            let order = if component.len() <= EXACT_LIMIT {
+                match self.exact(&component, budget) {
+                    Exact::Solved(order) => Some(order),
+                    Exact::Infeasible => {
+                        let (minimal, proved) = self.minimal_infeasible(&component, budget);
+                        return Err((self.explain(model, &minimal), proved));
+                    }
+                    Exact::OutOfBudget => {
+                        optimal = false;
+                        self.heuristic(&component)
+                    }
+                }
+            } else {
+                optimal = false;
+                self.heuristic(&component)
+            };
+            match order {
+                Some(order) => actions.extend(self.actions(&order)),
+                None => return Err((self.explain(model, &component), false)),
+            }
+        }
+        Ok(Solution { actions, optimal })
+    }
+
+    fn actions(&self, order: &[(usize, usize)]) -> Vec<Action> {
+        order
+            .iter()
+            .map(|&(l, o)| {
+                let opt = &self.parts[l].options[o];
+                Action {
+                    instance: self.parts[l].instance,
+                    option: opt.option,
+                    grasp: opt.grasp,
+                    fallback: opt.fallback,
+                }
+            })
+            .collect()
+    }
+
+    /// Connected components of the interaction graph, each sorted, in order of their
+    /// first part.
+    fn components(&self) -> Vec<Vec<usize>> {
+        let n = self.parts.len();
+        let mut parent: Vec<usize> = (0..n).collect();
+        fn find(parent: &mut [usize], mut x: usize) -> usize {
+            while parent[x] != x {
+                parent[x] = parent[parent[x]];
+                x = parent[x];
+            }
+            x
+        }
+        let union = |a: usize, b: usize, parent: &mut Vec<usize>| {
+            let (ra, rb) = (find(parent, a), find(parent, b));
+            if ra != rb {
+                parent[ra.max(rb)] = ra.min(rb);
+            }
+        };
+        for (b, part) in self.parts.iter().enumerate() {
+            for &a in part.preds.iter().chain(&part.supporters) {
+                union(a, b, &mut parent);
+            }
+            for o in &part.options {
+                for &a in &o.conflicts {
+                    union(a, b, &mut parent);
+                }
+            }
+        }
+        let mut groups: HashMap<usize, Vec<usize>> = HashMap::new();
+        for i in 0..n {
+            let root = find(&mut parent, i);
+            groups.entry(root).or_default().push(i);
+        }
+        let mut out: Vec<Vec<usize>> = groups.into_values().collect();
+        out.sort_by_key(|g| g[0]);
+        out
+    }
+
+    /// Whether `b` may be placed now, and with which option (the most preferred free one).
+    fn ready(&self, b: usize, placed: &dyn Fn(usize) -> bool, present: &dyn Fn(usize) -> bool) -> Option<usize> {
+        let part = &self.parts[b];
+        if part.preds.iter().any(|&p| present(p) && !placed(p)) {
+            return None;
+        }
+        // A supporter outside the sub-problem (dropped while looking for a minimal
+        // conflict) counts as there: dropping a part removes its constraints.
+        if !part.supported && !part.supporters.iter().any(|&s| !present(s) || placed(s)) {
+            return None;
+        }
+        part.options.iter().position(|o| !o.conflicts.iter().any(|&c| present(c) && placed(c)))
+    }
+
+    fn exact(&self, component: &[usize], budget: &mut Budget) -> Exact {
+        let bit: HashMap<usize, u32> = component.iter().enumerate().map(|(i, &l)| (l, i as u32)).collect();
+        let full: u64 = if component.len() == 64 { u64::MAX } else { (1u64 << component.len()) - 1 };
+        let mut memo: HashMap<u64, Option<Score>> = HashMap::new();
+        let mut search = Dp { problem: self, component, bit: &bit, memo: &mut memo, budget, out_of_budget: false };
+        let best = search.cost_to_go(0, full);
+        if search.out_of_budget {
+            return Exact::OutOfBudget;
+        }
+        let Some(mut remaining) = best else { return Exact::Infeasible };
+        // Walk the optimum; among equally good next parts, the nearest to the last one.
+        let mut state = 0u64;
+        let mut order = Vec::with_capacity(component.len());
+        let mut last: Option<Vector3<f64>> = None;
+        while state != full {
+            let mut choice: Option<(f64, usize, usize, Score)> = None;
+            for (i, &l) in component.iter().enumerate() {
+                if state & (1 << i) != 0 {
+                    continue;
+                }
+                let placed = |x: usize| bit.get(&x).is_some_and(|&k| state & (1 << k) != 0);
+                let present = |x: usize| bit.contains_key(&x);
+                let Some(o) = self.ready(l, &placed, &present) else { continue };
+                let Some(Some(rest)) = memo.get(&(state | (1 << i))).copied().or(Some(if state | (1 << i) == full {
+                    Some(Score::ZERO)
+                } else {
+                    None
+                })) else {
+                    continue;
+                };
+                let total = rest.add(&self.parts[l].options[o]);
+                if !total.same(remaining) {
+                    continue;
+                }
+                let travel = last.map_or(0.0, |p| (self.parts[l].position - p).norm());
+                if choice.as_ref().is_none_or(|c| travel < c.0 - 1e-12) {
+                    choice = Some((travel, l, o, rest));
+                }
+            }
+            let Some((_, l, o, rest)) = choice else { return Exact::Infeasible };
+            order.push((l, o));
+            state |= 1 << bit[&l];
+            last = Some(self.parts[l].position);
+            remaining = rest;
+        }
+        Exact::Solved(order)
+    }
+
+    /// Most constrained first: of the parts that can go now, the one whose best free
+    /// grasp is best, that takes the last preferred grasp from the fewest others.
+    fn heuristic(&self, component: &[usize]) -> Option<Vec<(usize, usize)>> {
+        let in_component: std::collections::HashSet<usize> = component.iter().copied().collect();
+        let mut placed = vec![false; self.parts.len()];
+        // Who has `b` among the conflicts of an option.
+        let mut hurt_by: HashMap<usize, Vec<usize>> = HashMap::new();
+        for &u in component {
+            for o in &self.parts[u].options {
+                for &c in &o.conflicts {
+                    hurt_by.entry(c).or_default().push(u);
+                }
+            }
+        }
+        let mut order = Vec::with_capacity(component.len());
+        for _ in 0..component.len() {
+            let present = |x: usize| in_component.contains(&x);
+            let mut best: Option<((u32, usize, usize), usize, usize)> = None;
+            for &b in component {
+                if placed[b] {
+                    continue;
+                }
+                let is_placed = |x: usize| placed[x];
+                let Some(o) = self.ready(b, &is_placed, &present) else { continue };
+                let fallback = self.parts[b].options[o].fallback as u32;
+                let mut damage = 0;
+                for &u in hurt_by.get(&b).map(Vec::as_slice).unwrap_or(&[]) {
+                    if placed[u] || u == b {
+                        continue;
+                    }
+                    let alive = |with_b: bool| {
+                        self.parts[u].options.iter().any(|opt| {
+                            !opt.fallback
+                                && !opt.conflicts.iter().any(|&c| (present(c) && placed[c]) || (with_b && c == b))
+                        })
+                    };
+                    if alive(false) && !alive(true) {
+                        damage += 1;
+                    }
+                }
+                let key = (fallback, damage, b);
+                if best.as_ref().is_none_or(|(k, _, _)| key < *k) {
+                    best = Some((key, b, o));
+                }
+            }
+            let (_, b, o) = best?;
+            placed[b] = true;
+            order.push((b, o));
+        }
+        Some(order)
+    }
+
+    /// The reference design's ORDERACTIONS: parts in file order, each with its first free
+    /// grasp in preference order (the fallback last); the first part that fits goes next.
+    fn greedy(&self, all: &[usize]) -> Option<Vec<(usize, usize)>> {
+        let mut placed = vec![false; self.parts.len()];
+        let mut order = Vec::with_capacity(all.len());
+        while order.len() < all.len() {
+            let is_placed = |x: usize| placed[x];
+            let next = all
+                .iter()
+                .find_map(|&b| if placed[b] { None } else { self.ready(b, &is_placed, &|_| true).map(|o| (b, o)) });
+            let (b, o) = next?;
+            placed[b] = true;
+            order.push((b, o));
+        }
+        Some(order)
+    }
+
+    /// Deletion filter: drop each part whose removal leaves the rest still unbuildable.
+    fn minimal_infeasible(&self, component: &[usize], budget: &mut Budget) -> (Vec<usize>, bool) {
+        let mut set: Vec<usize> = component.to_vec();
+        let mut i = 0;
+        while i < set.len() {
+            let mut without = set.clone();
+            without.remove(i);
+            match self.exact(&without, budget) {
+                Exact::Infeasible if !without.is_empty() => set = without,
+                Exact::OutOfBudget => return (set, false),
+                _ => i += 1,
+            }
+        }
+        (set, true)
+    }
+
+    /// A sentence per part of `set` saying what stands in its way within the set.
+    fn explain(&self, model: &Model, set: &[usize]) -> Vec<(usize, String)> {
+        set.iter()
+            .map(|&l| {
+                let part = &self.parts[l];
+                let mut reasons: Vec<String> = part
+                    .options
+                    .iter()
+                    .filter(|o| !o.conflicts.is_empty())
+                    .map(|o| {
+                        let hits: Vec<String> = o
+                            .conflicts
+                            .iter()
+                            .filter(|c| set.contains(c))
+                            .map(|&c| format!("`{}`", self.names[c]))
+                            .collect();
+                        format!(
+                            "grasp `{}` hits {} if placed first",
+                            short(&model.grasp(o.grasp).name),
+                            hits.join(", ")
+                        )
+                    })
+                    .collect();
+                let preds: Vec<String> =
+                    part.preds.iter().filter(|p| set.contains(p)).map(|&p| format!("`{}`", self.names[p])).collect();
+                if !preds.is_empty() {
+                    reasons.push(format!("must come after {}", preds.join(", ")));
+                }
+                if !part.supported {
+                    let sups: Vec<String> = part.supporters.iter().map(|&s| format!("`{}`", self.names[s])).collect();
+                    reasons.push(format!("rests on {}", sups.join(" or ")));
+                }
+                if reasons.is_empty() {
+                    reasons.push("its placement depends on the others".to_string());
+                }
+                (part.instance, reasons.join("; "))
+            })
+            .collect()
+    }
+}
+
+enum Exact {
+    Solved(Vec<(usize, usize)>),
+    Infeasible,
+    OutOfBudget,
+}
+
+struct Dp<'a> {
+    problem: &'a StepProblem,
+    component: &'a [usize],
+    bit: &'a HashMap<usize, u32>,
+    memo: &'a mut HashMap<u64, Option<Score>>,
+    budget: &'a mut Budget,
+    out_of_budget: bool,
+}
+
+impl Dp<'_> {
+    /// The best score of placing everything not in `state`; `None` if impossible.
+    fn cost_to_go(&mut self, state: u64, full: u64) -> Option<Score> {
+        if state == full {
+            return Some(Score::ZERO);
+        }
+        if let Some(known) = self.memo.get(&state) {
+            return *known;
+        }
+        if !self.budget.tick() {
+            self.out_of_budget = true;
+            return None;
+        }
+        let bit = self.bit;
+        let placed = |x: usize| bit.get(&x).is_some_and(|&k| state & (1 << k) != 0);
+        let present = |x: usize| bit.contains_key(&x);
+        let mut best: Option<Score> = None;
+        for (i, &l) in self.component.iter().enumerate() {
+            if state & (1 << i) != 0 {
+                continue;
+            }
+            let Some(o) = self.problem.ready(l, &placed, &present) else { continue };
+            let opt = &self.problem.parts[l].options[o];
+            if let Some(rest) = self.cost_to_go(state | (1 << i), full) {
+                let total = rest.add(opt);
+                if best.is_none_or(|b| total.better(b)) {
+                    best = Some(total);
+                }
+            }
+            if self.out_of_budget {
+                return None;
+            }
+        }
+        self.memo.insert(state, best);
+        best
+    }
+}
+
+fn short(name: &str) -> &str {
+    name.rsplit("::").next().unwrap_or(name)
+}

@@ -1,0 +1,172 @@
+//! The independent check of a plan: it recomputes support, insertion and tool volumes
+//! from the geometry for each action against the parts placed before it, and shares no
+//! bookkeeping with the sequencer. Every plan is verified before it is written, and
+//! `asmc verify` runs this on any plan file.
+
+use crate::diag::{Code, Diagnostic};
+use crate::geometry::{self, AssemblyGeometry, Geometry};
+use crate::model::{AssemblyId, GraspId, Model};
+
+/// A plan as the verifier sees it: for each built copy of an assembly, `(instance,
+/// grasp)` in order.
+pub struct PlanInput {
+    pub assemblies: Vec<(AssemblyId, Vec<(usize, GraspId)>)>,
+}
+
+pub fn verify(model: &Model, geometry: &Geometry, plan: &PlanInput) -> Vec<Diagnostic> {
+    let mut out = Vec::new();
+    for geo in &geometry.assemblies {
+        let assembly = model.assembly(geo.assembly);
+        let copies: Vec<&Vec<(usize, GraspId)>> =
+            plan.assemblies.iter().filter(|(a, _)| *a == geo.assembly).map(|(_, l)| l).collect();
+        if copies.is_empty() {
+            out.push(
+                Diagnostic::new(
+                    Code::PlanInvalid,
+                    assembly.span,
+                    format!("the plan does not build `{}`", assembly.name),
+                )
+                .label("never built")
+                .help("every assembly and subassembly needs its actions"),
+            );
+            continue;
+        }
+        for actions in copies {
+            verify_assembly(model, geo, actions, &mut out);
+        }
+    }
+    out
+}
+
+fn verify_assembly(model: &Model, geo: &AssemblyGeometry, actions: &[(usize, GraspId)], out: &mut Vec<Diagnostic>) {
+    let assembly = model.assembly(geo.assembly);
+    let n = assembly.instances.len();
+    let mut placed = vec![false; n];
+    let mut last_step = 0;
+    for &(i, grasp) in actions {
+        let instance = &assembly.instances[i];
+        let violation = |message: String, label: &str, help: &str| {
+            Diagnostic::new(Code::PlanInvalid, instance.span, message).label(label.to_string()).help(help.to_string())
+        };
+        if placed[i] {
+            out.push(violation(
+                format!("`{}` is placed twice", instance.name),
+                "placed again",
+                "each part is placed once",
+            ));
+            continue;
+        }
+        if instance.step < last_step {
+            out.push(violation(
+                format!(
+                    "`{}` (step {}) is placed after a part of step {}",
+                    instance.name,
+                    instance.step + 1,
+                    last_step + 1
+                ),
+                "out of step order",
+                "steps are built in order",
+            ));
+        }
+        last_step = last_step.max(instance.step);
+        let part = &geo.parts[i];
+        let near = |aabb: &crate::model::Aabb| -> Vec<usize> {
+            geo.index.query(aabb).into_iter().filter(|&a| placed[a] && a != i).collect()
+        };
+        // Support, from the bodies themselves.
+        let on_base = part.bounds.min.z.abs() <= 2.0 * geometry::TOLERANCE;
+        let probe = geometry::support_probe(&part.bounds);
+        let supported = on_base
+            || near(&probe.aabb).into_iter().any(|a| {
+                geo.parts[a].bounds.max.z <= part.bounds.min.z + geometry::TOLERANCE
+                    && probe.intersects(&geo.parts[a].body)
+            });
+        if !supported {
+            out.push(violation(
+                format!("`{}` is placed with nothing under it", instance.name),
+                "unsupported when placed",
+                "a part it rests on must be placed first",
+            ));
+        }
+        for a in near(&part.sweep.aabb) {
+            if part.sweep.intersects(&geo.parts[a].body) {
+                out.push(
+                    violation(
+                        format!(
+                            "`{}` is lowered through `{}`, already placed",
+                            instance.name, assembly.instances[a].name
+                        ),
+                        "collides while inserted",
+                        "place it before the part above it",
+                    )
+                    .with_secondary(assembly.instances[a].span, "already placed"),
+                );
+            }
+        }
+        let local = part.local_bounds;
+        match geometry::grasp_option(model, grasp, &local, &instance.pose) {
+            Err(reason) => out.push(violation(
+                format!(
+                    "`{}` cannot be held with `{}`: {}",
+                    instance.name,
+                    model.grasp(grasp).name,
+                    crate::emit::graph_doc::describe_dropped(&reason)
+                ),
+                "impossible grasp",
+                "choose another grasp",
+            )),
+            Ok(option) => {
+                for a in near(&option.volume.aabb) {
+                    if option.volume.intersects(&geo.parts[a].body) {
+                        out.push(
+                            violation(
+                                format!(
+                                    "the tool holding `{}` with `{}` hits `{}`, already placed",
+                                    instance.name,
+                                    model.grasp(grasp).name,
+                                    assembly.instances[a].name
+                                ),
+                                "tool collides",
+                                "place it earlier, or use another grasp",
+                            )
+                            .with_secondary(assembly.instances[a].span, "already placed"),
+                        );
+                    }
+                }
+            }
+        }
+        placed[i] = true;
+    }
+    let position: Vec<Option<usize>> = {
+        let mut pos = vec![None; n];
+        for (k, &(i, _)) in actions.iter().enumerate() {
+            pos[i].get_or_insert(k);
+        }
+        pos
+    };
+    for constraint in &assembly.before {
+        if let (Some(a), Some(b)) = (position[constraint.first], position[constraint.then])
+            && a > b
+        {
+            let (first, then) = (&assembly.instances[constraint.first], &assembly.instances[constraint.then]);
+            out.push(
+                Diagnostic::new(
+                    Code::PlanInvalid,
+                    constraint.span,
+                    format!("`{}` is placed after `{}`", first.name, then.name),
+                )
+                .label("this constraint is broken")
+                .help(format!("place `{}` first", first.name)),
+            );
+        }
+    }
+    for (i, instance) in assembly.instances.iter().enumerate() {
+        if !placed[i] {
+            out.push(
+                Diagnostic::new(Code::PlanInvalid, instance.span, format!("the plan never places `{}`", instance.name))
+                    .label("missing from the plan")
+                    .help("every part is placed exactly once"),
+            );
+        }
+    }
+}
