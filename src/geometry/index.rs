@@ -2,57 +2,92 @@
 //! the neighbours, not to the number of parts.
 
 use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
 
 use crate::model::Aabb;
 
+/// Cell keys are small integers: a multiply-and-rotate hash is enough and much cheaper
+/// than the default SipHash on this hot path.
+#[derive(Default)]
+struct CellHasher(u64);
+
+impl Hasher for CellHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(b as u64);
+        }
+    }
+    fn write_i64(&mut self, v: i64) {
+        self.write_u64(v as u64);
+    }
+    fn write_u64(&mut self, v: u64) {
+        self.0 = (self.0.rotate_left(5) ^ v).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+}
+
+type CellMap = HashMap<(i64, i64, i64), Vec<u32>, BuildHasherDefault<CellHasher>>;
+
 pub struct GridIndex {
     cell: f64,
-    cells: HashMap<(i64, i64, i64), Vec<u32>>,
+    /// Each ordinary box sits in the one cell holding its min corner.
+    cells: CellMap,
+    /// The largest extent of an ordinary box, per axis: how far back a query must look.
+    reach: nalgebra::Vector3<f64>,
+    /// Boxes much larger than a cell (a base plate), checked one by one.
+    large: Vec<u32>,
     boxes: Vec<Aabb>,
 }
 
 impl GridIndex {
-    /// Indexes `boxes`; the cell size follows the median box so most boxes span few cells.
+    /// Indexes `boxes`; the cell size follows the median box.
     pub fn new(boxes: Vec<Aabb>) -> GridIndex {
         let mut sizes: Vec<f64> =
             boxes.iter().map(|b| b.extent().max()).filter(|s| s.is_finite() && *s > 0.0).collect();
         sizes.sort_by(f64::total_cmp);
         let cell = sizes.get(sizes.len() / 2).copied().unwrap_or(0.01).max(1e-3);
-        let mut index = GridIndex { cell, cells: HashMap::new(), boxes: Vec::new() };
+        let mut cells = CellMap::default();
+        let mut large = Vec::new();
+        let mut reach = nalgebra::Vector3::zeros();
         for (i, b) in boxes.iter().enumerate() {
-            for key in index.keys(b) {
-                index.cells.entry(key).or_default().push(i as u32);
+            let extent = b.extent();
+            if !extent.iter().all(|e| e.is_finite()) || extent.max() > 4.0 * cell {
+                large.push(i as u32);
+                continue;
             }
+            reach = reach.sup(&extent);
+            cells.entry(key(cell, &b.min)).or_default().push(i as u32);
         }
-        index.boxes = boxes;
-        index
+        GridIndex { cell, cells, reach, large, boxes }
     }
 
-    fn keys(&self, b: &Aabb) -> impl Iterator<Item = (i64, i64, i64)> + use<> {
-        let lo = (b.min / self.cell).map(|v| v.floor() as i64);
-        let hi = (b.max / self.cell).map(|v| v.floor() as i64);
-        // A huge box (a base plate under thousands of parts) is clamped to a sane span.
-        let span = |l: i64, h: i64| l..=h.min(l + 4096);
-        span(lo.x, hi.x).flat_map(move |x| span(lo.y, hi.y).flat_map(move |y| span(lo.z, hi.z).map(move |z| (x, y, z))))
-    }
-
-    /// Indices of the boxes that overlap `query` (touching counts), in ascending order.
+    /// Indices of the boxes that overlap `query` (touching counts), each once, in a
+    /// deterministic order.
     pub fn query(&self, query: &Aabb) -> Vec<usize> {
         let mut found: Vec<usize> = Vec::new();
-        for key in self.keys(query) {
-            if let Some(ids) = self.cells.get(&key) {
-                for &id in ids {
-                    let b = &self.boxes[id as usize];
-                    if overlaps(b, query) {
-                        found.push(id as usize);
+        let lo = key(self.cell, &(query.min - self.reach));
+        let hi = key(self.cell, &query.max);
+        // A query far larger than the model is clamped: the cells beyond hold nothing.
+        let cap = |l: i64, h: i64| l..=h.min(l + 4096);
+        for x in cap(lo.0, hi.0) {
+            for y in cap(lo.1, hi.1) {
+                for z in cap(lo.2, hi.2) {
+                    if let Some(ids) = self.cells.get(&(x, y, z)) {
+                        found.extend(ids.iter().map(|&id| id as usize).filter(|&id| overlaps(&self.boxes[id], query)));
                     }
                 }
             }
         }
-        found.sort_unstable();
-        found.dedup();
+        found.extend(self.large.iter().map(|&id| id as usize).filter(|&id| overlaps(&self.boxes[id], query)));
         found
     }
+}
+
+fn key(cell: f64, p: &nalgebra::Vector3<f64>) -> (i64, i64, i64) {
+    let k = |v: f64| (v / cell).floor().clamp(-1e12, 1e12) as i64;
+    (k(p.x), k(p.y), k(p.z))
 }
 
 pub fn overlaps(a: &Aabb, b: &Aabb) -> bool {
@@ -79,7 +114,9 @@ mod tests {
         let index = GridIndex::new(boxes.clone());
         let q = cube(0.095, 0.0, 0.0, 0.02);
         let brute: Vec<usize> = (0..boxes.len()).filter(|&i| overlaps(&boxes[i], &q)).collect();
-        assert_eq!(index.query(&q), brute);
+        let mut found = index.query(&q);
+        found.sort_unstable();
+        assert_eq!(found, brute);
         assert_eq!(brute, vec![9, 10, 11]);
     }
 }

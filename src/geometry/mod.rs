@@ -433,8 +433,24 @@ fn transformed_bounds(bounds: &Aabb, pose: &Pose) -> Aabb {
 /// `direction` (the direction it moves while placed, in the assembly frame).
 fn sweep_box(bounds: &Aabb, pose: &Pose, direction: &Vector3<f64>, distance: f64) -> Volume {
     let shrunk = Aabb { min: bounds.min.add_scalar(TOLERANCE), max: bounds.max.add_scalar(-TOLERANCE) };
-    let mut points: Vec<Point3<f64>> = corners(&shrunk).iter().map(|c| pose * c).collect();
     let back = -direction * distance;
+    // Swept along one of its own axes, a box stays a box: cheaper to build and to test
+    // than a hull, and the usual case (straight down along the tool axis).
+    let local_back = pose.rotation.inverse() * back;
+    let axis = (0..3).find(|&k| (0..3).all(|j| j == k || local_back[j].abs() <= 1e-12 * distance.max(1.0)));
+    if let Some(k) = axis {
+        let mut extended = shrunk;
+        if local_back[k] > 0.0 {
+            extended.max[k] += local_back[k];
+        } else {
+            extended.min[k] += local_back[k];
+        }
+        let half = ((extended.max - extended.min) / 2.0).map(|v| v.max(TOLERANCE / 4.0));
+        let centre = (extended.min + extended.max) / 2.0;
+        let box_pose = pose * Isometry3::translation(centre.x, centre.y, centre.z);
+        return Volume::new(vec![Primitive { pose: box_pose, shape: SharedShape::cuboid(half.x, half.y, half.z) }]);
+    }
+    let mut points: Vec<Point3<f64>> = corners(&shrunk).iter().map(|c| pose * c).collect();
     points.extend(points.clone().into_iter().map(|p| p + back));
     hull_volume(&points)
 }

@@ -1,5 +1,6 @@
 //! Stage 5: the precedence/collision graph. Nodes are the instances of each assembly;
-//! edges say which must come before which, and why.
+//! edges say which must come before which, and why. `blocks` and `grasp` edges towards
+//! parts of later steps are left out: the order of the steps already satisfies them.
 
 use crate::geometry::{AssemblyGeometry, Geometry};
 use crate::model::{AssemblyId, GraspId, Model};
@@ -39,6 +40,19 @@ pub struct AssemblyGraph {
     pub assembly: AssemblyId,
     /// Sorted, without duplicates.
     pub edges: Vec<Edge>,
+    /// Edge indices by `from` and by `to`.
+    by_from: Vec<Vec<u32>>,
+    by_to: Vec<Vec<u32>>,
+}
+
+impl AssemblyGraph {
+    pub fn edges_from(&self, node: usize) -> impl Iterator<Item = &Edge> {
+        self.by_from.get(node).into_iter().flatten().map(|&e| &self.edges[e as usize])
+    }
+
+    pub fn edges_to(&self, node: usize) -> impl Iterator<Item = &Edge> {
+        self.by_to.get(node).into_iter().flatten().map(|&e| &self.edges[e as usize])
+    }
 }
 
 pub struct Graph {
@@ -52,19 +66,22 @@ pub fn build(model: &Model, geometry: &Geometry) -> Graph {
 
 fn assembly_graph(model: &Model, geometry: &AssemblyGeometry) -> AssemblyGraph {
     let parts = &geometry.parts;
+    let instances = &model.assembly(geometry.assembly).instances;
+    // A part of a later step comes later anyway: what `b` would hit there orders nothing.
+    let relevant = |b: usize, a: usize| a != b && instances[a].step <= instances[b].step;
     let mut edges = Vec::new();
     for (b, part) in parts.iter().enumerate() {
         for &a in &part.supporters {
             edges.push(Edge { kind: EdgeKind::Support, from: a, to: b, grasp: None });
         }
         for a in geometry.index.query(&part.sweep.aabb) {
-            if a != b && part.sweep.intersects(&parts[a].body) {
+            if relevant(b, a) && part.sweep.intersects(&parts[a].body) {
                 edges.push(Edge { kind: EdgeKind::Blocks, from: b, to: a, grasp: None });
             }
         }
         for option in &part.grasps {
             for a in geometry.index.query(&option.volume.aabb) {
-                if a != b && option.volume.intersects(&parts[a].body) {
+                if relevant(b, a) && option.volume.intersects(&parts[a].body) {
                     edges.push(Edge { kind: EdgeKind::Grasp, from: b, to: a, grasp: Some(option.grasp) });
                 }
             }
@@ -75,5 +92,11 @@ fn assembly_graph(model: &Model, geometry: &AssemblyGeometry) -> AssemblyGraph {
     }
     edges.sort();
     edges.dedup();
-    AssemblyGraph { assembly: geometry.assembly, edges }
+    let mut by_from = vec![Vec::new(); parts.len()];
+    let mut by_to = vec![Vec::new(); parts.len()];
+    for (k, e) in edges.iter().enumerate() {
+        by_from[e.from].push(k as u32);
+        by_to[e.to].push(k as u32);
+    }
+    AssemblyGraph { assembly: geometry.assembly, edges, by_from, by_to }
 }

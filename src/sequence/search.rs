@@ -124,7 +124,12 @@ impl StepProblem {
         let mut grasp_hits: HashMap<(usize, GraspId), Vec<usize>> = HashMap::new();
         let mut preds: Vec<Vec<usize>> = vec![Vec::new(); members.len()];
         let mut dead: Vec<(usize, String)> = Vec::new();
-        for e in &graph.edges {
+        let mut touching: Vec<&crate::graph::Edge> = Vec::new();
+        for &i in members {
+            touching.extend(graph.edges_from(i));
+            touching.extend(graph.edges_to(i).filter(|e| !local.contains_key(&e.from)));
+        }
+        for e in touching {
             match e.kind {
                 EdgeKind::Grasp => {
                     if let Some(g) = e.grasp {
@@ -371,53 +376,90 @@ impl StepProblem {
     }
 
     /// Most constrained first: of the parts that can go now, the one whose best free
-    /// grasp is best, that takes the last preferred grasp from the fewest others.
+    /// grasp is best, that takes the last preferred grasp from the fewest others. Keys
+    /// are kept in an ordered set and recomputed only around each placed part, so a
+    /// step costs O(n log n) for bounded neighbourhoods.
     fn heuristic(&self, component: &[usize]) -> Option<Vec<(usize, usize)>> {
-        let in_component: std::collections::HashSet<usize> = component.iter().copied().collect();
-        let mut placed = vec![false; self.parts.len()];
-        // Who has `b` among the conflicts of an option.
-        let mut hurt_by: HashMap<usize, Vec<usize>> = HashMap::new();
+        let n = self.parts.len();
+        let mut in_component = vec![false; n];
+        for &b in component {
+            in_component[b] = true;
+        }
+        let mut hurt_by: Vec<Vec<usize>> = vec![Vec::new(); n];
+        let mut neighbours: Vec<Vec<usize>> = vec![Vec::new(); n];
+        let mut successors: Vec<Vec<usize>> = vec![Vec::new(); n];
         for &u in component {
             for o in &self.parts[u].options {
                 for &c in &o.conflicts {
-                    hurt_by.entry(c).or_default().push(u);
+                    hurt_by[c].push(u);
+                    neighbours[u].push(c);
                 }
+            }
+            for &p in self.parts[u].preds.iter().chain(&self.parts[u].supporters) {
+                successors[p].push(u);
+            }
+        }
+        for list in hurt_by.iter_mut().chain(neighbours.iter_mut()).chain(successors.iter_mut()) {
+            list.sort_unstable();
+            list.dedup();
+        }
+        let mut placed = vec![false; n];
+        type Key = (u32, usize, usize);
+        let key_of = |b: usize, placed: &[bool]| -> Option<(Key, usize)> {
+            if placed[b] {
+                return None;
+            }
+            let present = |x: usize| in_component[x];
+            let o = self.ready(b, &|x| placed[x], &present)?;
+            let fallback = self.parts[b].options[o].fallback as u32;
+            let alive = |u: usize, with_b: bool| {
+                self.parts[u].options.iter().any(|opt| {
+                    !opt.fallback && !opt.conflicts.iter().any(|&c| (present(c) && placed[c]) || (with_b && c == b))
+                })
+            };
+            let damage =
+                hurt_by[b].iter().filter(|&&u| !placed[u] && u != b && alive(u, false) && !alive(u, true)).count();
+            Some(((fallback, damage, b), o))
+        };
+        let mut keys: Vec<Option<(Key, usize)>> = vec![None; n];
+        let mut queue: std::collections::BTreeSet<(Key, usize)> = std::collections::BTreeSet::new();
+        for &b in component {
+            keys[b] = key_of(b, &placed);
+            if let Some((k, o)) = keys[b] {
+                queue.insert((k, o));
             }
         }
         let mut order = Vec::with_capacity(component.len());
-        for _ in 0..component.len() {
-            let present = |x: usize| in_component.contains(&x);
-            let mut best: Option<((u32, usize, usize), usize, usize)> = None;
-            for &b in component {
-                if placed[b] {
+        while order.len() < component.len() {
+            let (key, o) = queue.pop_first()?;
+            let b = key.2;
+            placed[b] = true;
+            keys[b] = None;
+            order.push((b, o));
+            let mut affected: Vec<usize> = Vec::new();
+            affected.extend(&successors[b]);
+            affected.extend(&neighbours[b]);
+            for &u in &hurt_by[b] {
+                affected.push(u);
+                affected.extend(&neighbours[u]);
+            }
+            affected.sort_unstable();
+            affected.dedup();
+            for u in affected {
+                if placed[u] || !in_component[u] {
                     continue;
                 }
-                let is_placed = |x: usize| placed[x];
-                let Some(o) = self.ready(b, &is_placed, &present) else { continue };
-                let fallback = self.parts[b].options[o].fallback as u32;
-                let mut damage = 0;
-                for &u in hurt_by.get(&b).map(Vec::as_slice).unwrap_or(&[]) {
-                    if placed[u] || u == b {
-                        continue;
+                let fresh = key_of(u, &placed);
+                if fresh != keys[u] {
+                    if let Some(old) = keys[u] {
+                        queue.remove(&old);
                     }
-                    let alive = |with_b: bool| {
-                        self.parts[u].options.iter().any(|opt| {
-                            !opt.fallback
-                                && !opt.conflicts.iter().any(|&c| (present(c) && placed[c]) || (with_b && c == b))
-                        })
-                    };
-                    if alive(false) && !alive(true) {
-                        damage += 1;
+                    if let Some(new) = fresh {
+                        queue.insert(new);
                     }
-                }
-                let key = (fallback, damage, b);
-                if best.as_ref().is_none_or(|(k, _, _)| key < *k) {
-                    best = Some((key, b, o));
+                    keys[u] = fresh;
                 }
             }
-            let (_, b, o) = best?;
-            placed[b] = true;
-            order.push((b, o));
         }
         Some(order)
     }

@@ -37,9 +37,9 @@
   <!-- base: 201 mm square foot plate, round column, the slightly wider A1 turntable ring (top at z = 0.211), and a connector housing and a lug at the back (-x) -->
   <link name="base_link">
     <inertial>
-      <origin xyz="-0.017664 0 0.093971" rpy="0 0 0"/>
+      <origin xyz="-0.016822 0 0.095075" rpy="0 0 0"/>
       <mass value="11.7"/>
-      <inertia ixx="0.0776231" ixy="0" ixz="-0.0039225" iyy="0.0992108" iyz="0" izz="0.0802416"/>
+      <inertia ixx="0.0770096" ixy="0" ixz="-0.00497209" iyy="0.0974594" iyz="0" izz="0.0796852"/>
     </inertial>
     <visual name="base_plate">
       <origin xyz="0 0 0.0125" rpy="0 0 0"/>
@@ -52,18 +52,18 @@
       <material name="kuka_black"/>
     </visual>
     <visual name="base_turntable">
-      <origin xyz="0 0 0.1805" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.1085" length="0.061"/></geometry>
+      <origin xyz="0 0 0.1755" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.1085" length="0.071"/></geometry>
       <material name="kuka_black"/>
     </visual>
     <visual name="base_connector">
-      <origin xyz="-0.1285 0 0.065" rpy="0 0 0"/>
-      <geometry><box size="0.077 0.116 0.13"/></geometry>
+      <origin xyz="-0.1255 0 0.065" rpy="0 0 0"/>
+      <geometry><box size="0.083 0.116 0.13"/></geometry>
       <material name="kuka_black"/>
     </visual>
     <visual name="base_lug">
-      <origin xyz="-0.1085 0 0.1705" rpy="0 0 0"/>
-      <geometry><box size="0.037 0.048 0.081"/></geometry>
+      <origin xyz="-0.111 0 0.193" rpy="0 0 0"/>
+      <geometry><box size="0.032 0.048 0.036"/></geometry>
       <material name="kuka_black"/>
     </visual>
     <collision name="base_plate">
@@ -75,16 +75,16 @@
       <geometry><cylinder radius="0.1005" length="0.15"/></geometry>
     </collision>
     <collision name="base_turntable">
-      <origin xyz="0 0 0.1805" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.1085" length="0.061"/></geometry>
+      <origin xyz="0 0 0.1755" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.1085" length="0.071"/></geometry>
     </collision>
     <collision name="base_connector">
-      <origin xyz="-0.1285 0 0.065" rpy="0 0 0"/>
-      <geometry><box size="0.077 0.116 0.13"/></geometry>
+      <origin xyz="-0.1255 0 0.065" rpy="0 0 0"/>
+      <geometry><box size="0.083 0.116 0.13"/></geometry>
     </collision>
     <collision name="base_lug">
-      <origin xyz="-0.1085 0 0.1705" rpy="0 0 0"/>
-      <geometry><box size="0.037 0.048 0.081"/></geometry>
+      <origin xyz="-0.111 0 0.193" rpy="0 0 0"/>
+      <geometry><box size="0.032 0.048 0.036"/></geometry>
     </collision>
   </link>
 
