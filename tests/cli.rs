@@ -166,3 +166,53 @@ fn explain_prints_the_registry_text() {
     assert!(String::from_utf8_lossy(&out.stdout).contains("cycle"));
     assert_eq!(asmc(&["explain", "X9999"]).status.code(), Some(2));
 }
+
+#[test]
+fn every_example_compiles_to_a_plan_that_verifies() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    for file in examples() {
+        let path = file.to_str().expect("utf-8");
+        let plan = dir.path().join("plan.json");
+        let plan_path = plan.to_str().expect("utf-8");
+        let out = asmc(&["compile", path, "-o", plan_path]);
+        assert_eq!(out.status.code(), Some(0), "{path}: {}", stderr(&out));
+        let doc: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&plan).expect("plan")).expect("JSON");
+        assert_eq!(doc["format"], "asmc-plan");
+        assert_eq!(doc["stats"]["parts"].as_u64(), Some(doc["actions"].as_array().expect("actions").len() as u64));
+        let verified = asmc(&["verify", path, plan_path]);
+        assert_eq!(verified.status.code(), Some(0), "{path}: {}", stderr(&verified));
+    }
+}
+
+#[test]
+fn graph_exports_json_and_dot() {
+    let json = asmc(&["graph", "examples/tower.asm", "--format", "json"]);
+    assert_eq!(json.status.code(), Some(0), "{}", stderr(&json));
+    let doc: serde_json::Value = serde_json::from_slice(&json.stdout).expect("JSON");
+    let edges = doc["assemblies"][0]["edges"].as_array().expect("edges");
+    // The tower's point: with `c` and `d` placed, the fingers of `pinch_x` hit them.
+    for blocker in ["c", "d"] {
+        assert!(edges.iter().any(|e| e["kind"] == "grasp"
+            && e["from"] == "e"
+            && e["to"] == blocker
+            && e["grasp"] == "std::grasps::pinch_x"));
+    }
+    let dot = asmc(&["graph", "examples/tower.asm", "--format", "dot"]);
+    assert_eq!(dot.status.code(), Some(0));
+    let text = String::from_utf8(dot.stdout).expect("utf-8");
+    assert!(text.starts_with("digraph asmc {") && text.trim_end().ends_with('}'));
+    assert_eq!(text.matches("subgraph cluster_a0_s").count(), 4, "one cluster per step");
+}
+
+#[test]
+fn plan_text_ends_each_statement_with_its_grasp_index() {
+    let out = asmc(&["compile", "examples/tower.asm", "--emit", "plan-text"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let text = String::from_utf8(out.stdout).expect("utf-8");
+    let statements: Vec<&str> = text.lines().filter(|l| !l.starts_with("//")).collect();
+    assert_eq!(statements.len(), 7);
+    assert!(statements.iter().all(|l| l.rsplit(' ').next().is_some_and(|i| i.parse::<usize>().is_ok())));
+    // `e` goes between the bricks that would block its x pinch, with the y pinch (index 1).
+    assert!(statements.contains(&"e: brick_1x2 at (0, 0) level 4 1"), "{text}");
+}
