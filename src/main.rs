@@ -114,6 +114,17 @@ enum Command {
         #[arg(long, value_enum, default_value = "human")]
         message_format: MessageFormat,
     },
+    /// Draw the build as SVG, one top-down panel per action.
+    Render {
+        file: PathBuf,
+        /// Draw this plan file instead of compiling one.
+        #[arg(long)]
+        plan: Option<PathBuf>,
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+        #[arg(long)]
+        assembly: Option<String>,
+    },
     /// Explain a diagnostic code, e.g. `asmc explain E0301`.
     Explain { code: String },
 }
@@ -132,6 +143,9 @@ fn main() -> ExitCode {
         }
         Command::Graph { file, format, output, assembly, message_format } => {
             graph(&file, format, output.as_deref(), assembly.as_deref(), message_format)
+        }
+        Command::Render { file, plan, output, assembly } => {
+            render(&file, plan.as_deref(), output.as_deref(), assembly.as_deref())
         }
         Command::Explain { code } => explain(&code),
     };
@@ -338,6 +352,55 @@ fn compile(file: &Path, output: Option<&Path>, options: &CompileOptions, format:
         }
     };
     write_output(output, &text)
+}
+
+fn render(file: &Path, plan: Option<&Path>, output: Option<&Path>, assembly: Option<&str>) -> u8 {
+    let world = FsWorld;
+    let text = match read_source(file) {
+        Ok(text) => text,
+        Err(error) => {
+            io_error(file, &error, MessageFormat::Human);
+            return EXIT_USAGE;
+        }
+    };
+    let mut checked = driver::check_text(&world, file, text);
+    let extra: Vec<Diagnostic> = driver::select_root(&mut checked, assembly).into_iter().collect();
+    if checked.has_errors() || !extra.is_empty() {
+        report(&checked, &extra, MessageFormat::Human);
+        return EXIT_INPUT;
+    }
+    let sequence = match plan {
+        None => match driver::plan(&world, &mut checked, None) {
+            Some(planned) => Some((planned.analyzed, planned.sequence)),
+            None => None,
+        },
+        Some(path) => {
+            let doc: plan_doc::PlanDoc = match std::fs::read_to_string(path)
+                .map_err(|e| e.to_string())
+                .and_then(|t| serde_json::from_str(&t).map_err(|e| e.to_string()))
+            {
+                Ok(doc) => doc,
+                Err(error) => {
+                    eprintln!("error[{}]: cannot read the plan {}: {error}", Code::Io.as_str(), path.display());
+                    return EXIT_USAGE;
+                }
+            };
+            let analyzed = driver::analyze(&world, &mut checked);
+            match (analyzed, plan_doc::sequence_from_doc(&checked.model, &doc)) {
+                (Some(analyzed), Ok(sequence)) if !checked.has_errors() => Some((analyzed, sequence)),
+                (_, Err(errors)) => {
+                    for e in errors {
+                        eprintln!("error[{}]: {e}", Code::PlanInvalid.as_str());
+                    }
+                    None
+                }
+                _ => None,
+            }
+        }
+    };
+    report(&checked, &[], MessageFormat::Human);
+    let Some((analyzed, sequence)) = sequence else { return EXIT_INPUT };
+    write_output(output, &asmc::emit::svg::render(&checked.model, &analyzed.geometry, &sequence))
 }
 
 fn cell_grasp_names(model: &asmc::model::Model) -> Vec<String> {

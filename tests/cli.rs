@@ -216,3 +216,32 @@ fn plan_text_ends_each_statement_with_its_grasp_index() {
     // `e` goes between the bricks that would block its x pinch, with the y pinch (index 1).
     assert!(statements.contains(&"e: brick_1x2 at (0, 0) level 4 1"), "{text}");
 }
+
+#[test]
+fn render_draws_one_panel_per_action_and_marks_fallbacks() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let svg = dir.path().join("wall.svg");
+    let plan = dir.path().join("wall.json");
+    let out = asmc(&["render", "examples/wall.asm", "-o", svg.to_str().expect("utf-8")]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let text = std::fs::read_to_string(&svg).expect("svg");
+    assert!(text.starts_with("<svg ") && text.trim_end().ends_with("</svg>"));
+    assert_eq!(asmc(&["compile", "examples/wall.asm", "-o", plan.to_str().expect("utf-8")]).status.code(), Some(0));
+    let doc: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&plan).expect("plan")).expect("JSON");
+    let actions = doc["actions"].as_array().expect("actions");
+    let fallbacks = actions.iter().filter(|a| a["fallback"] == true).count();
+    assert_eq!(text.matches("<g>").count(), actions.len());
+    assert_eq!(text.matches(">fallback</text>").count(), fallbacks);
+    // Drawing a plan file gives the same picture as drawing the compiled plan.
+    let from_file = dir.path().join("from_file.svg");
+    let out = asmc(&[
+        "render",
+        "examples/wall.asm",
+        "--plan",
+        plan.to_str().expect("utf-8"),
+        "-o",
+        from_file.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert_eq!(std::fs::read_to_string(&from_file).expect("svg"), text);
+}

@@ -4,3 +4,4 @@
 pub mod graph_doc;
 pub mod model_json;
 pub mod plan_doc;
+pub mod svg;

@@ -200,3 +200,33 @@ pub fn plan_input(model: &Model, doc: &PlanDoc) -> Result<PlanInput, Vec<String>
     }
     Ok(PlanInput { assemblies: assemblies.into_iter().map(|(a, _, list)| (a, list)).collect() })
 }
+
+/// A plan file as a sequence, for drawing: each action's option is looked up by grasp.
+/// Only the first copy of each subassembly is kept (copies are built alike).
+pub fn sequence_from_doc(model: &Model, doc: &PlanDoc) -> Result<Sequence, Vec<String>> {
+    let input = plan_input(model, doc)?;
+    let mut assemblies: Vec<crate::sequence::AssemblyPlan> = Vec::new();
+    for (assembly, actions) in input.assemblies {
+        if assemblies.iter().any(|a| a.assembly == assembly) {
+            continue;
+        }
+        let actions = actions
+            .into_iter()
+            .map(|(instance, grasp)| crate::sequence::Action {
+                instance,
+                option: usize::MAX,
+                grasp,
+                fallback: model.grasp(grasp).fallback,
+            })
+            .collect();
+        assemblies.push(crate::sequence::AssemblyPlan { assembly, actions });
+    }
+    Ok(Sequence {
+        assemblies,
+        infeasible: Vec::new(),
+        sequencer: "file",
+        optimal: false,
+        budget_exhausted: false,
+        nodes: 0,
+    })
+}
