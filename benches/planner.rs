@@ -24,7 +24,7 @@ fn planner(c: &mut Criterion) {
                 let root = checked.model.root.expect("root");
                 let geometry = asmc::geometry::build(&checked.model, root, &FsWorld, &mut diagnostics);
                 let graph = asmc::graph::build(&checked.model, &geometry);
-                asmc::sequence::sequence(&checked.model, &geometry, &graph, &which)
+                asmc::sequence::sequence(&checked.model, &geometry, &graph, &which, false)
             });
         });
         let planned = {
@@ -39,6 +39,8 @@ fn planner(c: &mut Criterion) {
                 .iter()
                 .map(|a| (a.assembly, a.actions.iter().map(|x| (x.instance, x.grasp)).collect()))
                 .collect(),
+            relax_steps: false,
+            crossings: Vec::new(),
         };
         group.bench_with_input(BenchmarkId::new("verify", parts), &parts, |b, _| {
             b.iter(|| asmc::verify::verify(&again.model, &planned.analyzed.geometry, &input));

@@ -128,12 +128,23 @@ pub struct Planned {
 /// Geometry, graph, sequence and verification. Infeasible steps and (never expected)
 /// verification failures become diagnostics; `None` when there is nothing valid to write.
 pub fn plan(world: &dyn World, checked: &mut Checked, sequencer: Option<crate::model::Sequencer>) -> Option<Planned> {
+    let relax = checked.model.plan.relax_steps;
+    plan_with(world, checked, sequencer, relax)
+}
+
+/// [`plan`] with `relax_steps` given explicitly (the CLI's `--relax-steps`).
+pub fn plan_with(
+    world: &dyn World,
+    checked: &mut Checked,
+    sequencer: Option<crate::model::Sequencer>,
+    relax: bool,
+) -> Option<Planned> {
     let analyzed = analyze(world, checked)?;
     if checked.has_errors() {
         return None;
     }
     let which = sequencer.unwrap_or_else(|| checked.model.plan.sequencer.clone());
-    let sequence = crate::sequence::sequence(&checked.model, &analyzed.geometry, &analyzed.graph, &which);
+    let sequence = crate::sequence::sequence(&checked.model, &analyzed.geometry, &analyzed.graph, &which, relax);
     let model = &checked.model;
     let mut diagnostics: Vec<Diagnostic> =
         sequence.infeasible.iter().map(|inf| infeasible_diagnostic(model, inf)).collect();
@@ -143,6 +154,16 @@ pub fn plan(world: &dyn World, checked: &mut Checked, sequencer: Option<crate::m
                 .assemblies
                 .iter()
                 .map(|a| (a.assembly, a.actions.iter().map(|x| (x.instance, x.grasp)).collect()))
+                .collect(),
+            relax_steps: relax,
+            crossings: sequence
+                .assemblies
+                .iter()
+                .flat_map(|a| {
+                    let order: Vec<usize> = a.actions.iter().map(|x| x.instance).collect();
+                    crate::sequence::crossings(model, a.assembly, &order)
+                })
+                .map(|c| (c.assembly, c.instance))
                 .collect(),
         };
         diagnostics.extend(crate::verify::verify(model, &analyzed.geometry, &input));

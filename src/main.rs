@@ -83,6 +83,10 @@ enum Command {
         /// Override the file's sequencer.
         #[arg(long, value_enum)]
         sequencer: Option<SequencerArg>,
+        /// Let parts move across step boundaries where the steps make the build
+        /// impossible (also `relax_steps` in the file's `plan`); the plan lists every crossing.
+        #[arg(long)]
+        relax_steps: bool,
         /// Stop after sequencing (motion planning is not part of this release yet, so this
         /// is what compile does either way).
         #[arg(long)]
@@ -134,8 +138,18 @@ fn main() -> ExitCode {
     let code = match cli.command {
         Command::Check { files, message_format } => check(&files, message_format),
         Command::Fmt { files, check } => fmt(&files, check),
-        Command::Compile { file, output, emit, assembly, sequencer, no_motion: _, timings, message_format } => {
-            let options = CompileOptions { emit, assembly, sequencer, timings };
+        Command::Compile {
+            file,
+            output,
+            emit,
+            assembly,
+            sequencer,
+            relax_steps,
+            no_motion: _,
+            timings,
+            message_format,
+        } => {
+            let options = CompileOptions { emit, assembly, sequencer, relax_steps, timings };
             compile(&file, output.as_deref(), &options, message_format)
         }
         Command::Verify { file, plan, assembly, message_format } => {
@@ -269,6 +283,7 @@ struct CompileOptions {
     emit: Emit,
     assembly: Option<String>,
     sequencer: Option<SequencerArg>,
+    relax_steps: bool,
     timings: Option<PathBuf>,
 }
 
@@ -310,7 +325,8 @@ fn compile(file: &Path, output: Option<&Path>, options: &CompileOptions, format:
                 (SequencerArg::Exact, exact @ asmc::model::Sequencer::Exact { .. }) => exact.clone(),
                 (SequencerArg::Exact, asmc::model::Sequencer::Greedy) => asmc::model::PlanSettings::default().sequencer,
             });
-            let planned = driver::plan(&world, &mut checked, sequencer);
+            let relax = options.relax_steps || checked.model.plan.relax_steps;
+            let planned = driver::plan_with(&world, &mut checked, sequencer, relax);
             report(&checked, &extra, format);
             let Some(planned) = planned else { return EXIT_INPUT };
             let total = started.elapsed().as_secs_f64();

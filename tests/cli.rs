@@ -245,3 +245,33 @@ fn render_draws_one_panel_per_action_and_marks_fallbacks() {
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     assert_eq!(std::fs::read_to_string(&from_file).expect("svg"), text);
 }
+
+#[test]
+fn relax_steps_crosses_a_step_boundary_and_lists_it() {
+    let input = "tests/ui/infeasible_later_supporter.asm";
+    let strict = asmc(&["compile", input]);
+    assert_eq!(strict.status.code(), Some(1));
+    assert!(stderr(&strict).contains("E0801"));
+    let dir = tempfile::tempdir().expect("tempdir");
+    let plan = dir.path().join("plan.json");
+    let plan_path = plan.to_str().expect("utf-8");
+    let relaxed = asmc(&["compile", input, "--relax-steps", "-o", plan_path]);
+    assert_eq!(relaxed.status.code(), Some(0), "{}", stderr(&relaxed));
+    let doc: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&plan).expect("plan")).expect("JSON");
+    let order: Vec<&str> =
+        doc["actions"].as_array().expect("actions").iter().map(|a| a["part"].as_str().expect("part")).collect();
+    assert_eq!(order, ["lower", "upper"]);
+    let crossings = doc["crossings"].as_array().expect("crossings");
+    assert_eq!(crossings.len(), 1);
+    assert_eq!(crossings[0]["part"], "lower");
+    assert_eq!(crossings[0]["step"], 2);
+    assert_eq!(crossings[0]["before_step"], 1);
+    // The verifier accepts a listed crossing and rejects the same order without the list.
+    assert_eq!(asmc(&["verify", input, plan_path]).status.code(), Some(0));
+    let mut unlisted = doc.clone();
+    unlisted["crossings"] = serde_json::json!([]);
+    std::fs::write(&plan, unlisted.to_string()).expect("write");
+    let out = asmc(&["verify", input, plan_path]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(stderr(&out).contains("E0802"));
+}

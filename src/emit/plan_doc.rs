@@ -20,8 +20,22 @@ pub struct PlanDoc {
     #[serde(default)]
     pub assembly_pose: Option<PoseDoc>,
     pub actions: Vec<ActionDoc>,
+    /// With `relax_steps`: parts placed before a part of an earlier step.
+    #[serde(default)]
+    pub crossings: Vec<CrossingDoc>,
     #[serde(default)]
     pub stats: Option<StatsDoc>,
+}
+
+#[derive(Serialize, Deserialize)]
+pub struct CrossingDoc {
+    pub assembly: String,
+    /// As in `actions[].part`.
+    pub part: String,
+    /// The part's own 1-based step.
+    pub step: usize,
+    /// The earliest (1-based) earlier step not yet finished when it was placed.
+    pub before_step: usize,
 }
 
 #[derive(Serialize, Deserialize)]
@@ -75,8 +89,9 @@ fn round(v: f64) -> f64 {
 
 pub fn plan_doc(model: &Model, geometry: &Geometry, sequence: &Sequence, sources: &SourceMap, source: &str) -> PlanDoc {
     let mut actions = Vec::new();
+    let mut crossings = Vec::new();
     let root = model.root.expect("a plan has a root");
-    flatten(model, geometry, sequence, sources, root, "", &mut actions);
+    flatten(model, geometry, sequence, sources, root, "", &mut actions, &mut crossings);
     PlanDoc {
         format: "asmc-plan".to_string(),
         version: 1,
@@ -91,9 +106,11 @@ pub fn plan_doc(model: &Model, geometry: &Geometry, sequence: &Sequence, sources
             nodes: sequence.nodes,
         }),
         actions,
+        crossings,
     }
 }
 
+#[allow(clippy::too_many_arguments)]
 fn flatten(
     model: &Model,
     geometry: &Geometry,
@@ -102,16 +119,26 @@ fn flatten(
     id: AssemblyId,
     prefix: &str,
     out: &mut Vec<ActionDoc>,
+    crossings: &mut Vec<CrossingDoc>,
 ) {
     let (Some(plan), Some(geo)) = (sequence.get(id), geometry.get(id)) else { return };
     let assembly = model.assembly(id);
+    let order: Vec<usize> = plan.actions.iter().map(|a| a.instance).collect();
+    for c in crate::sequence::crossings(model, id, &order) {
+        crossings.push(CrossingDoc {
+            assembly: assembly.name.clone(),
+            part: format!("{prefix}{}", assembly.instances[c.instance].name),
+            step: c.step + 1,
+            before_step: c.before_step + 1,
+        });
+    }
     for action in &plan.actions {
         let instance = &assembly.instances[action.instance];
         let name = format!("{prefix}{}", instance.name);
         let (kind, part_type) = match instance.kind {
             InstanceKind::Part(t) => ("part", model.part_type(t).name.clone()),
             InstanceKind::Subassembly(s) => {
-                flatten(model, geometry, sequence, sources, s, &format!("{name}."), out);
+                flatten(model, geometry, sequence, sources, s, &format!("{name}."), out, crossings);
                 ("subassembly", model.assembly(s).name.clone())
             }
         };
@@ -198,7 +225,23 @@ pub fn plan_input(model: &Model, doc: &PlanDoc) -> Result<PlanInput, Vec<String>
     if !errors.is_empty() {
         return Err(errors);
     }
-    Ok(PlanInput { assemblies: assemblies.into_iter().map(|(a, _, list)| (a, list)).collect() })
+    let mut crossings = Vec::new();
+    for c in &doc.crossings {
+        let id = model.assemblies.iter().position(|a| a.name == c.assembly).map(|i| AssemblyId(i as u32));
+        let local = c.part.rsplit('.').next().unwrap_or(&c.part);
+        match id.and_then(|id| model.assembly(id).instances.iter().position(|i| i.name == local).map(|i| (id, i))) {
+            Some(found) => crossings.push(found),
+            None => errors.push(format!("crossing: no part `{}` in `{}`", c.part, c.assembly)),
+        }
+    }
+    if !errors.is_empty() {
+        return Err(errors);
+    }
+    Ok(PlanInput {
+        assemblies: assemblies.into_iter().map(|(a, _, list)| (a, list)).collect(),
+        relax_steps: !doc.crossings.is_empty(),
+        crossings,
+    })
 }
 
 /// A plan file as a sequence, for drawing: each action's option is looked up by grasp.

@@ -65,7 +65,38 @@ impl Sequence {
     }
 }
 
-pub fn sequence(model: &Model, geometry: &Geometry, graph: &Graph, which: &Sequencer) -> Sequence {
+/// How many following steps an impossible step may be merged with under `relax_steps`.
+const MAX_MERGED_STEPS: usize = 3;
+
+/// A part placed before a part of an earlier step (only with `relax_steps`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Crossing {
+    pub assembly: AssemblyId,
+    pub instance: usize,
+    /// The part's own step and the earliest earlier step still unfinished when it was placed.
+    pub step: usize,
+    pub before_step: usize,
+}
+
+/// Every action placed while a part of an earlier step was still to come.
+pub fn crossings(model: &Model, assembly: AssemblyId, order: &[usize]) -> Vec<Crossing> {
+    let instances = &model.assembly(assembly).instances;
+    let mut out = Vec::new();
+    // The smallest step among the parts placed after each position.
+    let mut later_min = vec![usize::MAX; order.len() + 1];
+    for k in (0..order.len()).rev() {
+        later_min[k] = later_min[k + 1].min(instances[order[k]].step);
+    }
+    for (k, &i) in order.iter().enumerate() {
+        let step = instances[i].step;
+        if later_min[k + 1] < step {
+            out.push(Crossing { assembly, instance: i, step, before_step: later_min[k + 1] });
+        }
+    }
+    out
+}
+
+pub fn sequence(model: &Model, geometry: &Geometry, graph: &Graph, which: &Sequencer, relax: bool) -> Sequence {
     let started = Instant::now();
     let mut budget = search::Budget::new(which, started);
     let mut out = Sequence {
@@ -83,15 +114,33 @@ pub fn sequence(model: &Model, geometry: &Geometry, graph: &Graph, which: &Seque
         let mut actions = Vec::new();
         let mut placed = vec![false; geo.parts.len()];
         let assembly = model.assembly(geo.assembly);
-        for (step_index, step) in assembly.steps.iter().enumerate() {
+        let mut step_index = 0;
+        while step_index < assembly.steps.len() {
+            let step = &assembly.steps[step_index];
             let problem = search::StepProblem::new(model, geo, g, &step.members, &placed);
-            match problem.solve(model, which, &mut budget) {
-                Ok(solution) => {
+            let mut outcome = problem.solve(model, which, &mut budget).map(|solution| (solution, 1));
+            // Where the instructions themselves make a step impossible, try it together
+            // with the next steps, if allowed.
+            if outcome.is_err() && relax {
+                let mut merged = step.members.clone();
+                for extra in 1..=MAX_MERGED_STEPS {
+                    let Some(next) = assembly.steps.get(step_index + extra) else { break };
+                    merged.extend(&next.members);
+                    let problem = search::StepProblem::new(model, geo, g, &merged, &placed);
+                    if let Ok(solution) = problem.solve(model, which, &mut budget) {
+                        outcome = Ok((solution, extra + 1));
+                        break;
+                    }
+                }
+            }
+            match outcome {
+                Ok((solution, steps_used)) => {
                     out.optimal &= solution.optimal;
                     for action in solution.actions {
                         placed[action.instance] = true;
                         actions.push(action);
                     }
+                    step_index += steps_used;
                 }
                 Err(parts) => {
                     let minimal = parts.1;
@@ -102,10 +151,9 @@ pub fn sequence(model: &Model, geometry: &Geometry, graph: &Graph, which: &Seque
                         parts: parts.0,
                         minimal,
                     });
-                    // Later steps are still sequenced, as if this step had been built.
-                    for &m in &step.members {
-                        placed[m] = true;
-                    }
+                    // What follows depends on this step: sequencing it would only report
+                    // the same problem again.
+                    break;
                 }
             }
         }

@@ -11,6 +11,10 @@ use crate::model::{AssemblyId, GraspId, Model};
 /// grasp)` in order.
 pub struct PlanInput {
     pub assemblies: Vec<(AssemblyId, Vec<(usize, GraspId)>)>,
+    /// Parts may be placed before parts of earlier steps, if each is listed here as
+    /// `(assembly, instance)`.
+    pub relax_steps: bool,
+    pub crossings: Vec<(AssemblyId, usize)>,
 }
 
 pub fn verify(model: &Model, geometry: &Geometry, plan: &PlanInput) -> Vec<Diagnostic> {
@@ -32,13 +36,21 @@ pub fn verify(model: &Model, geometry: &Geometry, plan: &PlanInput) -> Vec<Diagn
             continue;
         }
         for actions in copies {
-            verify_assembly(model, geo, actions, &mut out);
+            let listed: Vec<usize> =
+                plan.crossings.iter().filter(|(a, _)| *a == geo.assembly).map(|(_, i)| *i).collect();
+            verify_assembly(model, geo, actions, plan.relax_steps.then_some(&listed), &mut out);
         }
     }
     out
 }
 
-fn verify_assembly(model: &Model, geo: &AssemblyGeometry, actions: &[(usize, GraspId)], out: &mut Vec<Diagnostic>) {
+fn verify_assembly(
+    model: &Model,
+    geo: &AssemblyGeometry,
+    actions: &[(usize, GraspId)],
+    crossings: Option<&Vec<usize>>,
+    out: &mut Vec<Diagnostic>,
+) {
     let assembly = model.assembly(geo.assembly);
     let n = assembly.instances.len();
     let mut placed = vec![false; n];
@@ -56,7 +68,7 @@ fn verify_assembly(model: &Model, geo: &AssemblyGeometry, actions: &[(usize, Gra
             ));
             continue;
         }
-        if instance.step < last_step {
+        if instance.step < last_step && crossings.is_none() {
             out.push(violation(
                 format!(
                     "`{}` (step {}) is placed after a part of step {}",
@@ -136,6 +148,49 @@ fn verify_assembly(model: &Model, geo: &AssemblyGeometry, actions: &[(usize, Gra
             }
         }
         placed[i] = true;
+    }
+    // With relaxed steps, every part placed while a part of an earlier step was still to
+    // come must be listed as a crossing, and nothing else may be.
+    if let Some(listed) = crossings {
+        let mut later_min = usize::MAX;
+        let mut found = Vec::new();
+        for &(i, _) in actions.iter().rev() {
+            if later_min < assembly.instances[i].step {
+                found.push(i);
+            }
+            later_min = later_min.min(assembly.instances[i].step);
+        }
+        for &i in &found {
+            if !listed.contains(&i) {
+                let instance = &assembly.instances[i];
+                out.push(
+                    Diagnostic::new(
+                        Code::PlanInvalid,
+                        instance.span,
+                        format!(
+                            "`{}` is placed before a part of an earlier step, but the plan does not list the crossing",
+                            instance.name
+                        ),
+                    )
+                    .label("unlisted step crossing")
+                    .help("list it in `crossings`, or keep the step order"),
+                );
+            }
+        }
+        for &i in listed {
+            if !found.contains(&i) {
+                let instance = &assembly.instances[i];
+                out.push(
+                    Diagnostic::new(
+                        Code::PlanInvalid,
+                        instance.span,
+                        format!("the plan lists `{}` as a step crossing, but it is not one", instance.name),
+                    )
+                    .label("listed crossing that does not happen")
+                    .help("remove it from `crossings`"),
+                );
+            }
+        }
     }
     let position: Vec<Option<usize>> = {
         let mut pos = vec![None; n];
