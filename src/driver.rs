@@ -180,19 +180,29 @@ fn infeasible_diagnostic(model: &crate::model::Model, inf: &crate::sequence::Inf
     let names: Vec<String> = inf.parts.iter().map(|(i, _)| format!("`{}`", assembly.instances[*i].name)).collect();
     let (first, why) = &inf.parts[0];
     let proved = if inf.minimal { "" } else { " (not proved minimal)" };
-    let mut d = Diagnostic::new(
-        Code::NoValidOrder,
-        assembly.instances[*first].span,
+    let message = if inf.greedy {
+        format!(
+            "the greedy sequencer found no order for step {}{step_name} of `{}`: it is stuck on {}",
+            inf.step + 1,
+            assembly.name,
+            names.join(", ")
+        )
+    } else {
         format!(
             "step {}{step_name} of `{}` cannot be built: no order places {}{proved}",
             inf.step + 1,
             assembly.name,
             names.join(", ")
-        ),
-    )
-    .label(why.clone());
+        )
+    };
+    let mut d = Diagnostic::new(Code::NoValidOrder, assembly.instances[*first].span, message).label(why.clone());
     for (i, why) in &inf.parts[1..] {
         d = d.with_secondary(assembly.instances[*i].span, why.clone());
+    }
+    if inf.greedy {
+        return d.help(
+            "greedy takes the parts in file order without search; the exact sequencer (`sequencer exact`, the default) may find an order",
+        );
     }
     let has_before = assembly.before.iter().any(|b| inf.parts.iter().any(|(i, _)| *i == b.first || *i == b.then));
     let help = if has_before {

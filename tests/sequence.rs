@@ -10,7 +10,7 @@ use std::path::Path;
 use proptest::prelude::*;
 
 use asmc::diag::{self, Code, Diagnostic, Severity};
-use asmc::driver::{self, Checked, Planned};
+use asmc::driver::{self, Analyzed, Checked, Planned};
 use asmc::graph::EdgeKind;
 use asmc::model::Sequencer;
 use asmc::source::FsWorld;
@@ -182,12 +182,15 @@ fn greedy_fails_where_exact_finds_an_order_without_fallbacks() {
     let e0801: Vec<&Diagnostic> = greedy.checked.diagnostics.iter().filter(|d| d.code == Code::NoValidOrder).collect();
     assert_eq!(e0801.len(), 1, "{}", render(&greedy.checked, std::iter::empty()));
     assert!(e0801[0].message.contains("`mid`"), "{}", e0801[0].message);
-    assert!(e0801[0].message.contains("not proved minimal"), "greedy proves nothing: {}", e0801[0].message);
+    assert!(e0801[0].message.contains("greedy sequencer found no order"), "greedy proves nothing: {}", e0801[0].message);
 
     let exact = compile("ring.asm", &text, Some(exact()));
     let order = exact.order();
     assert_eq!(exact.fallbacks(), 0, "{order:?}");
-    assert_eq!(order[0].0, "mid", "only `mid` first leaves every brick a pinch: {order:?}");
+    // `mid` keeps a pinch only if it comes before both of its neighbours on one axis.
+    let pos = |name: &str| order.iter().position(|(p, _, _)| p == name).expect(name);
+    let before = |a: &str, b: &str| pos("mid") < pos(a) && pos("mid") < pos(b);
+    assert!(before("west", "east") || before("north", "south"), "{order:?}");
     assert!(exact.plan().sequence.optimal);
 }
 
@@ -258,7 +261,8 @@ assembly ring in pinch_only at (450 mm, 0, 0) {{
 // ---------------------------------------------------------------------------------------
 // 3. Optimality oracle
 
-/// One step of `rows` x `cols` 2x2 bricks, packed (columns along x, rows along y).
+/// One step of `rows` x `cols` 2x2 bricks, packed (columns along x, rows along y), in
+/// the std workbench (pinch_x, pinch_y, and `top` as the fallback).
 fn packed_layer(rows: usize, cols: usize) -> String {
     let mut out = String::from(
         "use std::lego::brick_2x2\nuse std::cells::workbench\n\nassembly layer in workbench at (450 mm, 0, 0) {\n    grid (1 stud, 1 stud, 1 plate)\n    step \"layer\" {\n",
@@ -274,66 +278,92 @@ fn packed_layer(rows: usize, cols: usize) -> String {
     out
 }
 
-/// The fewest fallbacks over all orders of one step, by exhaustive search over placed
-/// sets, from the compiler's graph alone: option `g` of `b` is free while no brick its
-/// `grasp` edges point to is placed; a brick uses a fallback iff no non-fallback option
-/// is free. `None` if some set of bricks cannot be completed.
-fn oracle(checked: &Checked, planned: &Planned) -> Option<u32> {
+/// The fewest fallbacks over all orders of a one-step assembly, by exhaustive search
+/// over placed sets, from the compiler's graph alone: option `g` of `b` is free while no
+/// brick its `grasp` edges point to is placed; a brick uses a fallback iff no
+/// non-fallback option is free. `None` if no order places every brick.
+fn oracle(checked: &Checked, analyzed: &Analyzed) -> Option<u32> {
     let model = &checked.model;
-    let geo = &planned.analyzed.geometry.assemblies[0];
-    let graph = &planned.analyzed.graph.assemblies[0];
+    let geo = &analyzed.geometry.assemblies[0];
+    let graph = &analyzed.graph.assemblies[0];
     let n = geo.parts.len();
     assert!(n <= 24, "too many bricks for brute force");
-    // Per brick, per usable option: (fallback, mask of bricks it hits).
-    let mut options: Vec<Vec<(bool, u32)>> = geo
-        .parts
-        .iter()
-        .map(|p| p.grasps.iter().map(|o| (model.grasp(o.grasp).fallback, 0u32)).collect())
-        .collect();
+    assert_eq!(model.assembly(geo.assembly).steps.len(), 1, "one step");
+    // Per brick: one (fallback, mask of the bricks it hits) per usable option.
+    let mut options: Vec<Vec<(bool, u32)>> =
+        geo.parts.iter().map(|p| p.grasps.iter().map(|o| (model.grasp(o.grasp).fallback, 0u32)).collect()).collect();
     let mut grasp_edges = 0;
     for e in &graph.edges {
-        if e.kind != EdgeKind::Grasp {
-            continue;
-        }
+        assert!(
+            matches!(e.kind, EdgeKind::Grasp),
+            "a flat layer has only grasp edges (no support, blocks or before): {e:?}"
+        );
         grasp_edges += 1;
         let g = e.grasp.expect("grasp edges name their grasp");
-        let k = geo.parts[e.from].grasps.iter().position(|o| o.grasp == g).expect("edge of a usable option");
+        let k = geo.parts[e.from].grasps.iter().position(|o| o.grasp == g).expect("an edge of a usable option");
         options[e.from][k].1 |= 1 << e.to;
     }
     if n > 1 {
         assert!(grasp_edges > 0, "a packed layer has grasp conflicts");
     }
-    // best[mask] = fewest fallbacks to place the rest once `mask` is placed.
     const UNKNOWN: u8 = u8::MAX;
     const IMPOSSIBLE: u8 = u8::MAX - 1;
-    fn go(mask: u32, n: usize, options: &[Vec<(bool, u32)>], best: &mut [u8]) -> u8 {
-        if mask == (1u32 << n) - 1 {
+    /// Fewest fallbacks to place every brick not in `mask`, memoised in `best`.
+    fn go(mask: u32, full: u32, options: &[Vec<(bool, u32)>], best: &mut [u8]) -> u8 {
+        if mask == full {
             return 0;
         }
         if best[mask as usize] != UNKNOWN {
             return best[mask as usize];
         }
         let mut result = IMPOSSIBLE;
-        for b in 0..n {
+        for (b, opts) in options.iter().enumerate() {
             if mask & (1 << b) != 0 {
                 continue;
             }
-            let free: Vec<bool> = options[b].iter().filter(|(_, hits)| hits & mask == 0).map(|(f, _)| *f).collect();
-            if free.is_empty() {
+            let (mut any_free, mut pinch_free) = (false, false);
+            for &(fallback, hits) in opts {
+                if hits & mask == 0 {
+                    any_free = true;
+                    pinch_free |= !fallback;
+                }
+            }
+            if !any_free {
                 continue;
             }
-            let fallback = !free.iter().any(|f| !f) as u8;
-            let rest = go(mask | (1 << b), n, options, best);
+            let rest = go(mask | (1 << b), full, options, best);
             if rest != IMPOSSIBLE {
-                result = result.min(rest + fallback);
+                result = result.min(rest + !pinch_free as u8);
             }
         }
         best[mask as usize] = result;
         result
     }
+    let full = ((1u64 << n) - 1) as u32;
     let mut best = vec![UNKNOWN; 1usize << n];
-    let r = go(0, n, &options, &mut best);
+    let r = go(0, full, &options, &mut best);
     (r != IMPOSSIBLE).then_some(r as u32)
+}
+
+/// The oracle's optimum for a packed layer, and the exact sequencer's result on it.
+fn oracle_and_exact(rows: usize, cols: usize) -> (u32, Outcome) {
+    let text = packed_layer(rows, cols);
+    let outcome = compile("layer.asm", &text, Some(exact()));
+    let oracle = oracle(&outcome.checked, &outcome.plan().analyzed).expect("a packed layer is buildable");
+    (oracle, outcome)
+}
+
+fn assert_exact_is_optimal(rows: usize, cols: usize) -> u32 {
+    let started = std::time::Instant::now();
+    let (oracle, outcome) = oracle_and_exact(rows, cols);
+    let planned = outcome.plan();
+    let got = planned.sequence.fallbacks() as u32;
+    eprintln!("{rows}x{cols}: oracle {oracle}, exact {got} ({:.2?})", started.elapsed());
+    assert_eq!(got, oracle, "{rows}x{cols}: {:?}", outcome.order());
+    assert!(planned.sequence.optimal, "{rows}x{cols} is proved optimal");
+    assert!(!planned.sequence.budget_exhausted, "{rows}x{cols}");
+    assert_eq!(planned.sequence.assemblies[0].actions.len(), rows * cols);
+    oracle
 }
 
 #[test]
@@ -341,20 +371,307 @@ fn exact_matches_brute_force_on_packed_layers() {
     let mut table = Vec::new();
     for rows in 1..=4 {
         for cols in 1..=5 {
-            let text = packed_layer(rows, cols);
-            let started = std::time::Instant::now();
-            let outcome = compile("layer.asm", &text, Some(exact()));
-            let planned = outcome.plan();
-            let t1 = started.elapsed();
-            let oracle = oracle(&outcome.checked, planned).expect("a packed layer is buildable");
-            eprintln!("compile {:?}, oracle {:?}", t1, started.elapsed() - t1);
-            let got = planned.sequence.fallbacks() as u32;
-            eprintln!("{rows}x{cols}: oracle {oracle}, exact {got}, {:?}", started.elapsed());
-            table.push(((rows, cols), oracle));
-            assert_eq!(got, oracle, "{rows}x{cols}: {:?}", outcome.order());
-            assert!(planned.sequence.optimal, "{rows}x{cols} is proved optimal");
-            assert!(!planned.sequence.budget_exhausted);
+            if (rows, cols) == (4, 5) {
+                continue; // its own test, below
+            }
+            table.push(((rows, cols), assert_exact_is_optimal(rows, cols)));
         }
     }
-    eprintln!("{table:?}");
+    eprintln!("optimum per rows x cols: {table:?}");
+    // Sanity of the oracle itself: one row or one column always has a free pinch across
+    // it; two bricks side by side cannot both keep the pinch along their joint, and the
+    // last of a 2x2 block has a neighbour placed on both axes.
+    let at = |r: usize, c: usize| table.iter().find(|(k, _)| *k == (r, c)).expect("measured").1;
+    for k in 1..=5 {
+        assert_eq!(at(1, k), 0);
+    }
+    for k in 1..=4 {
+        assert_eq!(at(k, 1), 0);
+    }
+    assert_eq!(at(2, 2), 1);
+    // Transposing the layer swaps the pinches: the same optimum.
+    for r in 1..=4 {
+        for c in 1..=4 {
+            assert_eq!(at(r, c), at(c, r), "{r}x{c}");
+        }
+    }
+}
+
+#[test]
+fn brute_force_optimum_of_a_4x5_layer_is_4() {
+    // "A pinch needs both neighbours on its axis free": 4 presses for 4 x 5 bricks.
+    let text = packed_layer(4, 5);
+    let mut checked = checked("layer.asm", &text);
+    let analyzed = driver::analyze(&FsWorld, &mut checked).expect("a root");
+    assert!(errors(&checked).is_empty(), "{}", render(&checked, std::iter::empty()));
+    assert_eq!(analyzed.geometry.assemblies[0].parts.len(), 20);
+    // Each brick's pinch_x hits its neighbours along x, pinch_y those along y; `top`
+    // hits nothing: 2 * (4 * 4) + 2 * (3 * 5) grasp edges.
+    assert_eq!(analyzed.graph.assemblies[0].edges.len(), 2 * 4 * 4 + 2 * 3 * 5);
+    assert_eq!(oracle(&checked, &analyzed), Some(4));
+}
+
+#[test]
+fn exact_is_optimal_on_a_4x5_layer() {
+    assert_eq!(assert_exact_is_optimal(4, 5), 4);
+}
+
+// ---------------------------------------------------------------------------------------
+// 4. Random LEGO stacks
+
+/// Bricks of std::lego: name, studs along x, studs along y (unrotated).
+const BRICKS: [(&str, usize, usize); 7] = [
+    ("brick_1x1", 1, 1),
+    ("brick_1x2", 2, 1),
+    ("brick_1x3", 3, 1),
+    ("brick_1x4", 4, 1),
+    ("brick_2x2", 2, 2),
+    ("brick_2x3", 3, 2),
+    ("brick_2x4", 4, 2),
+];
+/// The base plate is 8 x 8 studs; bricks go up to this many courses high.
+const SIDE: usize = 8;
+const COURSES: usize = 3;
+
+/// A candidate brick: kind, turned a quarter turn, stud corner (taken modulo the room).
+type Candidate = (usize, bool, usize, usize);
+
+/// An `.asm` stack from candidates, step by step: a brick goes where the courses under
+/// its whole footprint are already filled (a height map in studs), so bodies never
+/// overlap and every brick rests fully on the plate or on bricks of its own or an
+/// earlier step. Candidates that do not fit are skipped. Returns the text and the number
+/// of bricks.
+fn lego_stack(steps: &[Vec<Candidate>]) -> (String, usize) {
+    let mut uses: Vec<&str> = vec!["plate_8x8"];
+    uses.extend(BRICKS.iter().map(|b| b.0));
+    let mut out = format!(
+        "use std::lego::{{{}}}\nuse std::cells::workbench\n\nassembly stack in workbench at (450 mm, 0, 0) {{\n    grid (1 stud, 1 stud, 1 plate)\n    step \"base\" {{\n        base: plate_8x8 at (0, 0) level 0\n    }}\n",
+        uses.join(", ")
+    );
+    let mut height = [[0usize; SIDE]; SIDE];
+    let mut count = 0;
+    for (s, step) in steps.iter().enumerate() {
+        let mut body = String::new();
+        for &(kind, turned, x, y) in step {
+            let (name, nx, ny) = BRICKS[kind];
+            let (fx, fy) = if turned { (ny, nx) } else { (nx, ny) };
+            let (x0, y0) = (x % (SIDE - fx + 1), y % (SIDE - fy + 1));
+            let course = height[x0][y0];
+            let flat = (x0..x0 + fx).all(|i| (y0..y0 + fy).all(|j| height[i][j] == course));
+            if !flat || course >= COURSES {
+                continue;
+            }
+            for column in &mut height[x0..x0 + fx] {
+                for h in &mut column[y0..y0 + fy] {
+                    *h += 1;
+                }
+            }
+            let cx = x0 as f64 + fx as f64 / 2.0 - SIDE as f64 / 2.0;
+            let cy = y0 as f64 + fy as f64 / 2.0 - SIDE as f64 / 2.0;
+            let rot = if turned { " rot 90 deg" } else { "" };
+            let _ = writeln!(body, "        k{count}: {name} at ({cx}, {cy}) level {}{rot}", 1 + 3 * course);
+            count += 1;
+        }
+        if !body.is_empty() {
+            let _ = write!(out, "    step \"s{}\" {{\n{body}    }}\n", s + 1);
+        }
+    }
+    out.push_str("}\n");
+    (out, count)
+}
+
+fn candidates() -> impl Strategy<Value = Vec<Vec<Candidate>>> {
+    let brick = (0..BRICKS.len(), any::<bool>(), 0..SIDE, 0..SIDE);
+    prop::collection::vec(prop::collection::vec(brick, 1..=6), 1..=4)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, failure_persistence: None, ..ProptestConfig::default() })]
+
+    #[test]
+    fn random_stacks_plan_verify_and_are_deterministic(steps in candidates()) {
+        let (text, bricks) = lego_stack(&steps);
+        let exact1 = compile("stack.asm", &text, Some(exact()));
+        // `plan` verifies: a plan comes back only if the verifier accepts it.
+        prop_assert!(exact1.planned.is_some(), "no plan for\n{text}\n{}", render(&exact1.checked, std::iter::empty()));
+        prop_assert!(errors(&exact1.checked).is_empty(), "{}", render(&exact1.checked, std::iter::empty()));
+        let sequence = &exact1.plan().sequence;
+        prop_assert_eq!(sequence.assemblies[0].actions.len(), bricks + 1);
+        prop_assert!(sequence.optimal, "small steps are solved exactly:\n{}", text);
+        // The plate is too wide for the gripper: pressed, always.
+        prop_assert_eq!(&exact1.order()[0], &("base".to_string(), "top".to_string(), true));
+
+        let greedy = compile("stack.asm", &text, Some(Sequencer::Greedy));
+        if greedy.planned.is_some() {
+            prop_assert!(
+                exact1.fallbacks() <= greedy.fallbacks(),
+                "exact {} > greedy {} on\n{}", exact1.fallbacks(), greedy.fallbacks(), text
+            );
+        }
+
+        let exact2 = compile("stack.asm", &text, Some(exact()));
+        prop_assert!(exact1.plan_json("stack.asm") == exact2.plan_json("stack.asm"), "plan JSON differs between runs:\n{}", text);
+    }
+}
+
+#[test]
+fn lego_stack_generator_stacks_bricks() {
+    // The generator itself: a 2x4 on the plate, a 2x2 on it, one that would overhang
+    // (skipped), and a 1x1 on the plate in the next step.
+    let (text, bricks) =
+        lego_stack(&[vec![(6, false, 0, 0), (4, false, 0, 0), (4, false, 3, 0)], vec![(0, false, 7, 7)]]);
+    assert_eq!(bricks, 3, "{text}");
+    assert!(text.contains("k0: brick_2x4 at (-2, -3) level 1\n"), "{text}");
+    assert!(text.contains("k1: brick_2x2 at (-3, -3) level 4\n"), "{text}");
+    assert!(text.contains("k2: brick_1x1 at (3.5, 3.5) level 1\n"), "{text}");
+    let outcome = compile("stack.asm", &text, Some(exact()));
+    assert_eq!(outcome.order().len(), 4);
+}
+
+// ---------------------------------------------------------------------------------------
+// 5. Snapshots of the graph and plan documents
+
+/// Compares `actual` with `tests/snapshots/NAME`, or writes it when `ASMC_BLESS` is set.
+fn snapshot(name: &str, actual: &str) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/snapshots").join(name);
+    if std::env::var_os("ASMC_BLESS").is_some() {
+        std::fs::create_dir_all(path.parent().expect("a directory")).expect("create tests/snapshots");
+        std::fs::write(&path, actual).expect("write snapshot");
+        return;
+    }
+    let Ok(expected) = std::fs::read_to_string(&path) else {
+        panic!("{} is missing (ASMC_BLESS=1 to write it)", path.display());
+    };
+    if expected != actual {
+        let first = expected.lines().zip(actual.lines()).position(|(a, b)| a != b).unwrap_or(0);
+        panic!(
+            "{} differs (ASMC_BLESS=1 to update) from line {}:\n--- expected\n{}\n+++ actual\n{}",
+            path.display(),
+            first + 1,
+            expected.lines().skip(first).take(12).collect::<Vec<_>>().join("\n"),
+            actual.lines().skip(first).take(12).collect::<Vec<_>>().join("\n"),
+        );
+    }
+}
+
+fn graph_json(path: &str, text: &str) -> String {
+    let mut checked = checked(path, text);
+    let analyzed = driver::analyze(&FsWorld, &mut checked).expect("a root");
+    assert!(errors(&checked).is_empty(), "{}", render(&checked, std::iter::empty()));
+    let doc = asmc::emit::graph_doc::graph_doc(
+        &checked.model,
+        &analyzed.geometry,
+        &analyzed.graph,
+        &checked.program.sources,
+        path,
+    );
+    to_json(&doc)
+}
+
+fn snapshot_example(name: &str) {
+    let (path, text) = read_example(name);
+    let graph = graph_json(&path, &text);
+    let plan = compile(&path, &text, None).plan_json(&path);
+    for doc in [&graph, &plan] {
+        assert!(!doc.contains(env!("CARGO_MANIFEST_DIR")), "absolute paths in the document");
+        assert!(doc.contains(&format!("\"source\": \"{path}\"")), "the source is `{path}`");
+    }
+    snapshot(&format!("{name}.graph.json"), &graph);
+    snapshot(&format!("{name}.plan.json"), &plan);
+}
+
+#[test]
+fn snapshot_tower() {
+    snapshot_example("tower");
+}
+
+#[test]
+fn snapshot_pyramid() {
+    snapshot_example("pyramid");
+}
+
+// ---------------------------------------------------------------------------------------
+// 6. Determinism, and the examples
+
+#[test]
+fn wall_plan_is_byte_identical_across_runs() {
+    let (path, text) = read_example("wall");
+    let first = compile(&path, &text, None).plan_json(&path);
+    let second = compile(&path, &text, None).plan_json(&path);
+    assert!(first == second, "two compilations of {path} differ");
+    assert!(first.contains("\"sequencer\": \"exact\""));
+    assert_eq!(graph_json(&path, &text), graph_json(&path, &text));
+}
+
+#[test]
+fn examples_plan_with_exact_no_worse_than_greedy() {
+    for name in ["pegs", "pyramid", "tower", "wall"] {
+        let (path, text) = read_example(name);
+        let greedy = compile(&path, &text, Some(Sequencer::Greedy));
+        let exact = compile(&path, &text, Some(exact()));
+        let (g, e) = (greedy.fallbacks(), exact.fallbacks());
+        eprintln!("{name}: greedy {g} fallbacks, exact {e}");
+        assert!(e <= g, "{name}: exact {e} > greedy {g}");
+        assert!(exact.plan().sequence.optimal, "{name}");
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// The verifier and the diagnostics on plans edited by hand, and greedy's failure
+
+/// `outcome`'s plan, as the plan file `asmc verify` reads, with `part` held by `grasp`.
+fn plan_input_with(outcome: &Outcome, part: &str, grasp: &str) -> asmc::verify::PlanInput {
+    let planned = outcome.plan();
+    let model = &outcome.checked.model;
+    let mut doc = asmc::emit::plan_doc::plan_doc(
+        model,
+        &planned.analyzed.geometry,
+        &planned.sequence,
+        &outcome.checked.program.sources,
+        "plan.asm",
+    );
+    let action = doc.actions.iter_mut().find(|a| a.part == part).expect("an action placing the part");
+    assert_ne!(action.grasp, grasp, "a different grasp");
+    action.grasp = grasp.to_string();
+    asmc::emit::plan_doc::plan_input(model, &doc).expect("names resolve")
+}
+
+#[test]
+fn verifier_rejects_a_grasp_whose_tool_hits_a_fixture() {
+    let (path, text) = read_example("wall");
+    let outcome = compile(&path, &text, Some(exact()));
+    // The geometry drops `pinch_y` for every wall part ("the tool hits fence").
+    let geo = &outcome.plan().analyzed.geometry.assemblies[0];
+    assert!(geo.parts.iter().all(|p| !p.dropped.is_empty()));
+    let input = plan_input_with(&outcome, "a1", "std::grasps::pinch_y");
+    let found = asmc::verify::verify(&outcome.checked.model, &outcome.plan().analyzed.geometry, &input);
+    assert!(
+        found.iter().any(|d| d.code == Code::PlanInvalid && d.message.contains("`a1`")),
+        "pinching `a1` along y puts a finger into the fence, yet the plan verifies"
+    );
+}
+
+#[test]
+fn verifier_rejects_a_grasp_the_cell_does_not_offer() {
+    let text = ring(PINCH_ONLY, "pinch_only");
+    let outcome = compile("ring.asm", &text, Some(exact()));
+    // `std::grasps::top` is in the model (its module is loaded) but not in `pinch_only`.
+    let input = plan_input_with(&outcome, "west", "std::grasps::top");
+    let found = asmc::verify::verify(&outcome.checked.model, &outcome.plan().analyzed.geometry, &input);
+    assert!(
+        found.iter().any(|d| d.code == Code::PlanInvalid && d.message.contains("`west`")),
+        "`west` is pressed with `top`, which `pinch_only` does not have, yet the plan verifies"
+    );
+}
+
+#[test]
+fn greedy_failure_is_not_reported_as_proved_infeasible() {
+    let text = ring(PINCH_ONLY, "pinch_only");
+    assert!(compile("ring.asm", &text, Some(exact())).planned.is_some(), "an order exists");
+    let greedy = compile("ring.asm", &text, Some(Sequencer::Greedy));
+    let d = greedy.checked.diagnostics.iter().find(|d| d.code == Code::NoValidOrder).expect("E0801");
+    let said = format!("{} / {}", d.message, d.help.as_deref().unwrap_or(""));
+    // The diagnostic must say that it is the greedy sequencer that found no order (or
+    // point to the exact one), not that no order exists.
+    assert!(said.contains("greedy") || said.contains("exact"), "{said}");
 }

@@ -700,8 +700,7 @@ impl Checker<'_> {
         let props = self.props(decl.body.as_ref(), PROPS, "a robot");
         let urdf = props.required(self, "urdf", span, "this robot", "urdf \"kr5.urdf\"");
         let flange = props.required(self, "flange", span, "this robot", "flange \"flange\"");
-        let home =
-            props.required(self, "home", span, "this robot", "home [0 deg, -90 deg, 90 deg, 0 deg, 0 deg, 0 deg]");
+        let home = props.required(self, "home", span, "this robot", "home [0 deg, 0 deg, 0 deg, 0 deg, 90 deg, 0 deg]");
         let urdf = urdf.and_then(|p| {
             let expr = self.single(&p, "a file path")?;
             let file = self.string(expr, "a URDF file path")?;

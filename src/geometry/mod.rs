@@ -115,6 +115,8 @@ pub struct AssemblyGeometry {
     pub parts: Vec<Placed>,
     /// The parts' bounds, for neighbour queries.
     pub index: GridIndex,
+    /// The cell's table and fixtures in this assembly's frame (the root only).
+    pub obstacles: Vec<(String, Volume)>,
 }
 
 /// Geometry of the root assembly and every subassembly it contains, root first.
@@ -316,7 +318,7 @@ impl Builder<'_> {
         }
         let index = GridIndex::new(parts.iter().map(|p| p.bounds).collect());
         self.supports_and_overlaps(assembly, &mut parts, &index, &obstacles);
-        AssemblyGeometry { assembly: id, parts, index }
+        AssemblyGeometry { assembly: id, parts, index, obstacles }
     }
 
     /// The cell's table and fixtures in the root assembly's frame.

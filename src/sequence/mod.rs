@@ -43,6 +43,8 @@ pub struct Infeasible {
     pub parts: Vec<(usize, String)>,
     /// Whether the set was proved minimal (removing any one part makes the rest buildable).
     pub minimal: bool,
+    /// Only the greedy baseline failed: an order may still exist.
+    pub greedy: bool,
 }
 
 pub struct Sequence {
@@ -145,11 +147,13 @@ pub fn sequence(model: &Model, geometry: &Geometry, graph: &Graph, which: &Seque
                 Err(parts) => {
                     let minimal = parts.1;
                     out.optimal = false;
+                    let greedy = matches!(which, Sequencer::Greedy) && !minimal;
                     out.infeasible.push(Infeasible {
                         assembly: geo.assembly,
                         step: step_index,
                         parts: parts.0,
                         minimal,
+                        greedy,
                     });
                     // What follows depends on this step: sequencing it would only report
                     // the same problem again.

@@ -329,9 +329,26 @@ impl StepProblem {
 
     fn exact(&self, component: &[usize], budget: &mut Budget) -> Exact {
         let bit: HashMap<usize, u32> = component.iter().enumerate().map(|(i, &l)| (l, i as u32)).collect();
+        let mask_of = |locals: &mut dyn Iterator<Item = &usize>| {
+            locals.filter_map(|x| bit.get(x)).fold(0u64, |m, &k| m | (1 << k))
+        };
+        let masks: Vec<Masks> = component
+            .iter()
+            .map(|&l| {
+                let part = &self.parts[l];
+                Masks {
+                    pred: mask_of(&mut part.preds.iter()),
+                    sup: mask_of(&mut part.supporters.iter()),
+                    // A supporter outside the sub-problem (dropped while looking for a
+                    // minimal conflict) counts as there: dropping a part drops its constraints.
+                    supported: part.supported || part.supporters.iter().any(|s| !bit.contains_key(s)),
+                    options: part.options.iter().map(|o| mask_of(&mut o.conflicts.iter())).collect(),
+                }
+            })
+            .collect();
         let full: u64 = if component.len() == 64 { u64::MAX } else { (1u64 << component.len()) - 1 };
-        let mut memo: HashMap<u64, Option<Score>> = HashMap::new();
-        let mut search = Dp { problem: self, component, bit: &bit, memo: &mut memo, budget, out_of_budget: false };
+        let mut memo: Memo = Memo::default();
+        let mut search = Dp { problem: self, component, masks: &masks, memo: &mut memo, budget, out_of_budget: false };
         let best = search.cost_to_go(0, full);
         if search.out_of_budget {
             return Exact::OutOfBudget;
@@ -344,19 +361,10 @@ impl StepProblem {
         while state != full {
             let mut choice: Option<(f64, usize, usize, Score)> = None;
             for (i, &l) in component.iter().enumerate() {
-                if state & (1 << i) != 0 {
-                    continue;
-                }
-                let placed = |x: usize| bit.get(&x).is_some_and(|&k| state & (1 << k) != 0);
-                let present = |x: usize| bit.contains_key(&x);
-                let Some(o) = self.ready(l, &placed, &present) else { continue };
-                let Some(Some(rest)) = memo.get(&(state | (1 << i))).copied().or(Some(if state | (1 << i) == full {
-                    Some(Score::ZERO)
-                } else {
-                    None
-                })) else {
-                    continue;
-                };
+                let Some(o) = masks[i].ready(i, state) else { continue };
+                let next = state | (1 << i);
+                let rest = if next == full { Some(Score::ZERO) } else { memo.get(&next).copied().flatten() };
+                let Some(rest) = rest else { continue };
                 let total = rest.add(&self.parts[l].options[o]);
                 if !total.same(remaining) {
                     continue;
@@ -544,11 +552,50 @@ enum Exact {
     OutOfBudget,
 }
 
+/// One part of a component as bit masks over the component.
+struct Masks {
+    pred: u64,
+    sup: u64,
+    supported: bool,
+    /// Per option, most preferred first: the parts that make it collide if placed.
+    options: Vec<u64>,
+}
+
+impl Masks {
+    /// The option part `i` would use if placed now, if it may be placed now.
+    fn ready(&self, i: usize, state: u64) -> Option<usize> {
+        if state & (1 << i) != 0 || self.pred & !state != 0 || !(self.supported || self.sup & state != 0) {
+            return None;
+        }
+        self.options.iter().position(|&conflicts| conflicts & state == 0)
+    }
+}
+
+/// Placed-set masks are well spread already: a multiply-shift hash is enough.
+#[derive(Default)]
+struct MaskHasher(u64);
+
+impl std::hash::Hasher for MaskHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 = (self.0 ^ b as u64).wrapping_mul(0x100_0000_01b3);
+        }
+    }
+    fn write_u64(&mut self, v: u64) {
+        self.0 = (v ^ (v >> 29)).wrapping_mul(0xbf58_476d_1ce4_e5b9) ^ (v >> 32);
+    }
+}
+
+type Memo = HashMap<u64, Option<Score>, std::hash::BuildHasherDefault<MaskHasher>>;
+
 struct Dp<'a> {
     problem: &'a StepProblem,
     component: &'a [usize],
-    bit: &'a HashMap<usize, u32>,
-    memo: &'a mut HashMap<u64, Option<Score>>,
+    masks: &'a [Masks],
+    memo: &'a mut Memo,
     budget: &'a mut Budget,
     out_of_budget: bool,
 }
@@ -566,16 +613,10 @@ impl Dp<'_> {
             self.out_of_budget = true;
             return None;
         }
-        let bit = self.bit;
-        let placed = |x: usize| bit.get(&x).is_some_and(|&k| state & (1 << k) != 0);
-        let present = |x: usize| bit.contains_key(&x);
         let mut best: Option<Score> = None;
-        for (i, &l) in self.component.iter().enumerate() {
-            if state & (1 << i) != 0 {
-                continue;
-            }
-            let Some(o) = self.problem.ready(l, &placed, &present) else { continue };
-            let opt = &self.problem.parts[l].options[o];
+        for i in 0..self.component.len() {
+            let Some(o) = self.masks[i].ready(i, state) else { continue };
+            let opt = &self.problem.parts[self.component[i]].options[o];
             if let Some(rest) = self.cost_to_go(state | (1 << i), full) {
                 let total = rest.add(opt);
                 if best.is_none_or(|b| total.better(b)) {

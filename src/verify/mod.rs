@@ -116,6 +116,27 @@ fn verify_assembly(
             }
         }
         let local = part.local_bounds;
+        // The grasp must be one the cell offers, for this kind of part.
+        let offered = model
+            .root
+            .and_then(|r| model.assembly(r).placement)
+            .is_some_and(|(cell, _)| model.cell(cell).grasps.contains(&grasp));
+        let applies = match (&model.grasp(grasp).parts, &instance.kind) {
+            (Some(parts), crate::model::InstanceKind::Part(t)) => parts.contains(t),
+            _ => true,
+        };
+        if !offered || !applies {
+            out.push(violation(
+                format!(
+                    "`{}` is held with `{}`, which {}",
+                    instance.name,
+                    model.grasp(grasp).name,
+                    if offered { "does not apply to its part type" } else { "the cell does not offer" }
+                ),
+                "grasp not available",
+                "use one of the cell's grasps",
+            ));
+        }
         match geometry::grasp_option(model, grasp, &local, &instance.pose) {
             Err(reason) => out.push(violation(
                 format!(
@@ -128,6 +149,30 @@ fn verify_assembly(
                 "choose another grasp",
             )),
             Ok(option) => {
+                if option.volume.aabb.min.z < -geometry::TOLERANCE {
+                    out.push(violation(
+                        format!(
+                            "the tool holding `{}` with `{}` reaches below the build surface",
+                            instance.name,
+                            model.grasp(grasp).name
+                        ),
+                        "tool hits the surface",
+                        "choose another grasp",
+                    ));
+                }
+                for (name, obstacle) in &geo.obstacles {
+                    if obstacle.intersects(&option.volume) {
+                        out.push(violation(
+                            format!(
+                                "the tool holding `{}` with `{}` hits the cell's `{name}`",
+                                instance.name,
+                                model.grasp(grasp).name
+                            ),
+                            "tool hits a fixture",
+                            "choose another grasp",
+                        ));
+                    }
+                }
                 for a in near(&option.volume.aabb) {
                     if option.volume.intersects(&geo.parts[a].body) {
                         out.push(
