@@ -115,6 +115,9 @@ pub fn analyze(world: &dyn World, checked: &mut Checked) -> Option<Analyzed> {
     let mut diagnostics = Diagnostics::default();
     let geometry = crate::geometry::build(&checked.model, root, world, &mut diagnostics);
     let graph = crate::graph::build(&checked.model, &geometry);
+    for d in dropped_grasps(&checked.model, &geometry) {
+        diagnostics.push(d);
+    }
     checked.diagnostics.extend(diagnostics.into_sorted());
     Some(Analyzed { geometry, graph })
 }
@@ -214,4 +217,46 @@ fn infeasible_diagnostic(model: &crate::model::Model, inf: &crate::sequence::Inf
         "add a grasp that reaches these parts (a `top` grasp with a press tool reaches parts no pinch can), or change the step".to_string()
     };
     d.help(help)
+}
+
+/// One warning per grasp and reason, naming the parts it can never hold.
+fn dropped_grasps(model: &crate::model::Model, geometry: &crate::geometry::Geometry) -> Vec<Diagnostic> {
+    let mut groups: Vec<((crate::model::AssemblyId, crate::model::GraspId, String), Vec<usize>)> = Vec::new();
+    for geo in &geometry.assemblies {
+        for (i, part) in geo.parts.iter().enumerate() {
+            for (grasp, reason) in &part.dropped {
+                let why = match reason {
+                    crate::geometry::Dropped::TooWide { opening, .. } => {
+                        format!("they are too wide for its {:.1} mm opening", opening * 1e3)
+                    }
+                    crate::geometry::Dropped::AbovePart { .. } => "its contact height is above them".to_string(),
+                    crate::geometry::Dropped::HitsObstacle { name } => format!("the tool hits {name}"),
+                };
+                let key = (geo.assembly, *grasp, why);
+                match groups.iter_mut().find(|(k, _)| *k == key) {
+                    Some((_, parts)) => parts.push(i),
+                    None => groups.push((key, vec![i])),
+                }
+            }
+        }
+    }
+    groups
+        .into_iter()
+        .map(|((assembly, grasp, why), parts)| {
+            let asm = model.assembly(assembly);
+            let count = parts.len();
+            let noun = if count == 1 { "part" } else { "parts" };
+            let mut d = Diagnostic::new(
+                Code::GraspDropped,
+                asm.instances[parts[0]].span,
+                format!("grasp `{}` can never hold {count} {noun} of `{}`: {why}", model.grasp(grasp).name, asm.name),
+            )
+            .label(format!("`{}`", asm.instances[parts[0]].name));
+            for &i in parts.iter().skip(1).take(4) {
+                d = d.with_secondary(asm.instances[i].span, format!("`{}`", asm.instances[i].name));
+            }
+            let more = if count > 5 { format!(" ({} more not shown)", count - 5) } else { String::new() };
+            d.help(format!("the sequencer uses their other grasps{more}"))
+        })
+        .collect()
 }

@@ -163,6 +163,12 @@ codes! {
         "A part's underside is neither on the build surface (z = 0 of its assembly) nor on the \
          top of another part, so it would fall when released. Put it on the surface or on a part.";
 
+    GraspDropped = "W0703", Warning, "grasp never usable on some parts",
+        "A grasp of the cell can never hold these parts, whatever the order: the part is wider \
+         than the gripper opens, the contact height lies above it, or the tool at that grasp \
+         hits a fixture of the cell or the build surface. The sequencer uses the part's other \
+         grasps; if none is left, sequencing reports E0801.";
+
     NoValidOrder = "E0801", Error, "no valid build order",
         "No order of a step's parts, with any choice of grasps, places every part supported, \
          without lowering it through a part already placed and without the tool hitting one. \
