@@ -182,7 +182,11 @@ fn greedy_fails_where_exact_finds_an_order_without_fallbacks() {
     let e0801: Vec<&Diagnostic> = greedy.checked.diagnostics.iter().filter(|d| d.code == Code::NoValidOrder).collect();
     assert_eq!(e0801.len(), 1, "{}", render(&greedy.checked, std::iter::empty()));
     assert!(e0801[0].message.contains("`mid`"), "{}", e0801[0].message);
-    assert!(e0801[0].message.contains("greedy sequencer found no order"), "greedy proves nothing: {}", e0801[0].message);
+    assert!(
+        e0801[0].message.contains("greedy sequencer found no order"),
+        "greedy proves nothing: {}",
+        e0801[0].message
+    );
 
     let exact = compile("ring.asm", &text, Some(exact()));
     let order = exact.order();
