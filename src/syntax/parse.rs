@@ -55,31 +55,53 @@ const MAX_OPERANDS: usize = 64;
 /// The offset of the first bracket nested deeper than [`MAX_NESTING`].
 fn nesting_too_deep(text: &str) -> Option<usize> {
     let mut depth = 0usize;
-    let mut in_string = false;
-    let mut chars = text.char_indices().peekable();
-    while let Some((i, c)) = chars.next() {
-        match c {
-            '\n' => in_string = false,
-            '"' => in_string = !in_string,
-            '\\' if in_string => {
-                chars.next();
+    for (i, c) in brackets(text) {
+        if matches!(c, '{' | '(' | '[') {
+            depth += 1;
+            if depth > MAX_NESTING {
+                return Some(i);
             }
-            '/' if !in_string && chars.peek().is_some_and(|(_, n)| *n == '/') => {
-                while chars.peek().is_some_and(|(_, n)| *n != '\n') {
-                    chars.next();
-                }
-            }
-            '{' | '(' | '[' if !in_string => {
-                depth += 1;
-                if depth > MAX_NESTING {
-                    return Some(i);
-                }
-            }
-            '}' | ')' | ']' if !in_string => depth = depth.saturating_sub(1),
-            _ => {}
+        } else {
+            depth = depth.saturating_sub(1);
         }
     }
     None
+}
+
+/// The brackets of `text` with their offsets, skipping strings and `//` comments: the
+/// one lexical scan that recovery, limits and messages share.
+fn brackets(text: &str) -> impl Iterator<Item = (usize, char)> + '_ {
+    let mut in_string = false;
+    let mut in_comment = false;
+    let mut previous = '\0';
+    let mut escaped = false;
+    text.char_indices().filter_map(move |(i, c)| {
+        let was_escaped = std::mem::take(&mut escaped);
+        let before = std::mem::replace(&mut previous, c);
+        if c == '\n' {
+            in_string = false;
+            in_comment = false;
+            return None;
+        }
+        if in_comment {
+            return None;
+        }
+        if in_string {
+            match c {
+                '\\' if !was_escaped => escaped = true,
+                '"' if !was_escaped => in_string = false,
+                _ => {}
+            }
+            return None;
+        }
+        match c {
+            '"' => in_string = true,
+            '/' if before == '/' => in_comment = true,
+            '{' | '(' | '[' | '}' | ')' | ']' => return Some((i, c)),
+            _ => {}
+        }
+        None
+    })
 }
 
 /// Splits the text at the starts of top-level items and parses each chunk alone.
@@ -153,22 +175,13 @@ fn item_starts(text: &str) -> Vec<usize> {
 }
 
 fn brace_delta(line: &str) -> i32 {
-    let mut delta = 0;
-    let mut in_string = false;
-    let mut chars = line.chars().peekable();
-    while let Some(c) = chars.next() {
-        match c {
-            '"' => in_string = !in_string,
-            '\\' if in_string => {
-                chars.next();
-            }
-            '/' if !in_string && chars.peek() == Some(&'/') => break,
-            '{' if !in_string => delta += 1,
-            '}' if !in_string => delta -= 1,
-            _ => {}
-        }
-    }
-    delta
+    brackets(line)
+        .map(|(_, c)| match c {
+            '{' => 1,
+            '}' => -1,
+            _ => 0,
+        })
+        .sum()
 }
 
 fn syntax_diagnostic(file: FileId, chunk: &str, base: usize, error: &pest::error::Error<Rule>) -> Diagnostic {
@@ -219,29 +232,14 @@ fn closing(bracket: char) -> char {
     }
 }
 
-/// The brackets left open at the end of `text`, with their offsets; strings and comments
-/// are skipped.
+/// The brackets left open at the end of `text`, with their offsets.
 fn open_brackets(text: &str) -> Vec<(char, usize)> {
     let mut stack = Vec::new();
-    let mut in_string = false;
-    let mut chars = text.char_indices().peekable();
-    while let Some((i, c)) = chars.next() {
-        match c {
-            '\n' => in_string = false,
-            '"' => in_string = !in_string,
-            '\\' if in_string => {
-                chars.next();
-            }
-            '/' if !in_string && chars.peek().is_some_and(|(_, n)| *n == '/') => {
-                while chars.peek().is_some_and(|(_, n)| *n != '\n') {
-                    chars.next();
-                }
-            }
-            '{' | '(' | '[' if !in_string => stack.push((c, i)),
-            '}' | ')' | ']' if !in_string => {
-                stack.pop();
-            }
-            _ => {}
+    for (i, c) in brackets(text) {
+        if matches!(c, '{' | '(' | '[') {
+            stack.push((c, i));
+        } else {
+            stack.pop();
         }
     }
     stack
@@ -758,6 +756,15 @@ mod tests {
         assert_eq!(errors.len(), 2, "{errors:#?}");
         assert_eq!(module.items.len(), 1);
         assert!(errors.iter().all(|e| e.code == Code::Syntax));
+    }
+
+    #[test]
+    fn bracket_scan_skips_strings_and_comments() {
+        let text = "a { \"}{(\\\"\" // }}\n ( ] }";
+        let found: Vec<char> = brackets(text).map(|(_, c)| c).collect();
+        assert_eq!(found, ['{', '(', ']', '}']);
+        assert_eq!(open_brackets("part a { x (1, \"(\""), [('{', 7), ('(', 11)]);
+        assert_eq!(brace_delta("{ { } // }"), 1);
     }
 
     #[test]
