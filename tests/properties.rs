@@ -66,9 +66,9 @@ fn apply(bytes: &mut Vec<u8>, edit: &Edit) {
 proptest! {
     #![proptest_config(ProptestConfig { cases: 160, ..ProptestConfig::default() })]
 
-    /// Damaged input never panics; every diagnostic has a code and a span inside its
-    /// file; and an input without errors still yields a compilable model or a
-    /// diagnostic saying why not.
+    /// Damaged input never panics, in any stage; every diagnostic has a code and a span
+    /// inside its file; and an input without errors still yields a compilable model or
+    /// a diagnostic saying why not.
     #[test]
     fn random_edits_never_panic_and_always_explain(which in 0usize..16, edits in prop::collection::vec(edit(), 1..6)) {
         let examples = examples();
@@ -96,6 +96,11 @@ proptest! {
         let has_errors = checked.diagnostics.iter().chain(extra.iter()).any(|d| d.severity() == Severity::Error);
         if !has_errors {
             prop_assert!(checked.model.root.is_some(), "no error, yet nothing to compile");
+            // The later stages take whatever the front end accepts: they may refuse it
+            // with a diagnostic, never panic or write a plan with errors beside it.
+            let planned = driver::plan(&FsWorld, &mut checked, None);
+            let errors = checked.diagnostics.iter().any(|d| d.severity() == Severity::Error);
+            prop_assert!(planned.is_some() != errors, "a plan and errors, or neither");
         }
     }
 }
