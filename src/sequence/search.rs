@@ -336,7 +336,16 @@ impl StepProblem {
             .iter()
             .map(|&l| {
                 let part = &self.parts[l];
+                let me = bit[&l];
+                let hurts = component
+                    .iter()
+                    .filter(|&&u| {
+                        self.parts[u].options.iter().any(|o| o.conflicts.iter().any(|c| bit.get(c) == Some(&me)))
+                    })
+                    .filter_map(|u| bit.get(u))
+                    .fold(0u64, |m, &k| m | (1 << k));
                 Masks {
+                    hurts,
                     pred: mask_of(&mut part.preds.iter()),
                     sup: mask_of(&mut part.supporters.iter()),
                     // A supporter outside the sub-problem (dropped while looking for a
@@ -557,6 +566,8 @@ struct Masks {
     pred: u64,
     sup: u64,
     supported: bool,
+    /// Parts with this one among the conflicts of one of their options.
+    hurts: u64,
     /// Per option, most preferred first: the parts that make it collide if placed.
     options: Vec<u64>,
 }
@@ -613,8 +624,16 @@ impl Dp<'_> {
             self.out_of_budget = true;
             return None;
         }
+        // Dominance: a part that can go now with its best grasp and whose placement takes
+        // no grasp from any part still to come is placed now in some optimal order, so it
+        // is the only branch.
+        let forced = (0..self.component.len())
+            .find(|&i| self.masks[i].hurts & !state == 0 && self.masks[i].ready(i, state) == Some(0));
         let mut best: Option<Score> = None;
         for i in 0..self.component.len() {
+            if forced.is_some_and(|f| f != i) {
+                continue;
+            }
             let Some(o) = self.masks[i].ready(i, state) else { continue };
             let opt = &self.problem.parts[self.component[i]].options[o];
             if let Some(rest) = self.cost_to_go(state | (1 << i), full) {
