@@ -275,3 +275,38 @@ fn relax_steps_crosses_a_step_boundary_and_lists_it() {
     assert_eq!(out.status.code(), Some(1));
     assert!(stderr(&out).contains("E0802"));
 }
+
+#[test]
+fn the_objective_order_decides_between_fallbacks_and_cost() {
+    // The press is a fallback but cheaper than the pinch: minimising fallbacks first
+    // pinches both bricks, minimising cost first presses both.
+    let source = |objective: &str| {
+        format!(
+            "use std::robots::kr5_sixx\nuse std::tools::{{pg70, press}}\n\n\
+             grasp dear_pinch: pinch(x) {{\n    tool pg70\n    cost 5\n}}\n\n\
+             grasp cheap_press: top {{\n    tool press\n    cost 1\n    fallback\n}}\n\n\
+             cell c {{\n    robot kr5_sixx at (0, 0, 0)\n    grasps dear_pinch, cheap_press\n    feeder at (250 mm, -300 mm, 0)\n}}\n\n\
+             use std::lego::brick_2x4\n\n\
+             assembly pair in c at (450 mm, 0, 0) {{\n    grid (1 stud, 1 stud, 1 plate)\n    step {{\n        a: brick_2x4 at (-3, 0) level 0\n        b: brick_2x4 at (3, 0) level 0\n    }}\n}}\n\n\
+             plan {{\n    objective {objective}\n}}\n"
+        )
+    };
+    let dir = tempfile::tempdir().expect("tempdir");
+    let mut grasps = Vec::new();
+    for objective in ["fallbacks, cost", "cost, fallbacks"] {
+        let file = dir.path().join("pair.asm");
+        std::fs::write(&file, source(objective)).expect("write");
+        let out = asmc(&["compile", file.to_str().expect("utf-8")]);
+        assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+        let doc: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+        let used: Vec<String> = doc["actions"]
+            .as_array()
+            .expect("actions")
+            .iter()
+            .map(|a| a["grasp"].as_str().expect("grasp").to_string())
+            .collect();
+        grasps.push(used);
+    }
+    assert_eq!(grasps[0], ["dear_pinch", "dear_pinch"]);
+    assert_eq!(grasps[1], ["cheap_press", "cheap_press"]);
+}

@@ -9,7 +9,7 @@ use nalgebra::Vector3;
 use super::Action;
 use crate::geometry::AssemblyGeometry;
 use crate::graph::{AssemblyGraph, EdgeKind};
-use crate::model::{GraspId, Model, Sequencer};
+use crate::model::{GraspId, Model, Objective, Sequencer};
 
 /// Largest component solved exactly (placed-sets are `u64` masks).
 const EXACT_LIMIT: usize = 64;
@@ -76,6 +76,8 @@ struct Part {
 }
 
 pub struct StepProblem {
+    /// The plan's objective puts total grasp cost before the number of fallbacks.
+    cost_first: bool,
     parts: Vec<Part>,
     names: Vec<String>,
     /// Parts that cannot be placed in any order, with the reason.
@@ -101,8 +103,16 @@ impl Score {
         Score { fallbacks: self.fallbacks + o.fallback as u32, cost: self.cost + o.cost }
     }
 
-    fn better(self, other: Score) -> bool {
-        self.fallbacks < other.fallbacks || (self.fallbacks == other.fallbacks && self.cost < other.cost - 1e-9)
+    /// Fewer fallbacks, then lower cost; or the other way round when `cost_first`.
+    fn better(self, other: Score, cost_first: bool) -> bool {
+        let fewer_fallbacks = self.fallbacks < other.fallbacks;
+        let cheaper = self.cost < other.cost - 1e-9;
+        let same_cost = (self.cost - other.cost).abs() <= 1e-9;
+        if cost_first {
+            cheaper || (same_cost && fewer_fallbacks)
+        } else {
+            fewer_fallbacks || (self.fallbacks == other.fallbacks && cheaper)
+        }
     }
 
     fn same(self, other: Score) -> bool {
@@ -119,6 +129,8 @@ impl StepProblem {
         placed: &[bool],
     ) -> StepProblem {
         let assembly = model.assembly(geo.assembly);
+        let rank = |o: Objective| model.plan.objective.iter().position(|x| *x == o).unwrap_or(usize::MAX);
+        let cost_first = rank(Objective::Cost) < rank(Objective::Fallbacks);
         let local: HashMap<usize, usize> = members.iter().enumerate().map(|(l, &i)| (i, l)).collect();
         let name = |i: usize| assembly.instances[i].name.clone();
         let mut grasp_hits: HashMap<(usize, GraspId), Vec<usize>> = HashMap::new();
@@ -177,9 +189,12 @@ impl StepProblem {
                     conflicts,
                 });
             }
-            options.sort_by(|a, b| {
-                (a.fallback, a.cost).partial_cmp(&(b.fallback, b.cost)).unwrap_or(std::cmp::Ordering::Equal)
-            });
+            // Most preferred first, under the plan's objective: the search relies on the
+            // first free option being the best one.
+            let key = |o: &Opt| {
+                if cost_first { (o.cost, o.fallback as u8 as f64) } else { (o.fallback as u8 as f64, o.cost) }
+            };
+            options.sort_by(|a, b| key(a).partial_cmp(&key(b)).unwrap_or(std::cmp::Ordering::Equal));
             if options.is_empty() {
                 let mut reason = "no grasp can hold it".to_string();
                 if !killed.is_empty() {
@@ -212,7 +227,7 @@ impl StepProblem {
         dead.sort_by_key(|(l, _)| *l);
         dead.dedup_by_key(|(l, _)| *l);
         let names = members.iter().map(|&i| name(i)).collect();
-        StepProblem { parts, names, dead }
+        StepProblem { cost_first, parts, names, dead }
     }
 
     /// The step's order, or the parts that cannot all be placed (and whether that set is
@@ -421,7 +436,7 @@ impl StepProblem {
             list.dedup();
         }
         let mut placed = vec![false; n];
-        type Key = (u32, usize, usize);
+        type Key = (u64, u32, usize, usize);
         let key_of = |b: usize, placed: &[bool]| -> Option<(Key, usize)> {
             if placed[b] {
                 return None;
@@ -436,7 +451,8 @@ impl StepProblem {
             };
             let damage =
                 hurt_by[b].iter().filter(|&&u| !placed[u] && u != b && alive(u, false) && !alive(u, true)).count();
-            Some(((fallback, damage, b), o))
+            let cost = if self.cost_first { (self.parts[b].options[o].cost * 1e6).round() as u64 } else { 0 };
+            Some(((cost, fallback, damage, b), o))
         };
         let mut keys: Vec<Option<(Key, usize)>> = vec![None; n];
         let mut queue: std::collections::BTreeSet<(Key, usize)> = std::collections::BTreeSet::new();
@@ -449,7 +465,7 @@ impl StepProblem {
         let mut order = Vec::with_capacity(component.len());
         while order.len() < component.len() {
             let (key, o) = queue.pop_first()?;
-            let b = key.2;
+            let b = key.3;
             placed[b] = true;
             keys[b] = None;
             order.push((b, o));
@@ -638,7 +654,7 @@ impl Dp<'_> {
             let opt = &self.problem.parts[self.component[i]].options[o];
             if let Some(rest) = self.cost_to_go(state | (1 << i), full) {
                 let total = rest.add(opt);
-                if best.is_none_or(|b| total.better(b)) {
+                if best.is_none_or(|b| total.better(b, self.problem.cost_first)) {
                     best = Some(total);
                 }
             }
