@@ -295,16 +295,11 @@ fn compile(file: &Path, output: Option<&Path>, options: &CompileOptions, format:
         return EXIT_USAGE;
     }
     let world = FsWorld;
-    let text = match read_source(file) {
-        Ok(text) => text,
-        Err(error) => {
-            io_error(file, &error, format);
-            return EXIT_USAGE;
-        }
-    };
     let started = std::time::Instant::now();
-    let mut checked = driver::check_text(&world, file, text);
-    let extra: Vec<Diagnostic> = driver::select_root(&mut checked, options.assembly.as_deref()).into_iter().collect();
+    let (mut checked, extra) = match load_root(file, options.assembly.as_deref(), format) {
+        Ok(loaded) => loaded,
+        Err(code) => return code,
+    };
     let checked_at = started.elapsed().as_secs_f64();
     if checked.has_errors() || !extra.is_empty() {
         report(&checked, &extra, format);
@@ -372,15 +367,10 @@ fn compile(file: &Path, output: Option<&Path>, options: &CompileOptions, format:
 
 fn render(file: &Path, plan: Option<&Path>, output: Option<&Path>, assembly: Option<&str>) -> u8 {
     let world = FsWorld;
-    let text = match read_source(file) {
-        Ok(text) => text,
-        Err(error) => {
-            io_error(file, &error, MessageFormat::Human);
-            return EXIT_USAGE;
-        }
+    let (mut checked, extra) = match load_root(file, assembly, MessageFormat::Human) {
+        Ok(loaded) => loaded,
+        Err(code) => return code,
     };
-    let mut checked = driver::check_text(&world, file, text);
-    let extra: Vec<Diagnostic> = driver::select_root(&mut checked, assembly).into_iter().collect();
     if checked.has_errors() || !extra.is_empty() {
         report(&checked, &extra, MessageFormat::Human);
         return EXIT_INPUT;
@@ -432,13 +422,9 @@ fn to_json<T: serde::Serialize>(doc: &T) -> String {
 
 fn verify(file: &Path, plan: &Path, assembly: Option<&str>, format: MessageFormat) -> u8 {
     let world = FsWorld;
-    let (text, plan_text) = match (read_source(file), std::fs::read_to_string(plan)) {
-        (Ok(t), Ok(p)) => (t, p),
-        (Err(error), _) => {
-            io_error(file, &error, format);
-            return EXIT_USAGE;
-        }
-        (_, Err(error)) => {
+    let plan_text = match std::fs::read_to_string(plan) {
+        Ok(text) => text,
+        Err(error) => {
             io_error(plan, &error, format);
             return EXIT_USAGE;
         }
@@ -450,8 +436,10 @@ fn verify(file: &Path, plan: &Path, assembly: Option<&str>, format: MessageForma
             return EXIT_USAGE;
         }
     };
-    let mut checked = driver::check_text(&world, file, text);
-    let extra: Vec<Diagnostic> = driver::select_root(&mut checked, assembly).into_iter().collect();
+    let (mut checked, extra) = match load_root(file, assembly, format) {
+        Ok(loaded) => loaded,
+        Err(code) => return code,
+    };
     let analyzed = if checked.has_errors() || !extra.is_empty() { None } else { driver::analyze(&world, &mut checked) };
     let Some(analyzed) = analyzed.filter(|_| !checked.has_errors()) else {
         report(&checked, &extra, format);
@@ -492,15 +480,10 @@ fn graph(
         return EXIT_USAGE;
     }
     let world = FsWorld;
-    let text = match read_source(file) {
-        Ok(text) => text,
-        Err(error) => {
-            io_error(file, &error, messages);
-            return EXIT_USAGE;
-        }
+    let (mut checked, extra) = match load_root(file, assembly, messages) {
+        Ok(loaded) => loaded,
+        Err(code) => return code,
     };
-    let mut checked = driver::check_text(&world, file, text);
-    let extra: Vec<Diagnostic> = driver::select_root(&mut checked, assembly).into_iter().collect();
     let analyzed = if checked.has_errors() || !extra.is_empty() { None } else { driver::analyze(&world, &mut checked) };
     report(&checked, &extra, messages);
     let Some(analyzed) = analyzed.filter(|_| !checked.has_errors()) else {
@@ -535,6 +518,22 @@ fn write_output(output: Option<&Path>, text: &str) -> u8 {
         None => print!("{text}"),
     }
     0
+}
+
+/// Reads and checks `file` and chooses the assembly to compile; the diagnostic for a
+/// missing root comes back beside the checked program. `Err` carries the exit code
+/// when the file cannot be read (already reported).
+fn load_root(file: &Path, assembly: Option<&str>, format: MessageFormat) -> Result<(Checked, Vec<Diagnostic>), u8> {
+    let text = match read_source(file) {
+        Ok(text) => text,
+        Err(error) => {
+            io_error(file, &error, format);
+            return Err(EXIT_USAGE);
+        }
+    };
+    let mut checked = driver::check_text(&FsWorld, file, text);
+    let extra = driver::select_root(&mut checked, assembly).into_iter().collect();
+    Ok((checked, extra))
 }
 
 /// Reads a source file. Bytes that are not UTF-8 become U+FFFD, which the grammar

@@ -1,6 +1,8 @@
 //! End-to-end tests of the `asmc` binary: exit codes, output formats, and the examples.
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use std::path::PathBuf;
 use std::process::{Command, Output};
 
 fn asmc(args: &[&str]) -> Output {
@@ -13,14 +15,7 @@ fn asmc(args: &[&str]) -> Output {
 }
 
 fn examples() -> Vec<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
-    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
-        .expect("examples/")
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "asm"))
-        .collect();
-    files.sort();
-    files
+    common::asm_files("examples")
 }
 
 fn stderr(output: &Output) -> String {
@@ -40,13 +35,8 @@ fn every_example_checks_cleanly() {
 
 #[test]
 fn examples_and_stdlib_are_formatted() {
-    let mut files: Vec<String> = examples().iter().map(|p| p.display().to_string()).collect();
-    for entry in std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("stdlib")).expect("stdlib/") {
-        let path = entry.expect("entry").path();
-        if path.extension().is_some_and(|x| x == "asm") {
-            files.push(path.display().to_string());
-        }
-    }
+    let files: Vec<String> =
+        examples().iter().chain(&common::asm_files("stdlib")).map(|p| p.display().to_string()).collect();
     let mut args = vec!["fmt", "--check"];
     args.extend(files.iter().map(String::as_str));
     let out = asmc(&args);

@@ -1,21 +1,12 @@
 //! The formatter on every file we ship and every UI input: idempotent, and it keeps
 //! every comment, in order.
 
-use std::path::{Path, PathBuf};
+mod common;
 
 use asmc::format::format_source;
 use asmc::stdlib;
 
-fn asm_files(dir: &str) -> Vec<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join(dir);
-    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
-        .expect("directory")
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "asm"))
-        .collect();
-    files.sort();
-    files
-}
+use common::asm_files;
 
 fn comments(text: &str) -> Vec<String> {
     text.lines().filter_map(|l| l.find("//").map(|i| l[i..].trim_end().to_string())).collect()

@@ -1,5 +1,7 @@
 //! Property tests of front-end invariants on randomly damaged input.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
 use proptest::prelude::*;
@@ -9,14 +11,7 @@ use asmc::driver;
 use asmc::source::FsWorld;
 
 fn examples() -> Vec<(PathBuf, Vec<u8>)> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .expect("examples/")
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "asm"))
-        .collect();
-    files.sort();
-    files
+    common::asm_files("examples")
         .into_iter()
         .map(|p| {
             let bytes = std::fs::read(&p).expect("readable");

@@ -4,6 +4,8 @@
 //! with the snapshot `tests/ui/NAME.stderr` beside it. Run with `ASMC_BLESS=1` to write
 //! the snapshots after reviewing the changes.
 
+mod common;
+
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
@@ -12,14 +14,7 @@ use asmc::driver;
 use asmc::source::FsWorld;
 
 fn ui_inputs() -> Vec<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/ui");
-    let mut inputs: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .expect("tests/ui exists")
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "asm"))
-        .collect();
-    inputs.sort();
-    inputs
+    common::asm_files("tests/ui")
 }
 
 /// The diagnostics of one input, rendered as the CLI renders them without colour.

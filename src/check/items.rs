@@ -742,18 +742,9 @@ impl Checker<'_> {
             );
             return None;
         }
-        let joints: Vec<&urdf_rs::Joint> = urdf_robot
-            .joints
-            .iter()
-            .filter(|j| j.mimic.is_none())
-            .filter(|j| {
-                matches!(
-                    j.joint_type,
-                    urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous | urdf_rs::JointType::Prismatic
-                )
-            })
-            .collect();
-        let home = self.joint_values(env, home?, &joints, "home")?;
+        let joints = movable_joints(urdf_robot);
+        let refs: Vec<&urdf_rs::Joint> = joints.iter().collect();
+        let home = self.joint_values(env, home?, &refs, "home")?;
         let id = RobotId(self.model.robots.len() as u32);
         self.model.robots.push(Robot {
             name: self.program.qualified_name(item),
@@ -763,6 +754,7 @@ impl Checker<'_> {
             home,
             span,
         });
+        self.robot_joints.insert(id, joints);
         self.robots.insert(item, Some(id));
         Some(id)
     }
@@ -858,7 +850,8 @@ impl Checker<'_> {
         });
         let home = match (props.one(self, "home"), robot) {
             (Some(p), Some((robot, _))) => {
-                let joints = self.robot_joints(robot);
+                // The URDF was read once, by `robot`: its movable joints are kept here.
+                let joints = self.robot_joints.get(&robot).cloned().unwrap_or_default();
                 let refs: Vec<&urdf_rs::Joint> = joints.iter().collect();
                 self.joint_values(env, p, &refs, "home")
             }
@@ -925,24 +918,6 @@ impl Checker<'_> {
         });
         self.cells.insert(item, Some(id));
         Some(id)
-    }
-
-    /// Rereads the robot's movable joints (the model keeps only names).
-    fn robot_joints(&self, robot: RobotId) -> Vec<urdf_rs::Joint> {
-        let path = &self.model.robot(robot).urdf;
-        let Ok(text) = self.world.read(path) else { return Vec::new() };
-        let Ok(parsed) = urdf_rs::read_from_string(&text) else { return Vec::new() };
-        parsed
-            .joints
-            .into_iter()
-            .filter(|j| j.mimic.is_none())
-            .filter(|j| {
-                matches!(
-                    j.joint_type,
-                    urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous | urdf_rs::JointType::Prismatic
-                )
-            })
-            .collect()
     }
 
     /// The one value of a property that may also carry a pose.
@@ -1136,6 +1111,22 @@ impl Checker<'_> {
         }
         ok.then_some(settings)
     }
+}
+
+/// The joints a configuration gives values for: revolute, continuous and prismatic
+/// joints that do not mimic another.
+fn movable_joints(robot: urdf_rs::Robot) -> Vec<urdf_rs::Joint> {
+    robot
+        .joints
+        .into_iter()
+        .filter(|j| j.mimic.is_none())
+        .filter(|j| {
+            matches!(
+                j.joint_type,
+                urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous | urdf_rs::JointType::Prismatic
+            )
+        })
+        .collect()
 }
 
 /// An expression to hang a diagnostic on where the user wrote nothing.

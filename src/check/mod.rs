@@ -41,6 +41,8 @@ pub struct Checker<'p> {
     tools: HashMap<ItemRef, Option<ToolId>>,
     grasps: HashMap<ItemRef, Option<GraspId>>,
     robots: HashMap<ItemRef, Option<RobotId>>,
+    /// Each robot's movable joints with their limits, from its URDF.
+    robot_joints: HashMap<RobotId, Vec<urdf_rs::Joint>>,
     cells: HashMap<ItemRef, Option<CellId>>,
     /// Assemblies by the span of their name (nested ones have no item of their own).
     assemblies: HashMap<Span, Option<AssemblyId>>,
@@ -63,6 +65,7 @@ impl<'p> Checker<'p> {
             tools: HashMap::new(),
             grasps: HashMap::new(),
             robots: HashMap::new(),
+            robot_joints: HashMap::new(),
             cells: HashMap::new(),
             assemblies: HashMap::new(),
             assembly_stack: Vec::new(),

@@ -190,14 +190,8 @@ impl Program {
     }
 }
 
-/// Loads `entry` and everything it imports; `None` if the entry itself cannot be read.
-pub fn load(world: &dyn World, entry: &Path, diagnostics: &mut Diagnostics) -> Option<Program> {
-    let text = world.read(entry).ok()?;
-    Some(load_text(world, entry, text, diagnostics))
-}
-
-/// Loads a program whose entry is given as text (the language server's unsaved buffer,
-/// or a test).
+/// Loads `entry`, given as text (a file's contents, an editor's unsaved buffer), and
+/// everything it imports.
 pub fn load_text(world: &dyn World, entry: &Path, text: String, diagnostics: &mut Diagnostics) -> Program {
     let mut loader = Loader { world, sources: SourceMap::default(), modules: Vec::new(), by_path: HashMap::new() };
     let entry_id = loader.add_module(entry.display().to_string(), entry.to_path_buf(), text, diagnostics);
