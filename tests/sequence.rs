@@ -679,3 +679,52 @@ fn greedy_failure_is_not_reported_as_proved_infeasible() {
     // point to the exact one), not that no order exists.
     assert!(said.contains("greedy") || said.contains("exact"), "{said}");
 }
+
+// ---------------------------------------------------------------------------------------
+// Tool travel
+
+/// One step of 1x1 bricks far apart on a line, declared in the order `studs` gives.
+fn bricks_on_a_line(studs: &[i64], objective: &str) -> String {
+    let mut out = format!(
+        "use std::lego::brick_1x1\nuse std::cells::workbench\n\nplan {{\n    objective {objective}\n}}\n\nassembly line in workbench at (300 mm, 0, 0) {{\n    grid (1 stud, 1 stud, 1 plate)\n    step \"line\" {{\n"
+    );
+    for (k, x) in studs.iter().enumerate() {
+        let _ = writeln!(out, "        b{k}: brick_1x1 at ({x}, 0) level 0");
+    }
+    out.push_str("    }\n}\n");
+    out
+}
+
+#[test]
+fn travel_is_shortened_without_changing_grasps() {
+    // Declared zig-zag: visiting them in file order travels about 5x the span.
+    let studs = [0, 40, 4, 44, 8, 48, 12, 52, 16, 56, 20, 60];
+    let span = 0.008 * 60.0;
+    let shortened = compile("line.asm", &bricks_on_a_line(&studs, "fallbacks, cost, travel"), Some(exact()));
+    let kept = compile("line.asm", &bricks_on_a_line(&studs, "fallbacks, cost"), Some(exact()));
+    let (short, long) = (shortened.plan().sequence.travel, kept.plan().sequence.travel);
+    assert!(long > 4.0 * span, "file order travels {long} m");
+    assert!(short <= span + 1e-6, "shortened travel {short} m, the span is {span} m");
+    assert_eq!(shortened.fallbacks(), kept.fallbacks());
+    assert!(shortened.plan().sequence.optimal);
+}
+
+#[test]
+fn travel_ranked_above_grasps_is_rejected() {
+    let text = bricks_on_a_line(&[0, 4], "travel, fallbacks");
+    let checked = driver::check_text(&FsWorld, Path::new("line.asm"), text);
+    let codes: Vec<&str> = errors(&checked).iter().map(|d| d.code.as_str()).collect();
+    assert_eq!(codes, ["E0405"], "{}", render(&checked, std::iter::empty()));
+}
+
+#[test]
+fn large_component_at_its_lower_bound_is_proved_optimal() {
+    // 70 touching 1x1 bricks in a row: one component (each pinch along x hits the
+    // neighbours), too large for the exact search; every brick can be pinched along y,
+    // so the heuristic's plan meets the bound and is optimal.
+    let studs: Vec<i64> = (0..70).collect();
+    let outcome = compile("row.asm", &bricks_on_a_line(&studs, "fallbacks, cost, travel"), Some(exact()));
+    assert_eq!(outcome.fallbacks(), 0);
+    assert!(outcome.plan().sequence.optimal);
+    assert!(outcome.plan().sequence.nodes == 0, "the exact search did not run");
+}

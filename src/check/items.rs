@@ -966,13 +966,29 @@ impl Checker<'_> {
         if let Some(p) = props.one(self, "objective") {
             self.no_extras(&p, false);
             let mut objective = Vec::new();
+            let mut travel_at: Option<&ast::Expr> = None;
             for value in p.values {
                 match self.symbol(value, &["fallbacks", "cost", "travel"], "objective") {
                     Some("fallbacks") => objective.push(Objective::Fallbacks),
                     Some("cost") => objective.push(Objective::Cost),
-                    Some(_) => objective.push(Objective::Travel),
+                    Some(_) => {
+                        objective.push(Objective::Travel);
+                        travel_at = Some(value);
+                    }
                     None => ok = false,
                 }
+            }
+            // Travel is improved only among orders that are equally good on grasps, so
+            // ranking it higher would promise a trade the sequencer never makes.
+            if let Some(at) = travel_at
+                && objective.last() != Some(&Objective::Travel)
+            {
+                self.report(
+                    Diagnostic::new(Code::OutOfRange, at.span, "`travel` must be the last criterion of the objective")
+                        .label("ranked above a grasp criterion")
+                        .help("list `travel` after `fallbacks` and `cost`: asmc shortens tool travel only among orders with equally good grasps"),
+                );
+                ok = false;
             }
             settings.objective = objective;
         }

@@ -106,7 +106,8 @@ codes! {
         "A value lies outside the range its property allows: an opening whose minimum exceeds \
          its maximum, a contact fraction above 100 %, a negative cost, a home configuration \
          with the wrong number of joints or outside the joint limits, or a word that is not one \
-         of the allowed values (a pinch axis other than `x` or `y`, an unknown objective).";
+         of the allowed values (a pinch axis other than `x` or `y`, an unknown objective, or `travel` ranked above \
+         a grasp criterion of the objective).";
     TypeMismatch = "E0406", Error, "wrong type of value",
         "A value has the wrong shape: a tuple of two where a position of three is needed, a \
          string where a number is needed, a list where one value is needed.";

@@ -80,6 +80,10 @@ pub struct StatsDoc {
     pub budget_exhausted: bool,
     /// Search nodes expanded.
     pub nodes: u64,
+    /// Tool travel, metres: distances between consecutive placements' centres, summed
+    /// over the assemblies.
+    #[serde(default)]
+    pub travel: f64,
 }
 
 fn round(v: f64) -> f64 {
@@ -104,6 +108,7 @@ pub fn plan_doc(model: &Model, geometry: &Geometry, sequence: &Sequence, sources
             sequencer: sequence.sequencer.to_string(),
             budget_exhausted: sequence.budget_exhausted,
             nodes: sequence.nodes,
+            travel: round(sequence.travel),
         }),
         actions,
         crossings,
@@ -271,5 +276,6 @@ pub fn sequence_from_doc(model: &Model, doc: &PlanDoc) -> Result<Sequence, Vec<S
         optimal: false,
         budget_exhausted: false,
         nodes: 0,
+        travel: 0.0,
     })
 }

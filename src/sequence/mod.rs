@@ -1,8 +1,8 @@
 //! Stage 6: the order. For each assembly, step by step, choose a total order of the
 //! step's parts and one grasp for each, such that every part is supported when placed,
 //! no part is lowered through a part already placed, and no chosen grasp's tool hits a
-//! part already placed. `exact` minimises fallback grasps, then grasp cost (travel breaks
-//! ties); `greedy` is the reference design's ORDERACTIONS, kept as a baseline.
+//! part already placed. `exact` minimises fallback grasps, then grasp cost, then shortens
+//! tool travel by local moves that keep the grasps; `greedy` is the reference design's ORDERACTIONS, kept as a baseline.
 //!
 //! Within a step, parts that do not interact (no precedence, no grasp conflict between
 //! them) are independent, so each connected component is solved on its own: exactly by
@@ -56,6 +56,9 @@ pub struct Sequence {
     /// The budget ran out somewhere; the best plan found is used.
     pub budget_exhausted: bool,
     pub nodes: u64,
+    /// Tool travel, metres: the distances between the centres of consecutive placements
+    /// within each assembly, summed.
+    pub travel: f64,
 }
 
 impl Sequence {
@@ -111,16 +114,18 @@ pub fn sequence(model: &Model, geometry: &Geometry, graph: &Graph, which: &Seque
         optimal: matches!(which, Sequencer::Exact { .. }),
         budget_exhausted: false,
         nodes: 0,
+        travel: 0.0,
     };
     for (geo, g) in geometry.assemblies.iter().zip(&graph.assemblies) {
         let mut actions = Vec::new();
         let mut placed = vec![false; geo.parts.len()];
         let assembly = model.assembly(geo.assembly);
         let mut step_index = 0;
+        let mut tool_at = None;
         while step_index < assembly.steps.len() {
             let step = &assembly.steps[step_index];
             let problem = search::StepProblem::new(model, geo, g, &step.members, &placed);
-            let mut outcome = problem.solve(model, which, &mut budget).map(|solution| (solution, 1));
+            let mut outcome = problem.solve(model, which, &mut budget, tool_at).map(|solution| (solution, 1));
             // Where the instructions themselves make a step impossible, try it together
             // with the next steps, if allowed.
             if outcome.is_err() && relax {
@@ -129,7 +134,7 @@ pub fn sequence(model: &Model, geometry: &Geometry, graph: &Graph, which: &Seque
                     let Some(next) = assembly.steps.get(step_index + extra) else { break };
                     merged.extend(&next.members);
                     let problem = search::StepProblem::new(model, geo, g, &merged, &placed);
-                    if let Ok(solution) = problem.solve(model, which, &mut budget) {
+                    if let Ok(solution) = problem.solve(model, which, &mut budget, tool_at) {
                         outcome = Ok((solution, extra + 1));
                         break;
                     }
@@ -140,6 +145,10 @@ pub fn sequence(model: &Model, geometry: &Geometry, graph: &Graph, which: &Seque
                     out.optimal &= solution.optimal;
                     for action in solution.actions {
                         placed[action.instance] = true;
+                        let b = geo.parts[action.instance].bounds;
+                        let centre = (b.min + b.max) / 2.0;
+                        out.travel += tool_at.map_or(0.0, |p: nalgebra::Vector3<f64>| (centre - p).norm());
+                        tool_at = Some(centre);
                         actions.push(action);
                     }
                     step_index += steps_used;

@@ -14,6 +14,11 @@ use crate::model::{GraspId, Model, Objective, Sequencer};
 /// Largest component solved exactly (placed-sets are `u64` masks).
 const EXACT_LIMIT: usize = 64;
 
+/// How far (in positions) travel shortening moves one action, and how many sweeps it
+/// makes over a step: bounded, so that it stays linear in the step's size.
+const TRAVEL_WINDOW: usize = 24;
+const TRAVEL_SWEEPS: usize = 8;
+
 pub struct Budget {
     node_budget: u64,
     deadline: Option<Instant>,
@@ -78,6 +83,8 @@ struct Part {
 pub struct StepProblem {
     /// The plan's objective puts total grasp cost before the number of fallbacks.
     cost_first: bool,
+    /// The objective lists travel (always last).
+    shorten_travel: bool,
     parts: Vec<Part>,
     names: Vec<String>,
     /// Parts that cannot be placed in any order, with the reason.
@@ -131,6 +138,7 @@ impl StepProblem {
         let assembly = model.assembly(geo.assembly);
         let rank = |o: Objective| model.plan.objective.iter().position(|x| *x == o).unwrap_or(usize::MAX);
         let cost_first = rank(Objective::Cost) < rank(Objective::Fallbacks);
+        let shorten_travel = model.plan.objective.contains(&Objective::Travel);
         let local: HashMap<usize, usize> = members.iter().enumerate().map(|(l, &i)| (i, l)).collect();
         let name = |i: usize| assembly.instances[i].name.clone();
         let mut grasp_hits: HashMap<(usize, GraspId), Vec<usize>> = HashMap::new();
@@ -227,16 +235,18 @@ impl StepProblem {
         dead.sort_by_key(|(l, _)| *l);
         dead.dedup_by_key(|(l, _)| *l);
         let names = members.iter().map(|&i| name(i)).collect();
-        StepProblem { cost_first, parts, names, dead }
+        StepProblem { cost_first, shorten_travel, parts, names, dead }
     }
 
     /// The step's order, or the parts that cannot all be placed (and whether that set is
     /// proved minimal).
+    /// `start` is where the tool last placed a part, for travel.
     pub fn solve(
         &self,
         model: &Model,
         which: &Sequencer,
         budget: &mut Budget,
+        start: Option<Vector3<f64>>,
     ) -> Result<Solution, (Vec<(usize, String)>, bool)> {
         if !self.dead.is_empty() {
             return Err((self.dead.iter().map(|(l, why)| (self.parts[*l].instance, why.clone())).collect(), true));
@@ -248,31 +258,144 @@ impl StepProblem {
                 None => Err((self.explain(model, &all), false)),
             };
         }
-        let mut actions = Vec::new();
+        let mut order = Vec::with_capacity(self.parts.len());
         let mut optimal = true;
         for component in self.components() {
-            let order = if component.len() <= EXACT_LIMIT {
+            let found = if component.len() <= EXACT_LIMIT {
                 match self.exact(&component, budget) {
                     Exact::Solved(order) => Some(order),
                     Exact::Infeasible => {
                         let (minimal, proved) = self.minimal_infeasible(&component, budget);
                         return Err((self.explain(model, &minimal), proved));
                     }
-                    Exact::OutOfBudget => {
-                        optimal = false;
-                        self.heuristic(&component)
-                    }
+                    Exact::OutOfBudget => self.heuristic(&component).inspect(|o| optimal &= self.meets_bound(o)),
                 }
             } else {
-                optimal = false;
-                self.heuristic(&component)
+                self.heuristic(&component).inspect(|o| optimal &= self.meets_bound(o))
             };
-            match order {
-                Some(order) => actions.extend(self.actions(&order)),
+            match found {
+                Some(found) => order.extend(found),
                 None => return Err((self.explain(model, &component), false)),
             }
         }
-        Ok(Solution { actions, optimal })
+        if self.shorten_travel {
+            self.shorten(&mut order, start);
+        }
+        Ok(Solution { actions: self.actions(&order), optimal })
+    }
+
+    /// Whether a component's order scores the lower bound that ignores interactions
+    /// (each part with its best grasp), which proves it optimal.
+    fn meets_bound(&self, order: &[(usize, usize)]) -> bool {
+        order.iter().all(|&(l, o)| {
+            let options = &self.parts[l].options;
+            let chosen = &options[o];
+            let fewest_fallbacks = options.iter().all(|x| x.fallback >= chosen.fallback);
+            let cheapest = options.iter().all(|x| x.cost >= chosen.cost - 1e-9);
+            fewest_fallbacks && cheapest
+        })
+    }
+
+    /// Tool travel: the distance between the centres of consecutive placements.
+    fn travel_between(&self, a: Option<Vector3<f64>>, b: Option<usize>) -> f64 {
+        match (a, b) {
+            (Some(a), Some(b)) => (self.parts[b].position - a).norm(),
+            _ => 0.0,
+        }
+    }
+
+    /// Shortens tool travel without changing any grasp: moves one action at a time to
+    /// another position within a window (or-opt) where every constraint still holds and
+    /// the path gets shorter, for a bounded number of sweeps. The grasp score is
+    /// unchanged, so an optimal order stays optimal.
+    fn shorten(&self, order: &mut Vec<(usize, usize)>, start: Option<Vector3<f64>>) {
+        let n = order.len();
+        if n < 2 {
+            return;
+        }
+        let mut position_of = vec![usize::MAX; self.parts.len()];
+        for (k, &(l, _)) in order.iter().enumerate() {
+            position_of[l] = k;
+        }
+        let at = |order: &[(usize, usize)], k: usize| order.get(k).map(|&(l, _)| self.parts[l].position);
+        for _ in 0..TRAVEL_SWEEPS {
+            let mut improved = false;
+            for i in 0..n {
+                let (x, xo) = order[i];
+                let before_x = if i > 0 { at(order, i - 1) } else { start };
+                let after_x = order.get(i + 1).map(|&(l, _)| l);
+                let removal_gain = self.travel_between(before_x, Some(x))
+                    + self.travel_between(Some(self.parts[x].position), after_x)
+                    - after_x.map_or(0.0, |b| self.travel_between(before_x, Some(b)));
+                // Neighbours in the list without `x`: the gap `j` lies between r[j-1] and r[j].
+                let reduced = |k: usize| if k < i { order.get(k) } else { order.get(k + 1) };
+                let mut best: Option<(f64, usize)> = None;
+                let lo = i.saturating_sub(TRAVEL_WINDOW);
+                let hi = (i + TRAVEL_WINDOW).min(n - 1);
+                for j in lo..=hi {
+                    if j == i {
+                        continue;
+                    }
+                    let left = if j > 0 { reduced(j - 1).map(|&(l, _)| self.parts[l].position) } else { start };
+                    let right = reduced(j).map(|&(l, _)| l);
+                    let insertion = self.travel_between(left, Some(x))
+                        + self.travel_between(Some(self.parts[x].position), right)
+                        - right.map_or(0.0, |b| self.travel_between(left, Some(b)));
+                    let delta = insertion - removal_gain;
+                    if delta < -1e-9
+                        && best.is_none_or(|(d, _)| delta < d)
+                        && self.may_move(order, &position_of, i, j, (x, xo))
+                    {
+                        best = Some((delta, j));
+                    }
+                }
+                if let Some((_, j)) = best {
+                    let moved = order.remove(i);
+                    order.insert(j, moved);
+                    for k in i.min(j)..=i.max(j) {
+                        position_of[order[k].0] = k;
+                    }
+                    improved = true;
+                }
+            }
+            if !improved {
+                break;
+            }
+        }
+    }
+
+    /// Whether moving the action at `from` to position `to` keeps every constraint: the
+    /// parts it jumps over are the only ones whose relation to it changes.
+    fn may_move(
+        &self,
+        order: &[(usize, usize)],
+        position_of: &[usize],
+        from: usize,
+        to: usize,
+        (x, xo): (usize, usize),
+    ) -> bool {
+        let part = &self.parts[x];
+        if to < from {
+            // `x` now comes before order[to..from].
+            let jumped = &order[to..from];
+            if jumped.iter().any(|(y, _)| part.preds.contains(y)) {
+                return false;
+            }
+            if !part.supported && !part.supporters.iter().any(|&s| position_of[s] < to) {
+                return false;
+            }
+            jumped.iter().all(|&(y, yo)| !self.parts[y].options[yo].conflicts.contains(&x))
+        } else {
+            // `x` now comes after order[from+1..=to].
+            let jumped = &order[from + 1..=to];
+            let conflicts = &part.options[xo].conflicts;
+            jumped.iter().all(|&(y, _)| {
+                let other = &self.parts[y];
+                !conflicts.contains(&y)
+                    && !other.preds.contains(&x)
+                    && (other.supported || other.supporters.iter().any(|&s| s != x && position_of[s] < position_of[y]))
+            })
+        }
     }
 
     fn actions(&self, order: &[(usize, usize)]) -> Vec<Action> {
