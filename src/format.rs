@@ -148,6 +148,7 @@ impl Printer<'_> {
             Item::Use(u) => {
                 let module = match &u.module {
                     ModuleRef::Std(p) => p.to_text(),
+                    ModuleRef::File { path, .. } if u.ldraw => format!("ldraw {}", quote(path)),
                     ModuleRef::File { path, .. } => quote(path),
                 };
                 let tail = match &u.tail {

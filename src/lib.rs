@@ -13,6 +13,7 @@ pub mod format;
 pub mod generate;
 pub mod geometry;
 pub mod graph;
+pub mod ldraw;
 pub mod mesh;
 pub mod model;
 pub mod resolve;

@@ -257,6 +257,9 @@ pub struct Assembly {
     pub instances: Vec<Instance>,
     pub steps: Vec<Step>,
     pub before: Vec<Before>,
+    /// `contact interlocking`: parts whose bodies overlap are joined by the model itself
+    /// (clips, hinges, studs in tubes), as in real LEGO models read from LDraw.
+    pub interlocking: bool,
     pub span: Span,
 }
 

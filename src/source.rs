@@ -46,6 +46,30 @@ pub trait World {
     fn read_bytes(&self, path: &Path) -> io::Result<Vec<u8>> {
         self.read(path).map(String::into_bytes)
     }
+
+    /// The LDraw parts library (the folder holding `parts/` and `p/`), if any: by
+    /// default the `LDRAWDIR` environment variable.
+    fn ldraw_library(&self) -> Option<PathBuf> {
+        std::env::var_os("LDRAWDIR").filter(|v| !v.is_empty()).map(PathBuf::from)
+    }
+}
+
+/// Another world with the LDraw library given explicitly (`--ldraw-library`).
+pub struct WithLdrawLibrary<'a> {
+    pub inner: &'a dyn World,
+    pub library: PathBuf,
+}
+
+impl World for WithLdrawLibrary<'_> {
+    fn read(&self, path: &Path) -> io::Result<String> {
+        self.inner.read(path)
+    }
+    fn read_bytes(&self, path: &Path) -> io::Result<Vec<u8>> {
+        self.inner.read_bytes(path)
+    }
+    fn ldraw_library(&self) -> Option<PathBuf> {
+        Some(self.library.clone())
+    }
 }
 
 /// The file system, plus the embedded standard library.
@@ -73,6 +97,9 @@ pub struct SourceFile {
     pub path: PathBuf,
     pub text: Arc<str>,
     line_starts: Vec<u32>,
+    /// For text made from another file (an LDraw model read as `.asm`): byte ranges of
+    /// this text and the spans of the original they stand for, sorted.
+    origins: Vec<(std::ops::Range<usize>, Span)>,
 }
 
 /// A 0-based line and a 0-based column counted in UTF-16 code units, as LSP wants.
@@ -87,7 +114,7 @@ impl SourceFile {
         let text: Arc<str> = text.into();
         let mut line_starts = vec![0];
         line_starts.extend(text.bytes().enumerate().filter(|(_, b)| *b == b'\n').map(|(i, _)| i as u32 + 1));
-        SourceFile { path, text, line_starts }
+        SourceFile { path, text, line_starts, origins: Vec::new() }
     }
 
     /// 0-based line of a byte offset.
@@ -121,6 +148,30 @@ impl SourceMap {
     pub fn add(&mut self, path: PathBuf, text: impl Into<Arc<str>>) -> FileId {
         self.files.push(SourceFile::new(path, text));
         FileId(self.files.len() as u32 - 1)
+    }
+
+    /// Adds text made from another file, with the ranges that stand for its spans.
+    pub fn add_derived(
+        &mut self,
+        path: PathBuf,
+        text: impl Into<Arc<str>>,
+        mut origins: Vec<(std::ops::Range<usize>, Span)>,
+    ) -> FileId {
+        let id = self.add(path, text);
+        origins.sort_by_key(|(r, _)| r.start);
+        self.files[id.0 as usize].origins = origins;
+        id
+    }
+
+    /// The span in the original file that `span` stands for, or `span` itself.
+    pub fn original(&self, span: Span) -> Span {
+        let origins = &self.get(span.file).origins;
+        let start = span.start as usize;
+        match origins.partition_point(|(r, _)| r.start <= start) {
+            0 => span,
+            k if origins[k - 1].0.contains(&start) => origins[k - 1].1,
+            _ => span,
+        }
     }
 
     pub fn get(&self, id: FileId) -> &SourceFile {

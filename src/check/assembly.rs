@@ -12,7 +12,7 @@ use crate::source::Span;
 use crate::syntax::ast::{self, Block, DeclKind, ExprKind, Ident, Stmt};
 use crate::units::Dim;
 
-const ASSEMBLY_PROPS: &[&str] = &["grid", "step", "assembly"];
+const ASSEMBLY_PROPS: &[&str] = &["grid", "step", "assembly", "contact"];
 
 fn instance_name(stmt: &Stmt) -> Option<&str> {
     match stmt {
@@ -37,6 +37,8 @@ struct Source<'a> {
     name: &'a Ident,
     body: Option<&'a Block>,
     placement: Option<&'a ast::InClause>,
+    /// `assembly name: other ...`: a copy of another assembly.
+    base: Option<&'a ast::Base>,
     /// Nested definitions of enclosing assemblies, innermost last.
     outer: Vec<NestedDef<'a>>,
     /// The enclosing assembly's grid, for nested definitions.
@@ -62,6 +64,7 @@ impl<'p> Checker<'p> {
             name,
             body: decl.body.as_ref(),
             placement: decl.placement.as_ref(),
+            base: decl.base.as_ref(),
             outer: Vec::new(),
             grid: None,
         };
@@ -128,6 +131,10 @@ impl<'p> Checker<'p> {
             }
         };
         let stmts: &[Stmt] = source.body.map_or(&[], |b| b.stmts.as_slice());
+        if let Some(base) = source.base {
+            return self.copied_assembly(source, base, placement, ok);
+        }
+        let mut interlocking = false;
 
         let mut grid = source.grid;
         let mut own_grid = false;
@@ -217,6 +224,16 @@ impl<'p> Checker<'p> {
                 Stmt::Before { first, then, span } => befores.push((first, then, *span)),
                 Stmt::Prop { key, values, pose, block, span } => match key.name.as_str() {
                     "grid" | "assembly" => {}
+                    "contact" => {
+                        let prop = super::Prop { key, values, pose, block: block.as_ref(), span: *span };
+                        match self
+                            .single(&prop, "a contact rule")
+                            .and_then(|e| self.symbol(e, &["exact", "interlocking"], "contact rule"))
+                        {
+                            Some(rule) => interlocking = rule == "interlocking",
+                            None => ok = false,
+                        }
+                    }
                     "step" => {
                         let index = steps.len();
                         let name = match values.as_slice() {
@@ -393,7 +410,7 @@ impl<'p> Checker<'p> {
                 kind: p.kind,
                 pose: p.pose,
                 step: step.map_or(0, |s| s.0),
-                span: p.span,
+                span: self.program.sources.original(p.span),
             })
             .collect();
         for (i, instance) in instances.iter().enumerate() {
@@ -411,8 +428,55 @@ impl<'p> Checker<'p> {
             instances,
             steps,
             before,
-            span: source.name.span,
+            interlocking,
+            span: self.program.sources.original(source.name.span),
         });
+        Some(id)
+    }
+
+    /// `assembly name: other [in CELL POSE]`: the instances, steps and constraints of
+    /// `other`, under a new name (so an imported LDraw model can be placed in a cell).
+    fn copied_assembly(
+        &mut self,
+        source: &Source<'p>,
+        base: &'p ast::Base,
+        placement: Option<(CellId, Pose)>,
+        ok: bool,
+    ) -> Option<AssemblyId> {
+        let mut ok = ok;
+        if let Some(args) = &base.args {
+            let span = args.first().map_or(base.span, |a| a.value.span);
+            self.report(
+                Diagnostic::new(Code::BadArguments, span, "an assembly takes no arguments")
+                    .label("unexpected arguments")
+                    .help(format!("write `assembly {}: {}`", source.name.name, base.path.to_text())),
+            );
+            ok = false;
+        }
+        if let Some(stmt) = source.body.and_then(|b| b.stmts.first()) {
+            self.report(
+                Diagnostic::new(Code::MisplacedStatement, stmt.span(), "an assembly copied from another has no body")
+                    .label("not allowed here")
+                    .help(format!(
+                        "the parts and steps come from `{}`; write their changes there",
+                        base.path.to_text()
+                    )),
+            );
+            ok = false;
+        }
+        let item = self.resolve_decl(source.module, &base.path, DeclKind::Assembly)?;
+        let original = self.top_assembly(item)?;
+        if !ok {
+            return None;
+        }
+        let copy = Assembly {
+            name: source.qualified.clone(),
+            placement,
+            span: self.program.sources.original(source.name.span),
+            ..self.model.assembly(original).clone()
+        };
+        let id = AssemblyId(self.model.assemblies.len() as u32);
+        self.model.assemblies.push(copy);
         Some(id)
     }
 
@@ -554,6 +618,7 @@ impl<'p> Checker<'p> {
                 name: def.name,
                 body: Some(def.body),
                 placement: None,
+                base: None,
                 outer: scope[..=position].to_vec(),
                 grid: def.grid,
             };
@@ -571,6 +636,7 @@ impl<'p> Checker<'p> {
                         name,
                         body: decl.body.as_ref(),
                         placement: None,
+                        base: decl.base.as_ref(),
                         outer: Vec::new(),
                         grid: None,
                     };

@@ -181,6 +181,26 @@ codes! {
          twice or never, out of step order, unsupported when placed, lowered through a placed \
          part, or held by a tool that hits a placed part. asmc never writes such a plan.";
 
+    LdrawSyntax = "E0901", Error, "malformed LDraw line",
+        "A line of an LDraw file cannot be read: a type-1 line needs a colour, 12 numbers and a \
+         file name; lines of types 2 to 5 need a colour and 2, 3 or 4 points; other line types \
+         do not exist. The line is skipped, so the model may miss a part.";
+    LdrawUnknownPart = "E0902", Error, "LDraw part not found",
+        "A type-1 line references a file that is neither a submodel of the document, nor a part \
+         of the standard library, nor in the LDraw parts library. Give the library with \
+         `--ldraw-library DIR` or the `LDRAWDIR` environment variable (the folder that holds \
+         `parts/` and `p/`).";
+    LdrawRecursive = "E0903", Error, "LDraw submodel contains itself",
+        "A submodel references itself, directly or through other submodels, so it would be \
+         infinitely large. The reference that closes the loop is skipped.";
+    LdrawBadMatrix = "E0904", Error, "LDraw placement cannot be used",
+        "A type-1 line's matrix is singular (it flattens the part), or mirrors or scales a \
+         submodel, which cannot be built as one rigid unit. Parts may be mirrored or scaled; \
+         their collision box follows the matrix.";
+    LdrawEmpty = "E0905", Error, "LDraw model places no parts",
+        "The LDraw file's main model contains no part, directly or through its submodels, so \
+         there is nothing to build.";
+
     Io = "E0601", Error, "cannot read input",
         "An input file given on the command line cannot be read.";
 }

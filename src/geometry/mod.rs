@@ -107,6 +107,10 @@ pub struct Placed {
     pub on_base: bool,
     /// Instances this one rests on.
     pub supporters: Vec<usize>,
+    /// In an interlocking assembly, the instances whose bodies overlap this one's: the
+    /// model joins them (a clip, a hinge, a slope on studs), so each may hold the other
+    /// and neither blocks the other's insertion.
+    pub connected: Vec<usize>,
 }
 
 pub struct AssemblyGeometry {
@@ -314,6 +318,7 @@ impl Builder<'_> {
                 dropped,
                 on_base,
                 supporters: Vec::new(),
+                connected: Vec::new(),
             });
         }
         let index = GridIndex::new(parts.iter().map(|p| p.bounds).collect());
@@ -354,9 +359,20 @@ impl Builder<'_> {
                     supporters.push(a);
                 }
             }
-            parts[b].supporters = supporters;
+            let mut connected = Vec::new();
             for a in index.query(&parts[b].bounds) {
-                if a > b && parts[a].body.intersects(&parts[b].body) {
+                if a != b && assembly.interlocking && parts[a].body.intersects(&parts[b].body) {
+                    connected.push(a);
+                    if !supporters.contains(&a) {
+                        supporters.push(a);
+                    }
+                }
+            }
+            supporters.sort_unstable();
+            parts[b].supporters = supporters;
+            parts[b].connected = connected;
+            for a in index.query(&parts[b].bounds) {
+                if a > b && !assembly.interlocking && parts[a].body.intersects(&parts[b].body) {
                     let (ia, ib) = (&assembly.instances[a], &assembly.instances[b]);
                     self.diagnostics.push(
                         Diagnostic::new(

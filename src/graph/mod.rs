@@ -75,7 +75,7 @@ fn assembly_graph(model: &Model, geometry: &AssemblyGeometry) -> AssemblyGraph {
             edges.push(Edge { kind: EdgeKind::Support, from: a, to: b, grasp: None });
         }
         for a in geometry.index.query(&part.sweep.aabb) {
-            if relevant(b, a) && part.sweep.intersects(&parts[a].body) {
+            if relevant(b, a) && !part.connected.contains(&a) && part.sweep.intersects(&parts[a].body) {
                 edges.push(Edge { kind: EdgeKind::Blocks, from: b, to: a, grasp: None });
             }
         }

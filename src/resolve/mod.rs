@@ -194,7 +194,16 @@ impl Program {
 /// everything it imports.
 pub fn load_text(world: &dyn World, entry: &Path, text: String, diagnostics: &mut Diagnostics) -> Program {
     let mut loader = Loader { world, sources: SourceMap::default(), modules: Vec::new(), by_path: HashMap::new() };
-    let entry_id = loader.add_module(entry.display().to_string(), entry.to_path_buf(), text, diagnostics);
+    let entry_id = if crate::ldraw::is_ldraw_path(entry) {
+        let mode = crate::ldraw::write::Mode::Standalone {
+            cell: "workbench",
+            cell_module: "std::cells",
+            x: crate::ldraw::DEFAULT_DISTANCE,
+        };
+        loader.add_ldraw(entry.display().to_string(), entry.to_path_buf(), &text, &mode, diagnostics)
+    } else {
+        loader.add_module(entry.display().to_string(), entry.to_path_buf(), text, diagnostics)
+    };
     let mut stack = vec![(entry_id, None)];
     loader.load_imports(entry_id, &mut stack, diagnostics);
     let mut program = Program { sources: loader.sources, modules: loader.modules, entry: entry_id };
@@ -212,6 +221,33 @@ struct Loader<'w> {
 impl Loader<'_> {
     fn add_module(&mut self, name: String, path: PathBuf, text: String, diagnostics: &mut Diagnostics) -> ModuleId {
         let file = self.sources.add(path.clone(), text);
+        self.add_parsed(name, path, file, diagnostics)
+    }
+
+    /// An LDraw model, read as the `.asm` text it stands for; that text's spans map back
+    /// to the LDraw lines.
+    fn add_ldraw(
+        &mut self,
+        name: String,
+        path: PathBuf,
+        text: &str,
+        mode: &crate::ldraw::write::Mode,
+        diagnostics: &mut Diagnostics,
+    ) -> ModuleId {
+        let ldraw_file = self.sources.add(path.clone(), text.to_string());
+        let mut found = Vec::new();
+        let display = path.file_name().and_then(|n| n.to_str()).unwrap_or(&name).to_string();
+        let (_, written) =
+            crate::ldraw::translate(ldraw_file, &display, text, self.world.ldraw_library(), mode, &mut found);
+        for d in found {
+            diagnostics.push(d);
+        }
+        let derived = PathBuf::from(format!("{}.asm", path.display()));
+        let file = self.sources.add_derived(derived, written.text, written.origins);
+        self.add_parsed(name, path, file, diagnostics)
+    }
+
+    fn add_parsed(&mut self, name: String, path: PathBuf, file: FileId, diagnostics: &mut Diagnostics) -> ModuleId {
         let (ast, errors) = syntax::parse(file, &self.sources.get(file).text);
         for error in errors {
             diagnostics.push(error);
@@ -264,8 +300,30 @@ impl Loader<'_> {
                 }
                 continue;
             }
-            let text = match self.world.read(&path) {
-                Ok(text) => text,
+            let text = match self.world.read_bytes(&path) {
+                Ok(bytes) if crate::ldraw::is_ldraw_path(&path) => {
+                    let text = String::from_utf8_lossy(&bytes).into_owned();
+                    let child = self.add_ldraw(name, path, &text, &crate::ldraw::write::Mode::Module, diagnostics);
+                    stack.push((child, Some(use_item.module.span())));
+                    self.load_imports(child, stack, diagnostics);
+                    stack.pop();
+                    continue;
+                }
+                Ok(bytes) => match String::from_utf8(bytes) {
+                    Ok(text) => text,
+                    Err(_) => {
+                        diagnostics.push(
+                            Diagnostic::new(
+                                Code::UnknownModule,
+                                use_item.module.span(),
+                                format!("cannot read `{name}`"),
+                            )
+                            .label("the file is not UTF-8 text")
+                            .help("asmc files are UTF-8 text; LDraw models end in .ldr, .mpd or .dat"),
+                        );
+                        continue;
+                    }
+                },
                 Err(error) => {
                     diagnostics.push(
                         Diagnostic::new(Code::UnknownModule, use_item.module.span(), format!("cannot read `{name}`"))
@@ -412,6 +470,27 @@ fn bind_scopes(program: &mut Program, by_path: &HashMap<PathBuf, ModuleId>, diag
                 continue;
             };
             let target_module = &program.modules[target.0 as usize];
+            if use_item.ldraw && matches!(use_item.tail, ast::UseTail::Alias(_) | ast::UseTail::Module) {
+                // The model's main assembly is the last one its text declares.
+                let main = target_module.ast.items.iter().enumerate().rev().find_map(|(i, item)| match item {
+                    ast::Item::Decl(d) if d.kind == ast::DeclKind::Assembly => {
+                        d.name.as_ref().map(|n| (i, n.name.clone()))
+                    }
+                    _ => None,
+                });
+                let (binding, main_name) = match main {
+                    Some((i, n)) => (Binding::Item(ItemRef { module: target, index: i as u32 }), n),
+                    None => (Binding::Poisoned, String::new()),
+                };
+                match &use_item.tail {
+                    ast::UseTail::Alias(alias) => bind(&mut scope, &alias.name, binding, alias.span, diagnostics),
+                    _ if !main_name.is_empty() => {
+                        bind(&mut scope, &main_name, binding, use_item.module.span(), diagnostics)
+                    }
+                    _ => {}
+                }
+                continue;
+            }
             let item_binding = |name: &ast::Ident, diagnostics: &mut Diagnostics| -> Binding {
                 match target_module.locals.get(&name.name) {
                     Some(&item_index) => Binding::Item(ItemRef { module: target, index: item_index }),

@@ -63,6 +63,8 @@ impl Item {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Use {
     pub module: ModuleRef,
+    /// `use ldraw "file"`: the name binds the model's main assembly.
+    pub ldraw: bool,
     pub tail: UseTail,
     pub span: Span,
 }

@@ -286,6 +286,7 @@ fn rule_name(rule: Rule) -> &'static str {
         Rule::file | Rule::item => "an item (`part`, `tool`, `assembly`, `use`, ...)",
         Rule::use_item | Rule::kw_use => "`use`",
         Rule::module => "a module path or file name",
+        Rule::ldraw_module | Rule::kw_ldraw => "`ldraw \"file\"`",
         Rule::use_list => "`::{...}`",
         Rule::use_glob => "`::*`",
         Rule::use_one => "`::name`",
@@ -392,7 +393,9 @@ impl Lower {
         let mut inner = pair.into_inner();
         let _kw = inner.next();
         let module_pair = inner.next().expect("grammar: use has a module");
-        let target = module_pair.into_inner().next().expect("grammar: module has content");
+        let ldraw = module_pair.as_rule() == Rule::ldraw_module;
+        let target =
+            module_pair.into_inner().find(|p| p.as_rule() != Rule::kw_ldraw).expect("grammar: module has content");
         let module = match target.as_rule() {
             Rule::string => ModuleRef::File { span: self.span(&target), path: self.string_value(target) },
             Rule::path => ModuleRef::Std(self.path(target)),
@@ -431,7 +434,7 @@ impl Lower {
             }
             other => other,
         };
-        Use { module, tail, span }
+        Use { module, ldraw, tail, span }
     }
 
     fn const_item(&self, pair: Pair<Rule>) -> Const {

@@ -88,11 +88,14 @@ fn verify_assembly(
         // Support, from the bodies themselves.
         let on_base = part.bounds.min.z.abs() <= 2.0 * geometry::TOLERANCE;
         let probe = geometry::support_probe(&part.bounds);
+        // In an interlocking model, a part the body overlaps is joined to it and holds it.
+        let joined = |a: usize| assembly.interlocking && part.body.intersects(&geo.parts[a].body);
         let supported = on_base
             || near(&probe.aabb).into_iter().any(|a| {
                 geo.parts[a].bounds.max.z <= part.bounds.min.z + geometry::TOLERANCE
                     && probe.intersects(&geo.parts[a].body)
-            });
+            })
+            || near(&part.bounds).into_iter().any(joined);
         if !supported {
             out.push(violation(
                 format!("`{}` is placed with nothing under it", instance.name),
@@ -101,7 +104,7 @@ fn verify_assembly(
             ));
         }
         for a in near(&part.sweep.aabb) {
-            if part.sweep.intersects(&geo.parts[a].body) {
+            if !joined(a) && part.sweep.intersects(&geo.parts[a].body) {
                 out.push(
                     violation(
                         format!(

@@ -1,0 +1,260 @@
+//! Part geometry from an LDraw parts library (`parts/`, `parts/s/`, `p/`, `p/48/`), or
+//! from parts embedded in the document: each part's extent, read recursively through its
+//! subparts and primitives, in LDU and in the part's own LDraw frame.
+//!
+//! Studs are kept apart from the body: they sit inside the part above, so they are
+//! connection features, not collision geometry (as in `std::lego`).
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::rc::Rc;
+
+use nalgebra::{Matrix3, Vector3};
+
+use super::read::{self, LdrawFile, Line};
+use crate::source::FileId;
+
+/// How deep sub-files may nest; the official library stays far below this.
+const MAX_DEPTH: usize = 32;
+
+/// An axis-aligned extent in LDU, possibly empty.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct Extent {
+    pub min: Vector3<f64>,
+    pub max: Vector3<f64>,
+}
+
+impl Extent {
+    pub const EMPTY: Extent = Extent {
+        min: Vector3::new(f64::INFINITY, f64::INFINITY, f64::INFINITY),
+        max: Vector3::new(f64::NEG_INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY),
+    };
+
+    pub fn is_empty(&self) -> bool {
+        self.min.x > self.max.x
+    }
+
+    pub fn add_point(&mut self, p: &Vector3<f64>) {
+        self.min = self.min.inf(p);
+        self.max = self.max.sup(p);
+    }
+
+    pub fn add(&mut self, other: &Extent) {
+        if !other.is_empty() {
+            self.min = self.min.inf(&other.min);
+            self.max = self.max.sup(&other.max);
+        }
+    }
+
+    pub fn corners(&self) -> [Vector3<f64>; 8] {
+        let (lo, hi) = (self.min, self.max);
+        std::array::from_fn(|i| {
+            Vector3::new(
+                if i & 1 == 0 { lo.x } else { hi.x },
+                if i & 2 == 0 { lo.y } else { hi.y },
+                if i & 4 == 0 { lo.z } else { hi.z },
+            )
+        })
+    }
+
+    /// The extent of this box mapped by `matrix` and `offset`.
+    pub fn transformed(&self, matrix: &Matrix3<f64>, offset: &Vector3<f64>) -> Extent {
+        let mut out = Extent::EMPTY;
+        if !self.is_empty() {
+            for c in self.corners() {
+                out.add_point(&(matrix * c + offset));
+            }
+        }
+        out
+    }
+}
+
+/// A part's geometry in its own LDraw frame.
+#[derive(Clone, Debug)]
+pub struct PartShape {
+    pub body: Extent,
+    pub studs: Extent,
+    /// The number the part was moved to, when the file is a `~Moved To` alias.
+    pub moved_to: Option<String>,
+    pub title: Option<String>,
+}
+
+pub struct Library {
+    root: Option<PathBuf>,
+    /// Per library folder (relative, lower case): file names in lower case to paths.
+    listings: HashMap<String, HashMap<String, PathBuf>>,
+    shapes: HashMap<String, Option<Rc<PartShape>>>,
+    embedded: HashMap<String, LdrawFile>,
+}
+
+impl Library {
+    pub fn new(root: Option<PathBuf>) -> Library {
+        Library { root, listings: HashMap::new(), shapes: HashMap::new(), embedded: HashMap::new() }
+    }
+
+    pub fn root(&self) -> Option<&Path> {
+        self.root.as_deref()
+    }
+
+    /// Parts embedded in the document (`0 !LDRAW_ORG Part` sections) come before the library.
+    pub fn embed(&mut self, file: LdrawFile) {
+        self.embedded.insert(file.key.clone(), file);
+    }
+
+    /// Whether `key` names a file of the library or the document's embedded parts.
+    pub fn contains(&mut self, key: &str) -> bool {
+        self.embedded.contains_key(key) || self.find(key).is_some()
+    }
+
+    /// The shape of part `key` (e.g. `3001.dat`), or `None` if neither the document nor
+    /// the library has it.
+    pub fn shape(&mut self, key: &str) -> Option<Rc<PartShape>> {
+        let mut in_progress = Vec::new();
+        self.evaluate(key, &mut in_progress)
+    }
+
+    fn evaluate(&mut self, key: &str, in_progress: &mut Vec<String>) -> Option<Rc<PartShape>> {
+        if let Some(known) = self.shapes.get(key) {
+            return known.clone();
+        }
+        if in_progress.iter().any(|k| k == key) || in_progress.len() >= MAX_DEPTH {
+            return None;
+        }
+        let file = match self.embedded.get(key) {
+            Some(file) => file.clone(),
+            None => {
+                let path = self.find(key)?;
+                let bytes = std::fs::read(&path).ok()?;
+                let text = String::from_utf8_lossy(&bytes);
+                let mut ignored = Vec::new();
+                read::read(FileId(u32::MAX), key, &text, &mut ignored).into_iter().next()?
+            }
+        };
+        in_progress.push(key.to_string());
+        let mut shape = PartShape {
+            body: Extent::EMPTY,
+            studs: Extent::EMPTY,
+            moved_to: file.moved_to.clone(),
+            title: file.title.clone(),
+        };
+        for line in &file.lines {
+            match line {
+                Line::Points(points) => points.iter().for_each(|p| shape.body.add_point(p)),
+                Line::Ref(r) => {
+                    let Some(child) = self.evaluate(&r.key, in_progress) else { continue };
+                    let body = child.body.transformed(&r.matrix, &r.offset);
+                    let studs = child.studs.transformed(&r.matrix, &r.offset);
+                    if is_stud(&r.key) {
+                        shape.studs.add(&body);
+                    } else {
+                        shape.body.add(&body);
+                    }
+                    shape.studs.add(&studs);
+                }
+                Line::Step => {}
+            }
+        }
+        in_progress.pop();
+        let shape = Rc::new(shape);
+        self.shapes.insert(key.to_string(), Some(shape.clone()));
+        Some(shape)
+    }
+
+    /// The file for `key`: `parts/KEY`, then `p/KEY` (so `s/x.dat` is a subpart and
+    /// `48/x.dat` a high-resolution primitive), matched without regard to case.
+    fn find(&mut self, key: &str) -> Option<PathBuf> {
+        let root = self.root.clone()?;
+        let (folder, name) = match key.rfind('/') {
+            Some(i) => (&key[..i], &key[i + 1..]),
+            None => ("", key),
+        };
+        for top in ["parts", "p"] {
+            let dir = if folder.is_empty() { top.to_string() } else { format!("{top}/{folder}") };
+            let listing = self.listings.entry(dir.clone()).or_insert_with(|| list(&root, &dir));
+            if let Some(path) = listing.get(name) {
+                return Some(path.clone());
+            }
+        }
+        None
+    }
+}
+
+/// A folder's files by lower-case name; empty if it does not exist. Folder names are
+/// matched without regard to case too.
+fn list(root: &Path, relative: &str) -> HashMap<String, PathBuf> {
+    let mut dir = root.to_path_buf();
+    for segment in relative.split('/') {
+        let exact = dir.join(segment);
+        if exact.is_dir() {
+            dir = exact;
+            continue;
+        }
+        let found = std::fs::read_dir(&dir).ok().and_then(|entries| {
+            entries.flatten().map(|e| e.path()).find(|p| {
+                p.is_dir() && p.file_name().and_then(|n| n.to_str()).is_some_and(|n| n.eq_ignore_ascii_case(segment))
+            })
+        });
+        match found {
+            Some(d) => dir = d,
+            None => return HashMap::new(),
+        }
+    }
+    let mut out = HashMap::new();
+    if let Ok(entries) = std::fs::read_dir(&dir) {
+        for entry in entries.flatten() {
+            if let Some(name) = entry.file_name().to_str() {
+                out.insert(name.to_lowercase(), entry.path());
+            }
+        }
+    }
+    out
+}
+
+/// Stud primitives (`stud.dat`, `stud2.dat`, `stug-2x2.dat`, ...).
+fn is_stud(key: &str) -> bool {
+    let name = key.rsplit('/').next().unwrap_or(key);
+    name.starts_with("stud") || name.starts_with("stug")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn shared_library() -> Option<Library> {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/ldraw-parts");
+        // Reads ../shared; skipped where it is absent (a user's own clone).
+        root.is_dir().then(|| Library::new(Some(root)))
+    }
+
+    #[test]
+    fn brick_2x4_from_the_library() {
+        let Some(mut library) = shared_library() else { return };
+        let shape = library.shape("3001.dat").expect("3001 is in the library");
+        // 80 x 24 x 40 LDU, top face at y = 0, studs above it (−y).
+        assert_eq!(shape.body.min, Vector3::new(-40.0, 0.0, -20.0));
+        assert_eq!(shape.body.max, Vector3::new(40.0, 24.0, 20.0));
+        assert_eq!(shape.studs.min.y, -4.0);
+    }
+
+    #[test]
+    fn moved_to_alias_is_followed() {
+        let Some(mut library) = shared_library() else { return };
+        let alias = library.shape("3023.dat").expect("3023 is an alias");
+        assert_eq!(alias.moved_to.as_deref(), Some("3023b"));
+        let target = library.shape("3023b.dat").expect("3023b");
+        assert_eq!(alias.body, target.body);
+        assert!(library.shape("no-such-part.dat").is_none());
+    }
+
+    #[test]
+    fn a_part_that_references_itself_does_not_hang() {
+        let mut library = Library::new(None);
+        let mut diagnostics = Vec::new();
+        let text =
+            "0 Loop\n0 !LDRAW_ORG Unofficial_Part\n3 16 0 0 0 1 0 0 0 1 0\n1 16 0 0 0 1 0 0 0 1 0 0 0 1 loop.dat\n";
+        let file = read::read(FileId(0), "loop.dat", text, &mut diagnostics).remove(0);
+        library.embed(file);
+        let shape = library.shape("loop.dat").expect("its own geometry");
+        assert_eq!(shape.body.max, Vector3::new(1.0, 1.0, 0.0));
+    }
+}

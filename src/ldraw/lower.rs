@@ -1,0 +1,439 @@
+//! From LDraw files to assemblies: each model file (the main model and every submodel
+//! it reaches) becomes an assembly with the file's steps; each type-1 line becomes a
+//! part instance, or the placement of a subassembly. Poses are converted once into asmc's
+//! frame: metres (1 LDU = 0.4 mm) and +z up (LDraw's −y).
+//!
+//! Each assembly's frame is the LDraw file's frame moved so that its lowest point is at
+//! z = 0 (the surface it is built on) and its footprint is centred on the origin.
+
+use std::collections::{HashMap, HashSet};
+
+use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
+
+use super::library::{Extent, Library};
+use super::read::{LdrawFile, Line, Reference};
+use crate::diag::{Code, Diagnostic};
+use crate::model::Pose;
+use crate::source::Span;
+
+/// Metres per LDraw unit.
+pub const LDU: f64 = 0.0004;
+
+/// LDraw to asmc axes: x stays, LDraw's z becomes y, LDraw's −y (up) becomes z.
+fn axes() -> Matrix3<f64> {
+    Matrix3::new(1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, -1.0, 0.0)
+}
+
+/// A part type the model uses.
+#[derive(Clone, Debug)]
+pub enum PartDef {
+    /// A part of `std::lego`, by name.
+    Std { name: String },
+    /// A box from the parts library, in the part's frame (LDraw's origin, +z up), metres.
+    Box { name: String, number: String, min: Vector3<f64>, max: Vector3<f64>, title: Option<String> },
+}
+
+impl PartDef {
+    pub fn name(&self) -> &str {
+        match self {
+            PartDef::Std { name } | PartDef::Box { name, .. } => name,
+        }
+    }
+}
+
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub enum Target {
+    Part(usize),
+    Assembly(usize),
+}
+
+#[derive(Clone, Debug)]
+pub struct InstanceDef {
+    pub name: String,
+    pub target: Target,
+    /// `assembly_T_instance`.
+    pub pose: Pose,
+    pub colour: String,
+    /// The type-1 line.
+    pub span: Span,
+}
+
+#[derive(Clone, Debug)]
+pub struct AssemblyDef {
+    pub name: String,
+    /// The LDraw file name.
+    pub file: String,
+    pub steps: Vec<Vec<InstanceDef>>,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct Lowered {
+    pub parts: Vec<PartDef>,
+    /// Submodels before the models that place them; the main model last.
+    pub assemblies: Vec<AssemblyDef>,
+}
+
+impl Lowered {
+    pub fn main(&self) -> Option<&AssemblyDef> {
+        self.assemblies.last()
+    }
+
+    pub fn part_count(&self) -> usize {
+        self.assemblies.iter().map(|a| a.steps.iter().map(Vec::len).sum::<usize>()).sum()
+    }
+}
+
+/// Std part numbers: name, footprint (studs along x, y) and body height in metres,
+/// read from `std::lego`'s own text so the two cannot disagree.
+pub fn stdlib_parts() -> HashMap<String, (String, [f64; 2], f64)> {
+    let text = crate::stdlib::read(&crate::stdlib::module_path("lego").expect("std::lego")).expect("embedded");
+    let mut out = HashMap::new();
+    for line in text.lines() {
+        let Some(rest) = line.strip_prefix("part ") else { continue };
+        let Some((name, rest)) = rest.split_once(':') else { continue };
+        let Some(number) = rest.split("ldraw \"").nth(1).and_then(|r| r.split('"').next()) else { continue };
+        let Some(args) = rest.split_once('(').and_then(|(_, r)| r.split_once(')')).map(|(a, _)| a) else { continue };
+        let counts: Vec<f64> = args.split(',').take(2).filter_map(|a| a.trim().parse().ok()).collect();
+        if counts.len() != 2 {
+            continue;
+        }
+        let tile = rest.trim_start().starts_with("tile");
+        let height = if tile || args.contains("plate") { 0.0032 } else { 0.0096 };
+        out.insert(number.to_lowercase(), (name.trim().to_string(), [counts[0], counts[1]], height));
+    }
+    out
+}
+
+/// How a placement's matrix splits: `matrix = rotation · shape`, where `shape` is the
+/// identity for a rigid placement, and carries the mirror or scale otherwise.
+struct Split {
+    rotation: Matrix3<f64>,
+    shape: Matrix3<f64>,
+    rigid: bool,
+}
+
+fn split(matrix: &Matrix3<f64>) -> Option<Split> {
+    let det = matrix.determinant();
+    let scale = matrix.abs().max().max(1.0);
+    if !det.is_finite() || det.abs() < 1e-9 * scale * scale * scale {
+        return None;
+    }
+    let svd = matrix.svd(true, true);
+    let (mut u, v_t) = (svd.u?, svd.v_t?);
+    if (u * v_t).determinant() < 0.0 {
+        u.set_column(2, &(-u.column(2)));
+    }
+    let rotation = u * v_t;
+    let shape = rotation.transpose() * matrix;
+    let rigid = (shape - Matrix3::identity()).abs().max() < 1e-6;
+    Some(Split { rotation, shape, rigid })
+}
+
+fn isometry(rotation: &Matrix3<f64>, translation: Vector3<f64>) -> Pose {
+    let rotation = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(*rotation));
+    Isometry3::from_parts(Translation3::from(translation), rotation)
+}
+
+/// Lowers the files of one document (the main model first). Diagnostics point at its lines.
+pub fn lower(files: &[LdrawFile], library: &mut Library, diagnostics: &mut Vec<Diagnostic>) -> Lowered {
+    let mut lowering = Lowering {
+        files,
+        library,
+        diagnostics,
+        std: stdlib_parts(),
+        models: HashMap::new(),
+        part_index: HashMap::new(),
+        missing: HashMap::new(),
+        out: Lowered::default(),
+        assembly_of: HashMap::new(),
+        names: HashSet::new(),
+    };
+    for file in files.iter().filter(|f| f.is_part) {
+        lowering.library.embed(file.clone());
+    }
+    for (i, file) in files.iter().enumerate() {
+        if !file.is_part || i == 0 {
+            lowering.models.entry(file.key.clone()).or_insert(i);
+        }
+    }
+    let mut stack = Vec::new();
+    let main = lowering.model(0, &mut stack);
+    lowering.report_missing();
+    if main.is_none() && !files.is_empty() {
+        let span = files[0].span;
+        lowering.diagnostics.push(
+            Diagnostic::new(Code::LdrawEmpty, span, format!("`{}` places no parts", files[0].name))
+                .label("the main model")
+                .help("the first file of an LDraw document is the model; it needs type-1 lines that place parts"),
+        );
+    }
+    lowering.out
+}
+
+struct Lowering<'a> {
+    files: &'a [LdrawFile],
+    library: &'a mut Library,
+    diagnostics: &'a mut Vec<Diagnostic>,
+    std: HashMap<String, (String, [f64; 2], f64)>,
+    /// Model files by key.
+    models: HashMap<String, usize>,
+    /// Part types by (key, mirror/scale variant).
+    part_index: HashMap<(String, [i64; 9]), usize>,
+    /// Parts not found: key to the lines that use them.
+    missing: HashMap<String, Vec<Span>>,
+    out: Lowered,
+    /// Lowered files: their assembly and its extent (metres, in the assembly frame).
+    assembly_of: HashMap<usize, Option<(usize, Extent)>>,
+    names: HashSet<String>,
+}
+
+impl Lowering<'_> {
+    /// The assembly of model file `index` and its extent; `None` if it places nothing.
+    fn model(&mut self, index: usize, stack: &mut Vec<usize>) -> Option<(usize, Extent)> {
+        if let Some(done) = self.assembly_of.get(&index) {
+            return *done;
+        }
+        stack.push(index);
+        let file = &self.files[index];
+        let c = axes();
+        // Instances in the converted LDraw frame (metres, +z up), before centring.
+        let mut steps: Vec<Vec<InstanceDef>> = vec![Vec::new()];
+        let mut extent = Extent::EMPTY;
+        let mut counters: HashMap<String, usize> = HashMap::new();
+        for line in &file.lines {
+            let r = match line {
+                Line::Step => {
+                    if !steps.last().is_some_and(Vec::is_empty) {
+                        steps.push(Vec::new());
+                    }
+                    continue;
+                }
+                Line::Points(_) => continue,
+                Line::Ref(r) => r,
+            };
+            let Some(split) = split(&r.matrix) else {
+                self.diagnostics.push(
+                    Diagnostic::new(
+                        Code::LdrawBadMatrix,
+                        r.span,
+                        format!("`{}` is placed by a singular matrix", r.target),
+                    )
+                    .label("this matrix flattens it")
+                    .help("the 3x3 matrix (numbers 4 to 12) must be invertible; this part is left out"),
+                );
+                continue;
+            };
+            let rotation = c * split.rotation * c.transpose();
+            let translation = c * r.offset * LDU;
+            let placed = if let Some(&child) = self.models.get(&r.key) {
+                if stack.contains(&child) {
+                    self.diagnostics.push(
+                        Diagnostic::new(
+                            Code::LdrawRecursive,
+                            r.span,
+                            format!("submodel `{}` contains itself", self.files[child].name),
+                        )
+                        .label("this reference closes the loop")
+                        .with_secondary(self.files[child].span, "the submodel")
+                        .help("a submodel cannot place itself, directly or through others; this reference is skipped"),
+                    );
+                    continue;
+                }
+                if !split.rigid {
+                    self.diagnostics.push(
+                        Diagnostic::new(
+                            Code::LdrawBadMatrix,
+                            r.span,
+                            format!("submodel `{}` is mirrored or scaled", r.target),
+                        )
+                        .label("not a rotation")
+                        .help("a submodel is built as one rigid unit, so its matrix must be a rotation; this reference is skipped"),
+                    );
+                    continue;
+                }
+                let Some((assembly, child_extent)) = self.model(child, stack) else { continue };
+                let pose = isometry(&rotation, translation);
+                let bounds =
+                    child_extent.transformed(pose.rotation.to_rotation_matrix().matrix(), &pose.translation.vector);
+                Some((Target::Assembly(assembly), pose, bounds))
+            } else {
+                self.part(r, &split).map(|(part, offset, local)| {
+                    let bounds = local.transformed(&rotation, &translation);
+                    (Target::Part(part), isometry(&rotation, translation) * offset, bounds)
+                })
+            };
+            let Some((target, pose, bounds)) = placed else { continue };
+            extent.add(&bounds);
+            let base = match target {
+                Target::Part(p) => self.out.parts[p].name().to_string(),
+                Target::Assembly(a) => self.out.assemblies[a].name.clone(),
+            };
+            let n = counters.entry(base.clone()).or_insert(0);
+            *n += 1;
+            let name = format!("{base}_{n}");
+            steps.last_mut().expect("a step").push(InstanceDef {
+                name,
+                target,
+                pose,
+                colour: r.colour.clone(),
+                span: r.span,
+            });
+        }
+        stack.pop();
+        steps.retain(|s| !s.is_empty());
+        if steps.is_empty() {
+            self.assembly_of.insert(index, None);
+            return None;
+        }
+        let centre = (extent.min + extent.max) / 2.0;
+        let shift = Isometry3::translation(-centre.x, -centre.y, -extent.min.z);
+        for instance in steps.iter_mut().flatten() {
+            instance.pose = shift * instance.pose;
+        }
+        let moved = Extent { min: extent.min + shift.translation.vector, max: extent.max + shift.translation.vector };
+        let name = self.unique_name(&file.name);
+        self.out.assemblies.push(AssemblyDef { name, file: file.name.clone(), steps, span: file.span });
+        let done = Some((self.out.assemblies.len() - 1, moved));
+        self.assembly_of.insert(index, done);
+        done
+    }
+
+    /// The part type of a reference, with `part_T_lowered` (how the type's frame sits in
+    /// the LDraw part frame, converted) and the type's bounds in that frame.
+    fn part(&mut self, r: &Reference, split: &Split) -> Option<(usize, Pose, Extent)> {
+        let number = r.key.strip_suffix(".dat").unwrap_or(&r.key).to_string();
+        let shape = self.library.shape(&r.key);
+        let moved = shape.as_ref().and_then(|s| s.moved_to.clone()).map(|m| m.to_lowercase());
+        let std_entry = self.std.get(&number).or_else(|| moved.as_ref().and_then(|m| self.std.get(m))).cloned();
+        if split.rigid
+            && let Some((name, [nx, ny], height)) = std_entry
+        {
+            let key = (format!("std:{name}"), [0; 9]);
+            let index = *self.part_index.entry(key).or_insert_with(|| {
+                self.out.parts.push(PartDef::Std { name: name.clone() });
+                self.out.parts.len() - 1
+            });
+            let half = Vector3::new(nx * 0.004 - 0.0001, ny * 0.004 - 0.0001, 0.0);
+            let bounds =
+                Extent { min: Vector3::new(-half.x, -half.y, -height), max: Vector3::new(half.x, half.y, 0.0) };
+            return Some((index, Isometry3::translation(0.0, 0.0, -height), bounds));
+        }
+        let Some(shape) = shape else {
+            self.missing.entry(r.key.clone()).or_default().push(r.span);
+            return None;
+        };
+        let c = axes();
+        let mut body = shape.body;
+        if body.is_empty() {
+            body = shape.studs;
+        }
+        if body.is_empty() {
+            self.missing.entry(r.key.clone()).or_default().push(r.span);
+            return None;
+        }
+        // The box in the converted part frame, with the mirror or scale applied.
+        let local = body.transformed(&(c * split.shape), &Vector3::zeros());
+        let local = Extent { min: local.min * LDU, max: local.max * LDU };
+        let variant: [i64; 9] = if split.rigid {
+            [0; 9]
+        } else {
+            std::array::from_fn(|k| (split.shape[(k / 3, k % 3)] * 1e6).round() as i64)
+        };
+        let number = moved.unwrap_or(number);
+        let key = (number.clone(), variant);
+        let index = match self.part_index.get(&key) {
+            Some(&i) => i,
+            None => {
+                let mut name = format!("ldraw_{}", slug(&number));
+                if !split.rigid {
+                    let k = self.part_index.keys().filter(|(n, v)| *n == number && *v != [0; 9]).count();
+                    name = format!("{name}_mirrored{}", if k == 0 { String::new() } else { format!("_{}", k + 1) });
+                }
+                self.out.parts.push(PartDef::Box {
+                    name,
+                    number,
+                    min: local.min,
+                    max: local.max,
+                    title: shape.title.clone(),
+                });
+                self.part_index.insert(key, self.out.parts.len() - 1);
+                self.out.parts.len() - 1
+            }
+        };
+        Some((index, Isometry3::identity(), local))
+    }
+
+    fn report_missing(&mut self) {
+        let mut missing: Vec<(String, Vec<Span>)> = self.missing.drain().collect();
+        missing.sort_by_key(|(_, spans)| spans[0].start);
+        for (key, spans) in missing {
+            let number = key.strip_suffix(".dat").unwrap_or(&key);
+            let mut diag =
+                Diagnostic::new(Code::LdrawUnknownPart, spans[0], format!("LDraw part `{number}` not found")).label(
+                    if spans.len() > 1 {
+                        format!("used here and on {} more lines", spans.len() - 1)
+                    } else {
+                        "used here".to_string()
+                    },
+                );
+            for &other in spans.iter().skip(1).take(3) {
+                diag = diag.with_secondary(other, format!("`{number}` again"));
+            }
+            let help = match self.library.root() {
+                Some(root) => format!(
+                    "`{key}` is neither a submodel of this file, a part of std::lego, nor in the parts library at {}; these lines are left out",
+                    root.display()
+                ),
+                None => format!(
+                    "`{key}` is not a part of std::lego; give an LDraw parts library with `--ldraw-library DIR` or the LDRAWDIR environment variable"
+                ),
+            };
+            self.diagnostics.push(diag.help(help));
+        }
+    }
+
+    fn unique_name(&mut self, file: &str) -> String {
+        let stem = file.rsplit(['/', '\\']).next().unwrap_or(file);
+        let stem = stem.rsplit_once('.').map_or(stem, |(s, _)| s);
+        let base = identifier(stem);
+        let mut name = base.clone();
+        let mut k = 1;
+        while !self.names.insert(name.clone()) {
+            k += 1;
+            name = format!("{base}_{k}");
+        }
+        name
+    }
+}
+
+/// A name usable in `.asm`: lower-case letters, digits and `_`, not starting with a digit.
+pub fn identifier(text: &str) -> String {
+    let mut out = slug(text);
+    if out.starts_with(|c: char| c.is_ascii_digit()) {
+        out.insert_str(0, "m");
+    }
+    if crate::syntax::is_reserved(&out) {
+        out.push('_');
+    }
+    out
+}
+
+/// Lower-case letters, digits and single `_` between them.
+fn slug(text: &str) -> String {
+    let mut out = String::new();
+    for ch in text.chars() {
+        if ch.is_ascii_alphanumeric() {
+            out.push(ch.to_ascii_lowercase());
+        } else if !out.ends_with('_') && !out.is_empty() {
+            out.push('_');
+        }
+    }
+    while out.ends_with('_') {
+        out.pop();
+    }
+    if out.is_empty() {
+        out.push_str("model");
+    }
+    out
+}

@@ -1,0 +1,135 @@
+//! Lowered LDraw as `.asm` text: what `asmc import` writes, and what `compile` reads
+//! when given an LDraw file. Each instance line and assembly header remembers the LDraw
+//! line it came from, so that diagnostics and plans point at the LDraw file.
+
+use std::fmt::Write;
+use std::ops::Range;
+
+use nalgebra::Vector3;
+
+use super::lower::{Lowered, PartDef, Target};
+use crate::model::Pose;
+use crate::source::Span;
+
+/// Where the text goes: a module others import, or a file compiled on its own.
+pub enum Mode<'a> {
+    /// `use ldraw "..."`: no cell, no root.
+    Module,
+    /// Standalone: the main model placed in `cell` at `x` metres from the robot.
+    Standalone { cell: &'a str, cell_module: &'a str, x: f64 },
+}
+
+pub struct Written {
+    pub text: String,
+    /// Byte ranges of the text and the LDraw lines they stand for.
+    pub origins: Vec<(Range<usize>, Span)>,
+}
+
+/// Lengths in millimetres with at most 6 decimals, trailing zeros dropped.
+fn mm(v: f64) -> String {
+    let text = format!("{:.6}", v * 1000.0);
+    let text = text.trim_end_matches('0').trim_end_matches('.');
+    let text = if text == "-0" { "0" } else { text };
+    format!("{text} mm")
+}
+
+fn deg(v: f64) -> String {
+    let text = format!("{:.9}", v.to_degrees());
+    let text = text.trim_end_matches('0').trim_end_matches('.');
+    let text = if text == "-0" { "0" } else { text };
+    format!("{text} deg")
+}
+
+fn pose(p: &Pose) -> String {
+    let t = p.translation.vector;
+    let mut out = format!("at ({}, {}, {})", mm(t.x), mm(t.y), mm(t.z));
+    let (roll, pitch, yaw) = p.rotation.euler_angles();
+    let small = |a: f64| a.abs() < 1e-12;
+    if !(small(roll) && small(pitch) && small(yaw)) {
+        if small(roll) && small(pitch) {
+            let _ = write!(out, " rot {}", deg(yaw));
+        } else {
+            let _ = write!(out, " rot ({}, {}, {})", deg(roll), deg(pitch), deg(yaw));
+        }
+    }
+    out
+}
+
+pub fn write(lowered: &Lowered, source_name: &str, mode: &Mode) -> Written {
+    let mut text = String::new();
+    let mut origins = Vec::new();
+    let _ = writeln!(text, "// Imported from the LDraw file `{source_name}` by `asmc import`.");
+    let _ = writeln!(text, "// Each LDraw file is an assembly with its own steps; a submodel is placed as one unit.");
+    let _ = writeln!(text, "// Positions are in the assembly's frame: +z up, the lowest part on z = 0.");
+    text.push('\n');
+    let mut std_names: Vec<&str> = lowered
+        .parts
+        .iter()
+        .filter_map(|p| if let PartDef::Std { name } = p { Some(name.as_str()) } else { None })
+        .collect();
+    std_names.sort_unstable();
+    match std_names.as_slice() {
+        [] => {}
+        [one] => {
+            let _ = writeln!(text, "use std::lego::{one}");
+        }
+        many => {
+            let _ = writeln!(text, "use std::lego::{{{}}}", many.join(", "));
+        }
+    }
+    if let Mode::Standalone { cell, cell_module, .. } = mode {
+        let _ = writeln!(text, "use {cell_module}::{cell}");
+    }
+    for part in &lowered.parts {
+        let PartDef::Box { name, number, min, max, title } = part else { continue };
+        let size: Vector3<f64> = max - min;
+        let centre: Vector3<f64> = (min + max) / 2.0;
+        text.push('\n');
+        if let Some(title) = title {
+            let _ = writeln!(text, "// {}", title.replace(['\r', '\n'], " "));
+        }
+        let _ = writeln!(text, "part {name} {{");
+        let _ = writeln!(
+            text,
+            "    shape box({}, {}, {}) at ({}, {}, {})",
+            mm(size.x.max(1e-6)),
+            mm(size.y.max(1e-6)),
+            mm(size.z.max(1e-6)),
+            mm(centre.x),
+            mm(centre.y),
+            mm(centre.z)
+        );
+        let _ = writeln!(text, "    ldraw \"{number}\"");
+        text.push_str("}\n");
+    }
+    let last = lowered.assemblies.len().saturating_sub(1);
+    for (k, assembly) in lowered.assemblies.iter().enumerate() {
+        text.push('\n');
+        let _ = writeln!(text, "// LDraw file `{}`", assembly.file);
+        let header_start = text.len();
+        let _ = write!(text, "assembly {}", assembly.name);
+        if k == last
+            && let Mode::Standalone { cell, x, .. } = mode
+        {
+            let _ = write!(text, " in {cell} at ({}, 0, 0)", mm(*x));
+        }
+        origins.push((header_start..text.len(), assembly.span));
+        text.push_str(" {\n    contact interlocking\n");
+        for step in &assembly.steps {
+            text.push_str("    step {\n");
+            for instance in step {
+                let type_name = match instance.target {
+                    Target::Part(p) => lowered.parts[p].name(),
+                    Target::Assembly(a) => lowered.assemblies[a].name.as_str(),
+                };
+                let start = text.len() + 8;
+                let _ = write!(text, "        {}: {type_name} {}", instance.name, pose(&instance.pose));
+                origins.push((start..text.len(), instance.span));
+                text.push('\n');
+            }
+            text.push_str("    }\n");
+        }
+        text.push_str("}\n");
+    }
+    Written { text, origins }
+}
