@@ -10,7 +10,7 @@ use asmc::diag::{self, Code, Diagnostic, Severity};
 use asmc::driver::{self, Checked};
 use asmc::emit::{model_json, plan_doc};
 use asmc::format;
-use asmc::source::FsWorld;
+use asmc::source::{FsWorld, WithLdrawLibrary, World};
 
 /// Exit codes: 0 no errors, 1 errors in the input, 2 usage or I/O error.
 const EXIT_INPUT: u8 = 1;
@@ -21,6 +21,17 @@ const EXIT_USAGE: u8 = 2;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// The LDraw parts library (the folder holding `parts/` and `p/`) for LDraw models;
+    /// default: the LDRAWDIR environment variable.
+    #[arg(long, global = true, value_name = "DIR")]
+    ldraw_library: Option<PathBuf>,
+}
+
+static WORLD: std::sync::OnceLock<Box<dyn World + Send + Sync>> = std::sync::OnceLock::new();
+
+/// The file system, with the LDraw library the command line gave.
+fn world() -> &'static dyn World {
+    WORLD.get_or_init(|| Box::new(FsWorld)).as_ref()
 }
 
 #[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
@@ -129,13 +140,25 @@ enum Command {
         #[arg(long)]
         assembly: Option<String>,
     },
+    /// Translate an LDraw model (.ldr, .mpd) into a formatted .asm file: one assembly per
+    /// model file, with its steps, placed in the standard workbench cell.
+    Import {
+        file: PathBuf,
+        /// Where to write the .asm file (default: standard output).
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+    },
     /// Explain a diagnostic code, e.g. `asmc explain E0301`.
     Explain { code: String },
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    if let Some(library) = cli.ldraw_library {
+        let _ = WORLD.set(Box::new(WithLdrawLibrary { inner: FsWorld, library }));
+    }
     let code = match cli.command {
+        Command::Import { file, output } => import(&file, output.as_deref()),
         Command::Check { files, message_format } => check(&files, message_format),
         Command::Fmt { files, check } => fmt(&files, check),
         Command::Compile {
@@ -209,7 +232,7 @@ fn plural(n: usize) -> &'static str {
 }
 
 fn check(files: &[PathBuf], format: MessageFormat) -> u8 {
-    let world = FsWorld;
+    let world = world();
     let mut exit = 0;
     let (mut errors, mut warnings) = (0, 0);
     for file in files {
@@ -221,7 +244,7 @@ fn check(files: &[PathBuf], format: MessageFormat) -> u8 {
                 continue;
             }
         };
-        let checked = driver::check_text(&world, file, text);
+        let checked = driver::check_text(world, file, text);
         report(&checked, &[], format);
         errors += checked.diagnostics.iter().filter(|d| d.severity() == Severity::Error).count();
         warnings += checked.diagnostics.iter().filter(|d| d.severity() == Severity::Warning).count();
@@ -262,8 +285,8 @@ fn fmt(files: &[PathBuf], check_only: bool) -> u8 {
                 }
             }
             Err(diagnostics) => {
-                let world = FsWorld;
-                let checked = driver::check_text(&world, file, text);
+                let world = world();
+                let checked = driver::check_text(world, file, text);
                 let syntax: Vec<Diagnostic> =
                     checked.diagnostics.iter().filter(|d| d.code == Code::Syntax).cloned().collect();
                 for d in if syntax.is_empty() { &diagnostics } else { &syntax } {
@@ -294,7 +317,7 @@ fn compile(file: &Path, output: Option<&Path>, options: &CompileOptions, format:
         );
         return EXIT_USAGE;
     }
-    let world = FsWorld;
+    let world = world();
     let started = std::time::Instant::now();
     let (mut checked, extra) = match load_root(file, options.assembly.as_deref(), format) {
         Ok(loaded) => loaded,
@@ -321,7 +344,7 @@ fn compile(file: &Path, output: Option<&Path>, options: &CompileOptions, format:
                 (SequencerArg::Exact, asmc::model::Sequencer::Greedy) => asmc::model::PlanSettings::default().sequencer,
             });
             let relax = options.relax_steps || checked.model.plan.relax_steps;
-            let planned = driver::plan_with(&world, &mut checked, sequencer, relax);
+            let planned = driver::plan_with(world, &mut checked, sequencer, relax);
             report(&checked, &extra, format);
             let Some(planned) = planned else { return EXIT_INPUT };
             let total = started.elapsed().as_secs_f64();
@@ -366,7 +389,7 @@ fn compile(file: &Path, output: Option<&Path>, options: &CompileOptions, format:
 }
 
 fn render(file: &Path, plan: Option<&Path>, output: Option<&Path>, assembly: Option<&str>) -> u8 {
-    let world = FsWorld;
+    let world = world();
     let (mut checked, extra) = match load_root(file, assembly, MessageFormat::Human) {
         Ok(loaded) => loaded,
         Err(code) => return code,
@@ -376,7 +399,7 @@ fn render(file: &Path, plan: Option<&Path>, output: Option<&Path>, assembly: Opt
         return EXIT_INPUT;
     }
     let sequence = match plan {
-        None => match driver::plan(&world, &mut checked, None) {
+        None => match driver::plan(world, &mut checked, None) {
             Some(planned) => Some((planned.analyzed, planned.sequence)),
             None => None,
         },
@@ -391,7 +414,7 @@ fn render(file: &Path, plan: Option<&Path>, output: Option<&Path>, assembly: Opt
                     return EXIT_USAGE;
                 }
             };
-            let analyzed = driver::analyze(&world, &mut checked);
+            let analyzed = driver::analyze(world, &mut checked);
             match (analyzed, plan_doc::sequence_from_doc(&checked.model, &doc)) {
                 (Some(analyzed), Ok(sequence)) if !checked.has_errors() => Some((analyzed, sequence)),
                 (_, Err(errors)) => {
@@ -421,7 +444,7 @@ fn to_json<T: serde::Serialize>(doc: &T) -> String {
 }
 
 fn verify(file: &Path, plan: &Path, assembly: Option<&str>, format: MessageFormat) -> u8 {
-    let world = FsWorld;
+    let world = world();
     let plan_text = match std::fs::read_to_string(plan) {
         Ok(text) => text,
         Err(error) => {
@@ -440,7 +463,7 @@ fn verify(file: &Path, plan: &Path, assembly: Option<&str>, format: MessageForma
         Ok(loaded) => loaded,
         Err(code) => return code,
     };
-    let analyzed = if checked.has_errors() || !extra.is_empty() { None } else { driver::analyze(&world, &mut checked) };
+    let analyzed = if checked.has_errors() || !extra.is_empty() { None } else { driver::analyze(world, &mut checked) };
     let Some(analyzed) = analyzed.filter(|_| !checked.has_errors()) else {
         report(&checked, &extra, format);
         return EXIT_INPUT;
@@ -479,12 +502,12 @@ fn graph(
         );
         return EXIT_USAGE;
     }
-    let world = FsWorld;
+    let world = world();
     let (mut checked, extra) = match load_root(file, assembly, messages) {
         Ok(loaded) => loaded,
         Err(code) => return code,
     };
-    let analyzed = if checked.has_errors() || !extra.is_empty() { None } else { driver::analyze(&world, &mut checked) };
+    let analyzed = if checked.has_errors() || !extra.is_empty() { None } else { driver::analyze(world, &mut checked) };
     report(&checked, &extra, messages);
     let Some(analyzed) = analyzed.filter(|_| !checked.has_errors()) else {
         return EXIT_INPUT;
@@ -531,7 +554,7 @@ fn load_root(file: &Path, assembly: Option<&str>, format: MessageFormat) -> Resu
             return Err(EXIT_USAGE);
         }
     };
-    let mut checked = driver::check_text(&FsWorld, file, text);
+    let mut checked = driver::check_text(world(), file, text);
     let extra = driver::select_root(&mut checked, assembly).into_iter().collect();
     Ok((checked, extra))
 }
@@ -558,4 +581,31 @@ fn explain(code: &str) -> u8 {
             EXIT_USAGE
         }
     }
+}
+
+fn import(file: &Path, output: Option<&Path>) -> u8 {
+    if !asmc::ldraw::is_ldraw_path(file) {
+        eprintln!("error: `{}` is not an LDraw file (.ldr, .mpd or .dat)", file.display());
+        return EXIT_USAGE;
+    }
+    let text = match read_source(file) {
+        Ok(text) => text,
+        Err(error) => {
+            io_error(file, &error, MessageFormat::Human);
+            return EXIT_USAGE;
+        }
+    };
+    // Checking the LDraw file reads it as the `.asm` text it stands for: that text is
+    // what is written, and the check says whether it is sound.
+    let checked = driver::check_text(world(), file, text);
+    report(&checked, &[], MessageFormat::Human);
+    let derived = PathBuf::from(format!("{}.asm", file.display()));
+    let Some(id) = checked.program.sources.find(&derived) else { return EXIT_INPUT };
+    let asm = checked.program.sources.get(id).text.to_string();
+    let formatted = format::format_source(&asm).unwrap_or(asm);
+    let code = write_output(output, &formatted);
+    if code != 0 {
+        return code;
+    }
+    if checked.has_errors() { EXIT_INPUT } else { 0 }
 }

@@ -55,12 +55,12 @@ pub trait World {
 }
 
 /// Another world with the LDraw library given explicitly (`--ldraw-library`).
-pub struct WithLdrawLibrary<'a> {
-    pub inner: &'a dyn World,
+pub struct WithLdrawLibrary<W: World> {
+    pub inner: W,
     pub library: PathBuf,
 }
 
-impl World for WithLdrawLibrary<'_> {
+impl<W: World> World for WithLdrawLibrary<W> {
     fn read(&self, path: &Path) -> io::Result<String> {
         self.inner.read(path)
     }

@@ -295,7 +295,8 @@ impl Builder<'_> {
                 {
                     continue;
                 }
-                match grasp_option(model, g, &local.bounds, &instance.pose) {
+                let (grasp_bounds, grasp_pose) = grasp_frame(assembly, &local.bounds, &instance.pose);
+                match grasp_option(model, g, &grasp_bounds, &grasp_pose) {
                     Ok(option) => match obstacles.iter().find(|(_, v)| v.intersects(&option.volume)) {
                         Some((name, _)) => dropped.push((g, Dropped::HitsObstacle { name: name.clone() })),
                         None if option.volume.aabb.min.z < -TOLERANCE => {
@@ -320,6 +321,12 @@ impl Builder<'_> {
                 supporters: Vec::new(),
                 connected: Vec::new(),
             });
+        }
+        if assembly.interlocking {
+            let bottoms: Vec<f64> = parts.iter().map(|p| p.bounds.min.z).collect();
+            for (part, floor) in parts.iter_mut().zip(build_floor(assembly, &bottoms)) {
+                part.on_base = part.bounds.min.z <= floor + 2.0 * TOLERANCE;
+            }
         }
         let index = GridIndex::new(parts.iter().map(|p| p.bounds).collect());
         self.supports_and_overlaps(assembly, &mut parts, &index, &obstacles);
@@ -413,6 +420,24 @@ impl Builder<'_> {
     }
 }
 
+/// Per instance of an interlocking assembly, the height its build fixture holds: the
+/// lowest underside among the parts of its step and the steps before. A real model's
+/// first parts are often not its lowest (wheels hang below a chassis and go on later);
+/// the fixture holds what is built so far, and later parts below it hang from the parts
+/// they join.
+pub fn build_floor(assembly: &Assembly, bottoms: &[f64]) -> Vec<f64> {
+    let mut per_step = vec![f64::INFINITY; assembly.steps.len().max(1)];
+    for (instance, bottom) in assembly.instances.iter().zip(bottoms) {
+        if let Some(slot) = per_step.get_mut(instance.step) {
+            *slot = slot.min(*bottom);
+        }
+    }
+    for k in 1..per_step.len() {
+        per_step[k] = per_step[k].min(per_step[k - 1]);
+    }
+    assembly.instances.iter().map(|i| per_step.get(i.step).copied().unwrap_or(0.0)).collect()
+}
+
 /// A thin slab just below the part's underside: what it intersects, the part rests on.
 pub fn support_probe(bounds: &Aabb) -> Volume {
     let inset = 2.0 * TOLERANCE;
@@ -477,6 +502,18 @@ fn hull_volume(points: &[Point3<f64>]) -> Volume {
     match SharedShape::convex_hull(points) {
         Some(shape) => Volume::new(vec![Primitive { pose: Isometry3::identity(), shape }]),
         None => Volume::new(Vec::new()),
+    }
+}
+
+/// The box and pose a grasp holds a part by. In a model drawn by hand the grasps are
+/// defined in the part's frame. In an interlocking model (read from LDraw) parts lie in
+/// any orientation, so the tool holds the part's box in the assembly frame and always
+/// comes from above.
+pub fn grasp_frame(assembly: &Assembly, local_bounds: &Aabb, pose: &Pose) -> (Aabb, Pose) {
+    if assembly.interlocking {
+        (transformed_bounds(local_bounds, pose), Pose::identity())
+    } else {
+        (*local_bounds, *pose)
     }
 }
 

@@ -55,6 +55,17 @@ fn verify_assembly(
     let n = assembly.instances.len();
     let mut placed = vec![false; n];
     let mut last_step = 0;
+    // An interlocking model's fixture holds it at the lowest underside of the steps so far.
+    let floor_of_step = |step: usize| {
+        assembly
+            .instances
+            .iter()
+            .zip(&geo.parts)
+            .filter(|(other, _)| other.step <= step)
+            .map(|(_, p)| p.bounds.min.z)
+            .fold(f64::INFINITY, f64::min)
+    };
+    let mut floors: std::collections::HashMap<usize, f64> = std::collections::HashMap::new();
     for &(i, grasp) in actions {
         let instance = &assembly.instances[i];
         let violation = |message: String, label: &str, help: &str| {
@@ -86,7 +97,12 @@ fn verify_assembly(
             geo.index.query(aabb).into_iter().filter(|&a| placed[a] && a != i).collect()
         };
         // Support, from the bodies themselves.
-        let on_base = part.bounds.min.z.abs() <= 2.0 * geometry::TOLERANCE;
+        let floor = if assembly.interlocking {
+            *floors.entry(instance.step).or_insert_with(|| floor_of_step(instance.step))
+        } else {
+            0.0
+        };
+        let on_base = (part.bounds.min.z - floor).abs() <= 2.0 * geometry::TOLERANCE;
         let probe = geometry::support_probe(&part.bounds);
         // In an interlocking model, a part the body overlaps is joined to it and holds it.
         let joined = |a: usize| assembly.interlocking && part.body.intersects(&geo.parts[a].body);
@@ -140,7 +156,8 @@ fn verify_assembly(
                 "use one of the cell's grasps",
             ));
         }
-        match geometry::grasp_option(model, grasp, &local, &instance.pose) {
+        let (grasp_bounds, grasp_pose) = geometry::grasp_frame(assembly, &local, &instance.pose);
+        match geometry::grasp_option(model, grasp, &grasp_bounds, &grasp_pose) {
             Err(reason) => out.push(violation(
                 format!(
                     "`{}` cannot be held with `{}`: {}",
