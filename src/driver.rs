@@ -208,7 +208,13 @@ fn infeasible_diagnostic(model: &crate::model::Model, inf: &crate::sequence::Inf
         );
     }
     let has_before = assembly.before.iter().any(|b| inf.parts.iter().any(|(i, _)| *i == b.first || *i == b.then));
-    let help = if has_before {
+    let from_below = inf.parts.iter().find(|(_, why)| why.contains("cannot be lowered into place"));
+    let help = if assembly.interlocking && from_below.is_some() {
+        format!(
+            "asmc lowers every part from above, and here a part goes in from below or the side: it needs `{}` turned over (or a side insertion); in LDraw, a submodel built the other way up and placed as one unit does this",
+            assembly.name
+        )
+    } else if has_before {
         "drop or reverse a `before` constraint among these parts, or let a part move to another step".to_string()
     } else if inf.parts.iter().any(|(_, why)| why.contains("later step") || why.contains("earlier step")) {
         "move a part to another step, or let the sequencer cross step boundaries (`relax_steps` in the plan)"

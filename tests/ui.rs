@@ -1,4 +1,4 @@
-//! UI tests: every `tests/ui/*.asm` is checked (and, if its first line is
+//! UI tests: every `tests/ui/*.asm` (and LDraw `*.ldr`, `*.mpd`) is checked (and, if its first line is
 //! `// mode: compile`, also given the compiler's later stages: root selection, geometry,
 //! sequencing and verification; `// verify: FILE` verifies that plan file instead) and its diagnostics are compared
 //! with the snapshot `tests/ui/NAME.stderr` beside it. Run with `ASMC_BLESS=1` to write
@@ -11,26 +11,45 @@ use std::path::{Path, PathBuf};
 
 use asmc::diag::{self, Code};
 use asmc::driver;
-use asmc::source::FsWorld;
+use asmc::source::{FsWorld, World};
+
+/// The file system without an LDraw parts library, whatever the environment says, so
+/// snapshots are the same on every machine. LDraw inputs embed the parts they need.
+struct UiWorld;
+
+impl World for UiWorld {
+    fn read(&self, path: &Path) -> std::io::Result<String> {
+        FsWorld.read(path)
+    }
+    fn read_bytes(&self, path: &Path) -> std::io::Result<Vec<u8>> {
+        FsWorld.read_bytes(path)
+    }
+    fn ldraw_library(&self) -> Option<PathBuf> {
+        None
+    }
+}
 
 fn ui_inputs() -> Vec<PathBuf> {
-    common::asm_files("tests/ui")
+    let mut inputs = common::asm_files("tests/ui");
+    inputs.extend(common::files_with(&["ldr", "mpd"], "tests/ui"));
+    inputs.sort();
+    inputs
 }
 
 /// The diagnostics of one input, rendered as the CLI renders them without colour.
 fn render(input: &Path) -> (String, Vec<Code>) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let relative = input.strip_prefix(root).expect("input is in the project");
-    let text = std::fs::read_to_string(input).expect("input is readable");
-    let compile = text.starts_with("// mode: compile");
+    let text = String::from_utf8_lossy(&std::fs::read(input).expect("input is readable")).into_owned();
+    let compile = text.starts_with("// mode: compile") || text.starts_with("0 // mode: compile");
     // Cargo runs tests in the package root, so relative paths resolve and snapshots
     // show the same paths on every machine.
-    let mut checked = driver::check_text(&FsWorld, relative, text);
+    let mut checked = driver::check_text(&UiWorld, relative, text);
     let mut diagnostics = checked.diagnostics.clone();
     if compile {
         diagnostics.extend(driver::select_root(&mut checked, None));
         if !checked.has_errors() && checked.model.root.is_some() {
-            let planned = driver::plan(&FsWorld, &mut checked, None);
+            let planned = driver::plan(&UiWorld, &mut checked, None);
             diagnostics = checked.diagnostics.clone();
             // `// verify: FILE` checks that plan file (relative to tests/ui) instead.
             if let (Some(planned), Some(plan)) = (planned, text_directive(input, "// verify: ")) {

@@ -371,10 +371,10 @@ impl Lowering<'_> {
             let number = key.strip_suffix(".dat").unwrap_or(&key);
             let mut diag =
                 Diagnostic::new(Code::LdrawUnknownPart, spans[0], format!("LDraw part `{number}` not found")).label(
-                    if spans.len() > 1 {
-                        format!("used here and on {} more lines", spans.len() - 1)
-                    } else {
-                        "used here".to_string()
+                    match spans.len() {
+                        1 => "used here".to_string(),
+                        2 => "used here and on 1 more line".to_string(),
+                        n => format!("used here and on {} more lines", n - 1),
                     },
                 );
             for &other in spans.iter().skip(1).take(3) {

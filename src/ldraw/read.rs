@@ -246,7 +246,7 @@ mod tests {
         assert_eq!(r[0].key, "3001.dat");
         assert_eq!(r[1].key, "s/3001s01.dat");
         // The span covers the line without its CR.
-        assert_eq!(&text[r[0].span.start..r[0].span.end], "1 4 10 -24 0 1 0 0 0 1 0 0 0 1 3001.dat");
+        assert_eq!(&text[r[0].span.range()], "1 4 10 -24 0 1 0 0 0 1 0 0 0 1 3001.dat");
     }
 
     #[test]
