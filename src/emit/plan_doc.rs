@@ -67,6 +67,16 @@ pub struct ActionDoc {
 pub struct SourceDoc {
     pub file: String,
     pub line: usize,
+    /// For an action inside a subassembly: the placements that lead to it, outermost
+    /// first (for an LDraw submodel, the chain of type-1 lines that reference it).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub via: Vec<SourceLine>,
+}
+
+#[derive(Clone, Serialize, Deserialize)]
+pub struct SourceLine {
+    pub file: String,
+    pub line: usize,
 }
 
 #[derive(Serialize, Deserialize)]
@@ -95,7 +105,7 @@ pub fn plan_doc(model: &Model, geometry: &Geometry, sequence: &Sequence, sources
     let mut actions = Vec::new();
     let mut crossings = Vec::new();
     let root = model.root.expect("a plan has a root");
-    flatten(model, geometry, sequence, sources, root, "", &mut actions, &mut crossings);
+    flatten(model, geometry, sequence, sources, root, "", &[], &mut actions, &mut crossings);
     PlanDoc {
         format: "asmc-plan".to_string(),
         version: 1,
@@ -123,6 +133,7 @@ fn flatten(
     sources: &SourceMap,
     id: AssemblyId,
     prefix: &str,
+    via: &[SourceLine],
     out: &mut Vec<ActionDoc>,
     crossings: &mut Vec<CrossingDoc>,
 ) {
@@ -140,10 +151,16 @@ fn flatten(
     for action in &plan.actions {
         let instance = &assembly.instances[action.instance];
         let name = format!("{prefix}{}", instance.name);
+        let here = SourceLine {
+            file: sources.get(instance.span.file).path.display().to_string(),
+            line: sources.line_number(instance.span),
+        };
         let (kind, part_type) = match instance.kind {
             InstanceKind::Part(t) => ("part", model.part_type(t).name.clone()),
             InstanceKind::Subassembly(s) => {
-                flatten(model, geometry, sequence, sources, s, &format!("{name}."), out, crossings);
+                let mut inner = via.to_vec();
+                inner.push(here.clone());
+                flatten(model, geometry, sequence, sources, s, &format!("{name}."), &inner, out, crossings);
                 ("subassembly", model.assembly(s).name.clone())
             }
         };
@@ -158,10 +175,7 @@ fn flatten(
             step_name: assembly.steps.get(instance.step).and_then(|s| s.name.clone()),
             grasp: model.grasp(action.grasp).name.clone(),
             fallback: action.fallback,
-            source: SourceDoc {
-                file: sources.get(instance.span.file).path.display().to_string(),
-                line: sources.line_number(instance.span),
-            },
+            source: SourceDoc { file: here.file, line: here.line, via: via.to_vec() },
             grasp_pose: PoseDoc::new(&option.tcp),
             opening: round(option.opening),
             approach: [round(option.approach.x), round(option.approach.y), round(option.approach.z)],

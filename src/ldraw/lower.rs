@@ -411,7 +411,7 @@ impl Lowering<'_> {
 pub fn identifier(text: &str) -> String {
     let mut out = slug(text);
     if out.starts_with(|c: char| c.is_ascii_digit()) {
-        out.insert_str(0, "m");
+        out.insert(0, 'm');
     }
     if crate::syntax::is_reserved(&out) {
         out.push('_');

@@ -1,0 +1,265 @@
+//! End-to-end tests on real LDraw models. They read `../shared/data/ldraw` (models) and
+//! `../shared/data/ldraw-parts` (the parts library) beside the project, and are skipped
+//! where that folder is absent (a user's own clone); CI always has it.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use asmc::diag::{self, Code, Severity};
+use asmc::driver::{self, Checked};
+use asmc::model::{InstanceKind, Model, Sequencer};
+use asmc::source::{FsWorld, WithLdrawLibrary};
+
+fn shared() -> Option<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data");
+    if dir.join("ldraw").is_dir() && dir.join("ldraw-parts").is_dir() {
+        Some(dir)
+    } else {
+        eprintln!("skipped: ../shared/data is absent");
+        None
+    }
+}
+
+fn world(shared: &Path) -> WithLdrawLibrary<FsWorld> {
+    WithLdrawLibrary { inner: FsWorld, library: shared.join("ldraw-parts") }
+}
+
+/// The shared models: file, parts after flattening submodels, steps over the distinct
+/// model files, and whether this robot and tool can build it (see `ferrari_...` below).
+const MODELS: &[(&str, usize, usize, bool)] = &[
+    ("ldraw_sample_pyramid.ldr", 13, 4, true),
+    ("omr_4017-1_sea_helicopter.ldr", 13, 1, true),
+    ("omr_4096_micro_wheels_qb_formula1.mpd", 22, 7, true),
+    ("omr_40191_ferrari_f12_berlinetta.mpd", 44, 19, false),
+    ("cbots_tractor.mpd", 20, 15, true),
+];
+
+fn rendered(checked: &Checked) -> String {
+    checked.diagnostics.iter().map(|d| diag::render_human(d, &checked.program.sources, false)).collect()
+}
+
+fn check(shared: &Path, path: &Path, text: String) -> Checked {
+    let mut checked = driver::check_text(&world(shared), path, text);
+    let extra = driver::select_root(&mut checked, None);
+    assert!(extra.is_none(), "{}: no root", path.display());
+    assert!(!checked.has_errors(), "{} does not check:\n{}", path.display(), rendered(&checked));
+    checked
+}
+
+fn check_model(shared: &Path, name: &str) -> Checked {
+    let path = shared.join("ldraw").join(name);
+    let bytes = std::fs::read(&path).expect("model");
+    check(shared, &path, String::from_utf8_lossy(&bytes).into_owned())
+}
+
+/// Parts of the root after flattening its subassemblies (one placed twice counts twice).
+fn flat_parts(model: &Model, id: asmc::model::AssemblyId) -> usize {
+    model
+        .assembly(id)
+        .instances
+        .iter()
+        .map(|i| match i.kind {
+            InstanceKind::Part(_) => 1,
+            InstanceKind::Subassembly(s) => flat_parts(model, s),
+        })
+        .sum()
+}
+
+/// Steps over the distinct assemblies the root uses.
+fn distinct_steps(model: &Model, id: asmc::model::AssemblyId, seen: &mut Vec<asmc::model::AssemblyId>) -> usize {
+    if seen.contains(&id) {
+        return 0;
+    }
+    seen.push(id);
+    let assembly = model.assembly(id);
+    let mut steps = assembly.steps.len();
+    for i in &assembly.instances {
+        if let InstanceKind::Subassembly(s) = i.kind {
+            steps += distinct_steps(model, s, seen);
+        }
+    }
+    steps
+}
+
+/// Each action's part, grasp and fallback, in order.
+fn actions(checked: &mut Checked, shared: &Path, sequencer: Sequencer) -> Result<Vec<String>, Vec<Code>> {
+    let planned = driver::plan(&world(shared), checked, Some(sequencer));
+    let Some(planned) = planned else {
+        return Err(checked.diagnostics.iter().filter(|d| d.severity() == Severity::Error).map(|d| d.code).collect());
+    };
+    let model = &checked.model;
+    let doc = asmc::emit::plan_doc::plan_doc(
+        model,
+        &planned.analyzed.geometry,
+        &planned.sequence,
+        &checked.program.sources,
+        "m",
+    );
+    Ok(doc.actions.iter().map(|a| format!("{} {} {}", a.part, a.grasp, a.fallback)).collect())
+}
+
+fn exact() -> Sequencer {
+    Sequencer::Exact { time_budget: 60.0, node_budget: 10_000_000 }
+}
+
+#[test]
+fn shared_models_have_their_parts_and_steps() {
+    let Some(shared) = shared() else { return };
+    for &(name, parts, steps, _) in MODELS {
+        let checked = check_model(&shared, name);
+        let root = checked.model.root.expect("root");
+        assert_eq!(flat_parts(&checked.model, root), parts, "{name}: parts");
+        assert_eq!(distinct_steps(&checked.model, root, &mut Vec::new()), steps, "{name}: steps");
+    }
+}
+
+#[test]
+fn shared_models_plan_and_verify_or_say_why_not() {
+    let Some(shared) = shared() else { return };
+    for &(name, parts, _, buildable) in MODELS {
+        let mut checked = check_model(&shared, name);
+        let outcome = actions(&mut checked, &shared, exact());
+        let greedy = actions(&mut check_model(&shared, name), &shared, Sequencer::Greedy);
+        match (&outcome, buildable) {
+            (Ok(actions), true) => {
+                // Every part once, plus one action per subassembly placement.
+                let names: Vec<&str> = actions.iter().map(|a| a.split(' ').next().expect("a name")).collect();
+                let placements = names.iter().filter(|n| names.iter().any(|m| m.starts_with(&format!("{n}.")))).count();
+                assert_eq!(names.len() - placements, parts, "{name}: {actions:?}");
+                let fallbacks = |a: &Vec<String>| a.iter().filter(|x| x.ends_with("true")).count();
+                if let Ok(g) = &greedy {
+                    assert!(fallbacks(actions) <= fallbacks(g), "{name}: exact uses more fallbacks than greedy");
+                }
+            }
+            (Err(codes), false) => assert!(codes.iter().all(|c| *c == Code::NoValidOrder), "{name}: {codes:?}"),
+            (other, _) => panic!("{name}: expected {}, got {other:?}", if buildable { "a plan" } else { "E0801" }),
+        }
+    }
+}
+
+#[test]
+fn imported_asm_checks_and_compiles_like_the_ldraw_file() {
+    let Some(shared) = shared() else { return };
+    let dir = tempfile::tempdir().expect("temp dir");
+    for &(name, parts, steps, buildable) in MODELS {
+        let direct = check_model(&shared, name);
+        let derived = PathBuf::from(format!("{}.asm", shared.join("ldraw").join(name).display()));
+        let id = direct.program.sources.find(&derived).expect("the LDraw file's .asm text");
+        let text = direct.program.sources.get(id).text.to_string();
+        let text = asmc::format::format_source(&text).expect("the import is well formed");
+        let path = dir.path().join(name).with_extension("asm");
+        std::fs::write(&path, &text).expect("write");
+        let mut imported = check(&shared, &path, text);
+        let root = imported.model.root.expect("root");
+        assert_eq!(flat_parts(&imported.model, root), parts, "{name}: parts of the import");
+        assert_eq!(distinct_steps(&imported.model, root, &mut Vec::new()), steps, "{name}: steps of the import");
+        let mut direct = direct;
+        let from_ldraw = actions(&mut direct, &shared, exact());
+        let from_asm = actions(&mut imported, &shared, exact());
+        assert_eq!(from_ldraw.is_ok(), buildable, "{name}");
+        assert_eq!(from_ldraw, from_asm, "{name}: the import plans differently");
+    }
+}
+
+#[test]
+fn an_asm_file_places_an_ldraw_model_in_its_own_cell() {
+    let Some(shared) = shared() else { return };
+    let dir = tempfile::tempdir().expect("temp dir");
+    let model = shared.join("ldraw/cbots_tractor.mpd");
+    let text = format!(
+        "use ldraw \"{}\" as tractor\nuse std::robots::kr5_sixx\nuse std::grasps::{{pinch_x, pinch_y, top}}\n\n\
+         cell bench {{\n    robot kr5_sixx at (0, 0, 0)\n    grasps pinch_x, pinch_y, top\n    feeder at (0, -400 mm, 0)\n}}\n\n\
+         assembly build: tractor in bench at (350 mm, 100 mm, 0)\n",
+        model.display()
+    );
+    let path = dir.path().join("tractor.asm");
+    std::fs::write(&path, &text).expect("write");
+    let mut checked = check(&shared, &path, text);
+    let plan = actions(&mut checked, &shared, exact()).expect("the tractor plans in this cell");
+    assert_eq!(plan.iter().filter(|a| a.starts_with("chassis_1 ")).count(), 1, "{plan:?}");
+    let root = checked.model.root.expect("root");
+    assert_eq!(checked.model.assembly(root).name, "build");
+}
+
+#[test]
+fn plan_sources_point_at_ldraw_lines_through_submodels() {
+    let Some(shared) = shared() else { return };
+    let mut checked = check_model(&shared, "cbots_tractor.mpd");
+    let planned = driver::plan(&world(&shared), &mut checked, Some(exact())).expect("plans");
+    let doc = asmc::emit::plan_doc::plan_doc(
+        &checked.model,
+        &planned.analyzed.geometry,
+        &planned.sequence,
+        &checked.program.sources,
+        "tractor",
+    );
+    let text = std::fs::read_to_string(shared.join("ldraw/cbots_tractor.mpd")).expect("model");
+    let lines: Vec<&str> = text.lines().collect();
+    for action in &doc.actions {
+        assert!(action.source.file.ends_with("cbots_tractor.mpd"), "{}", action.source.file);
+        let line = lines[action.source.line - 1];
+        assert!(line.starts_with("1 "), "{}: line {} is `{line}`", action.part, action.source.line);
+        let depth = action.part.matches('.').count();
+        assert_eq!(action.source.via.len(), depth, "{}", action.part);
+        for via in &action.source.via {
+            assert!(lines[via.line - 1].trim_end().to_lowercase().ends_with(".ldr"), "via line {}", via.line);
+        }
+    }
+}
+
+#[test]
+fn ferrari_needs_turning_over_at_its_first_step() {
+    // Its first step clips a 2x4 plate under the car base (10039): from above the tool
+    // would have to reach through the base, so no order of that step exists.
+    let Some(shared) = shared() else { return };
+    let mut checked = check_model(&shared, "omr_40191_ferrari_f12_berlinetta.mpd");
+    assert!(driver::plan(&world(&shared), &mut checked, Some(exact())).is_none());
+    let first = checked.diagnostics.iter().find(|d| d.code == Code::NoValidOrder).expect("E0801");
+    assert!(first.message.contains("ldraw_10039_1") && first.message.contains("plate_2x4_1"), "{}", first.message);
+}
+
+#[test]
+fn cli_compiles_and_verifies_an_mpd_file() {
+    let Some(shared) = shared() else { return };
+    let dir = tempfile::tempdir().expect("temp dir");
+    let model = shared.join("ldraw/omr_4096_micro_wheels_qb_formula1.mpd");
+    let library = shared.join("ldraw-parts");
+    let plan = dir.path().join("plan.json");
+    let asmc = env!("CARGO_BIN_EXE_asmc");
+    let status = Command::new(asmc)
+        .args(["compile", "--no-motion", "--ldraw-library"])
+        .arg(&library)
+        .arg(&model)
+        .arg("-o")
+        .arg(&plan)
+        .env_remove("LDRAWDIR")
+        .output()
+        .expect("runs");
+    assert!(status.status.success(), "{}", String::from_utf8_lossy(&status.stderr));
+    let verified = Command::new(asmc)
+        .args(["verify", "--ldraw-library"])
+        .arg(&library)
+        .arg(&model)
+        .arg(&plan)
+        .env_remove("LDRAWDIR")
+        .output()
+        .expect("runs");
+    assert!(verified.status.success(), "{}", String::from_utf8_lossy(&verified.stderr));
+    let imported = dir.path().join("f1.asm");
+    let import = Command::new(asmc)
+        .arg("import")
+        .arg(&model)
+        .arg("-o")
+        .arg(&imported)
+        .env("LDRAWDIR", &library)
+        .output()
+        .expect("runs");
+    assert!(import.status.success(), "{}", String::from_utf8_lossy(&import.stderr));
+    let text = std::fs::read_to_string(&imported).expect("written");
+    assert!(text.contains("assembly m4096_main in workbench at (400 mm, 0, 0)"), "{text}");
+    // Without a library the parts std::lego lacks are reported by number and line.
+    let bare = Command::new(asmc).arg("check").arg(&model).env_remove("LDRAWDIR").output().expect("runs");
+    assert_eq!(bare.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&bare.stderr);
+    assert!(stderr.contains("E0902") && stderr.contains("LDraw part `4600` not found"), "{stderr}");
+}
