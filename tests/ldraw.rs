@@ -263,3 +263,81 @@ fn cli_compiles_and_verifies_an_mpd_file() {
     let stderr = String::from_utf8_lossy(&bare.stderr);
     assert!(stderr.contains("E0902") && stderr.contains("LDraw part `4600` not found"), "{stderr}");
 }
+
+// ---------------------------------------------------------------------------------------
+// Robustness: random LDraw documents (no ../shared needed)
+
+mod random {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// No parts library, whatever the environment says: only std::lego parts resolve.
+    struct NoLibrary;
+
+    impl asmc::source::World for NoLibrary {
+        fn read(&self, path: &Path) -> std::io::Result<String> {
+            asmc::source::World::read(&FsWorld, path)
+        }
+        fn ldraw_library(&self) -> Option<PathBuf> {
+            None
+        }
+    }
+
+    const MATRICES: &[&str] = &[
+        "1 0 0 0 1 0 0 0 1",
+        "0 0 1 0 1 0 -1 0 0",
+        "-1 0 0 0 1 0 0 0 -1",
+        "-1 0 0 0 1 0 0 0 1",
+        "1 0 0 0 0 0 0 0 1",
+        "2 0 0 0 1 0 0 0 1",
+        "0.7071 0 0.7071 0 1 0 -0.7071 0 0.7071",
+    ];
+    const TARGETS: &[&str] = &["3001.dat", "3003.dat", "3020.dat", "3005.dat", "sub0.ldr", "SUB1.LDR", "missing.dat"];
+
+    fn line() -> impl Strategy<Value = String> {
+        prop_oneof![
+            4 => (0..TARGETS.len(), 0..MATRICES.len(), -3i32..4, -6i32..1, -3i32..4).prop_map(|(t, m, x, y, z)| {
+                format!("1 4 {} {} {} {} {}", x * 20, y * 8, z * 20, MATRICES[m], TARGETS[t])
+            }),
+            1 => Just("0 STEP".to_string()),
+            1 => Just("0 ROTSTEP 0 90 0 ABS".to_string()),
+            1 => (0..3usize).prop_map(|k| format!("0 FILE sub{k}.ldr")),
+            1 => Just("0 NOFILE".to_string()),
+            1 => "[ -~]{0,40}",
+            1 => prop::collection::vec(any::<u8>(), 0..12).prop_map(|b| String::from_utf8_lossy(&b).into_owned()),
+            1 => (2..6u8, prop::collection::vec(-50i32..50, 0..13))
+                .prop_map(|(k, v)| format!("{k} 16 {}", v.iter().map(|n| n.to_string()).collect::<Vec<_>>().join(" "))),
+        ]
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 96, failure_persistence: None, ..ProptestConfig::default() })]
+
+        #[test]
+        fn random_documents_give_diagnostics_on_ldraw_lines_never_panics(
+            lines in prop::collection::vec(line(), 0..24),
+            crlf in any::<bool>(),
+        ) {
+            let text = lines.join(if crlf { "\r\n" } else { "\n" });
+            let path = Path::new("random.mpd");
+            let mut checked = driver::check_text(&NoLibrary, path, text.clone());
+            let ldraw_file = checked.program.sources.find(path).expect("the LDraw text is a source");
+            for d in &checked.diagnostics {
+                for label in std::iter::once(&d.primary).chain(&d.secondary) {
+                    let file = checked.program.sources.get(label.span.file);
+                    prop_assert!(label.span.end as usize <= file.text.len() && label.span.start <= label.span.end);
+                    let in_stdlib = file.path.starts_with(asmc::stdlib::ROOT);
+                    // The `.asm` text made from the model never has an error of its own:
+                    // everything points at the LDraw lines.
+                    prop_assert!(
+                        label.span.file == ldraw_file || in_stdlib,
+                        "{} points into {}:\n{}\n{}", d.code.as_str(), file.path.display(), text, file.text
+                    );
+                }
+            }
+            if driver::select_root(&mut checked, None).is_none() && !checked.has_errors() {
+                let _ = driver::plan(&NoLibrary, &mut checked, None);
+            }
+        }
+    }
+}

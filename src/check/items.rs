@@ -98,7 +98,7 @@ impl Checker<'_> {
             studs: body.studs,
             frames: body.frames,
             bounds,
-            span: name_span,
+            span: self.program.sources.original(name_span),
         });
         self.parts.insert(item, Some(id));
         Some(id)

@@ -30,7 +30,15 @@ pub enum PartDef {
     /// A part of `std::lego`, by name.
     Std { name: String },
     /// A box from the parts library, in the part's frame (LDraw's origin, +z up), metres.
-    Box { name: String, number: String, min: Vector3<f64>, max: Vector3<f64>, title: Option<String> },
+    Box {
+        name: String,
+        number: String,
+        min: Vector3<f64>,
+        max: Vector3<f64>,
+        title: Option<String>,
+        /// The first line that uses it, for diagnostics about the part type.
+        span: Span,
+    },
 }
 
 impl PartDef {
@@ -356,6 +364,7 @@ impl Lowering<'_> {
                     min: local.min,
                     max: local.max,
                     title: shape.title.clone(),
+                    span: r.span,
                 });
                 self.part_index.insert(key, self.out.parts.len() - 1);
                 self.out.parts.len() - 1
@@ -436,4 +445,111 @@ fn slug(text: &str) -> String {
         out.push_str("model");
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ldraw::read;
+    use crate::source::FileId;
+
+    fn lower_text(text: &str) -> (Lowered, Vec<Diagnostic>) {
+        let mut diagnostics = Vec::new();
+        let files = read::read(FileId(0), "model.mpd", text, &mut diagnostics);
+        let mut library = Library::new(None);
+        let lowered = lower(&files, &mut library, &mut diagnostics);
+        (lowered, diagnostics)
+    }
+
+    #[test]
+    fn stdlib_table_matches_the_checked_stdlib() {
+        let text = "use std::lego::*\n";
+        let checked = crate::driver::check_text(&crate::source::FsWorld, std::path::Path::new("t.asm"), text.into());
+        let table = stdlib_parts();
+        assert!(table.len() >= 48, "{}", table.len());
+        for part in &checked.model.part_types {
+            let Some(number) = &part.ldraw else { continue };
+            let (name, [nx, ny], height) = table.get(number).unwrap_or_else(|| panic!("{number} missing"));
+            assert!(part.name.ends_with(&format!("::{name}")), "{number}: {name} vs {}", part.name);
+            let extent = part.bounds.extent();
+            assert!((extent.z - height).abs() < 1e-9, "{name}: height");
+            assert!((extent.x - (nx * 0.008 - 0.0002)).abs() < 1e-9, "{name}: x");
+            assert!((extent.y - (ny * 0.008 - 0.0002)).abs() < 1e-9, "{name}: y");
+        }
+    }
+
+    #[test]
+    fn stdlib_parts_agree_with_the_ldraw_library() {
+        // Reads ../shared; skipped where it is absent (a user's own clone).
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/ldraw-parts");
+        if !root.is_dir() {
+            return;
+        }
+        let mut library = Library::new(Some(root));
+        let mut compared = 0;
+        for (number, (name, [nx, ny], height)) in stdlib_parts() {
+            let Some(shape) = library.shape(&format!("{number}.dat")) else { continue };
+            // LDraw draws parts without play: n studs are exactly n * 20 LDU.
+            let size = (shape.body.max - shape.body.min) * LDU;
+            assert!((size.x - nx * 0.008).abs() < 1e-9, "{name}: x {}", size.x);
+            assert!((size.z - ny * 0.008).abs() < 1e-9, "{name}: y {}", size.z);
+            assert!((size.y - height).abs() < 1e-9, "{name}: height {}", size.y);
+            assert_eq!(shape.body.min.y, 0.0, "{name}: the top face is at y = 0");
+            compared += 1;
+        }
+        assert!(compared >= 5, "only {compared} stdlib parts in the shared library");
+    }
+
+    #[test]
+    fn poses_convert_ldu_and_up_axis() {
+        // A 2x4 brick one brick up, turned a quarter turn about LDraw's vertical axis.
+        let text = "1 4 0 0 0 1 0 0 0 1 0 0 0 1 3001.dat\n0 STEP\n1 4 20 -24 40 0 0 1 0 1 0 -1 0 0 3001.dat\n";
+        let (lowered, diagnostics) = lower_text(text);
+        assert!(diagnostics.is_empty(), "{diagnostics:?}");
+        let main = lowered.main().expect("main");
+        assert_eq!(main.steps.len(), 2);
+        let lower = &main.steps[0][0];
+        let upper = &main.steps[1][0];
+        // The frame puts the lowest point on z = 0: the first brick's base.
+        assert!(lower.pose.translation.vector.z.abs() < 1e-12);
+        let rise = upper.pose.translation.vector - lower.pose.translation.vector;
+        assert!((rise.z - 24.0 * LDU).abs() < 1e-12, "{rise:?}");
+        assert!((rise.x - 20.0 * LDU).abs() < 1e-12 && (rise.y - 40.0 * LDU).abs() < 1e-12, "{rise:?}");
+        let yaw = upper.pose.rotation.euler_angles().2;
+        assert!((yaw.abs() - std::f64::consts::FRAC_PI_2).abs() < 1e-9, "{yaw}");
+    }
+
+    #[test]
+    fn mirrored_parts_get_their_own_type() {
+        let text = "0 FILE main.ldr\n1 4 0 0 0 1 0 0 0 1 0 0 0 1 wedge.dat\n1 4 40 0 0 -1 0 0 0 1 0 0 0 1 wedge.dat\n\
+                    0 FILE wedge.dat\n0 !LDRAW_ORG Unofficial_Part\n3 16 0 0 0 30 0 0 0 8 0\n";
+        let (lowered, diagnostics) = lower_text(text);
+        assert!(diagnostics.is_empty(), "{diagnostics:?}");
+        let names: Vec<&str> = lowered.parts.iter().map(PartDef::name).collect();
+        assert_eq!(names, ["ldraw_wedge", "ldraw_wedge_mirrored"]);
+        let PartDef::Box { min, max, .. } = &lowered.parts[1] else { panic!("a box") };
+        // Mirrored in x: in the assembly the wedge runs from its origin 30 LDU towards −x.
+        let mirrored = &lowered.main().expect("main").steps[0][1];
+        let placed = Extent { min: *min, max: *max }
+            .transformed(mirrored.pose.rotation.to_rotation_matrix().matrix(), &mirrored.pose.translation.vector);
+        let origin = mirrored.pose.translation.vector.x;
+        assert!((placed.max.x - origin).abs() < 1e-12, "{placed:?}");
+        assert!((placed.min.x - (origin - 30.0 * LDU)).abs() < 1e-12, "{placed:?}");
+    }
+
+    #[test]
+    fn submodels_are_placed_once_per_reference() {
+        let text = "0 FILE main.ldr\n1 4 0 0 0 1 0 0 0 1 0 0 0 1 3001.dat\n0 STEP\n\
+                    1 16 0 -24 0 1 0 0 0 1 0 0 0 1 Tower.ldr\n1 16 0 -24 0 1 0 0 0 1 0 0 0 1 tower.LDR\n\
+                    0 FILE tower.ldr\n1 4 0 0 0 1 0 0 0 1 0 0 0 1 3003.dat\n0 STEP\n1 4 0 -24 0 1 0 0 0 1 0 0 0 1 3003.dat\n";
+        let (lowered, diagnostics) = lower_text(text);
+        assert!(diagnostics.is_empty(), "{diagnostics:?}");
+        assert_eq!(lowered.assemblies.len(), 2, "one assembly per model file");
+        let main = lowered.main().expect("main");
+        let placements: Vec<&str> = main.steps[1].iter().map(|i| i.name.as_str()).collect();
+        assert_eq!(placements, ["tower_1", "tower_2"]);
+        assert!(main.steps[1].iter().all(|i| i.target == Target::Assembly(0)));
+        assert_eq!(lowered.assemblies[0].steps.len(), 2);
+        assert_eq!(lowered.part_count(), 5);
+    }
 }

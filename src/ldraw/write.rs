@@ -81,14 +81,17 @@ pub fn write(lowered: &Lowered, source_name: &str, mode: &Mode) -> Written {
         let _ = writeln!(text, "use {cell_module}::{cell}");
     }
     for part in &lowered.parts {
-        let PartDef::Box { name, number, min, max, title } = part else { continue };
+        let PartDef::Box { name, number, min, max, title, span } = part else { continue };
         let size: Vector3<f64> = max - min;
         let centre: Vector3<f64> = (min + max) / 2.0;
         text.push('\n');
         if let Some(title) = title {
             let _ = writeln!(text, "// {}", title.replace(['\r', '\n'], " "));
         }
-        let _ = writeln!(text, "part {name} {{");
+        let header = text.len();
+        let _ = write!(text, "part {name}");
+        origins.push((header..text.len(), *span));
+        text.push_str(" {\n");
         let _ = writeln!(
             text,
             "    shape box({}, {}, {}) at ({}, {}, {})",
