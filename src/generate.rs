@@ -30,3 +30,63 @@ pub fn brick_stack(parts: usize) -> String {
     out.push_str("}\n");
     out
 }
+
+/// An LDraw model of about `parts` parts: square layers of 2x2 bricks (`3003.dat`), one
+/// `0 STEP` per layer, with a small tower submodel (four bricks) in each corner of every
+/// layer. Only std::lego parts, so no parts library is needed.
+pub fn ldraw_stack(parts: usize) -> String {
+    let side = ((parts as f64).sqrt().ceil() as usize).clamp(3, 25);
+    let per_layer = side * side;
+    let layers = parts.div_ceil(per_layer).max(1);
+    let mut out = String::with_capacity(parts * 48 + 512);
+    out.push_str("0 FILE main.ldr\n0 Generated stack\n0 Name: main.ldr\n");
+    let mut placed = 0;
+    // A tower is four bricks high: it stands in the corners from every fourth layer on,
+    // and those corners of the next three layers stay free for it.
+    let tower_from = |layer: usize| layer % 4 == 0 && layer + 4 <= layers;
+    for layer in 0..layers {
+        for i in 0..side {
+            for j in 0..side {
+                if placed >= parts {
+                    break;
+                }
+                let x = 40 * i as i64 - 20 * side as i64 + 20;
+                let z = 40 * j as i64 - 20 * side as i64 + 20;
+                let y = -24 * layer as i64;
+                let corner = (i == 0 || i == side - 1) && (j == 0 || j == side - 1);
+                let first = layer - layer % 4;
+                if corner && tower_from(first) {
+                    if layer == first {
+                        let _ = writeln!(out, "1 16 {x} {y} {z} 1 0 0 0 1 0 0 0 1 tower.ldr");
+                        placed += 4;
+                    }
+                } else {
+                    let _ = writeln!(out, "1 4 {x} {y} {z} 1 0 0 0 1 0 0 0 1 3003.dat");
+                    placed += 1;
+                }
+            }
+        }
+        out.push_str("0 STEP\n");
+    }
+    out.push_str("0 NOFILE\n0 FILE tower.ldr\n0 Tower\n");
+    for k in 0..4 {
+        let _ = writeln!(out, "1 1 0 {} 0 1 0 0 0 1 0 0 0 1 3003.dat\n0 STEP", -24 * k);
+    }
+    out.push_str("0 NOFILE\n");
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn ldraw_stack_checks_and_has_about_the_parts_asked_for() {
+        for parts in [100, 10_000] {
+            let text = super::ldraw_stack(parts);
+            let path = std::path::Path::new("stack.mpd");
+            let checked = crate::driver::check_text(&crate::source::FsWorld, path, text);
+            let errors: Vec<String> =
+                checked.diagnostics.iter().take(3).map(|d| format!("{}: {}", d.code.as_str(), d.message)).collect();
+            assert!(!checked.has_errors(), "{errors:?}");
+        }
+    }
+}

@@ -179,6 +179,15 @@ pub fn lower(files: &[LdrawFile], library: &mut Library, diagnostics: &mut Vec<D
     lowering.out
 }
 
+/// A lowered model file: its assembly, its extent in the assembly frame, and how that
+/// frame is moved from the file's own (converted) frame.
+#[derive(Copy, Clone)]
+struct LoweredFile {
+    assembly: usize,
+    extent: Extent,
+    shift: Vector3<f64>,
+}
+
 struct Lowering<'a> {
     files: &'a [LdrawFile],
     library: &'a mut Library,
@@ -192,13 +201,13 @@ struct Lowering<'a> {
     missing: HashMap<String, Vec<Span>>,
     out: Lowered,
     /// Lowered files: their assembly and its extent (metres, in the assembly frame).
-    assembly_of: HashMap<usize, Option<(usize, Extent)>>,
+    assembly_of: HashMap<usize, Option<LoweredFile>>,
     names: HashSet<String>,
 }
 
 impl Lowering<'_> {
     /// The assembly of model file `index` and its extent; `None` if it places nothing.
-    fn model(&mut self, index: usize, stack: &mut Vec<usize>) -> Option<(usize, Extent)> {
+    fn model(&mut self, index: usize, stack: &mut Vec<usize>) -> Option<LoweredFile> {
         if let Some(done) = self.assembly_of.get(&index) {
             return *done;
         }
@@ -260,11 +269,13 @@ impl Lowering<'_> {
                     );
                     continue;
                 }
-                let Some((assembly, child_extent)) = self.model(child, stack) else { continue };
-                let pose = isometry(&rotation, translation);
+                let Some(lowered) = self.model(child, stack) else { continue };
+                // The child's parts sit in its moved frame: undo that move first.
+                let pose = isometry(&rotation, translation)
+                    * Isometry3::from_parts(Translation3::from(-lowered.shift), UnitQuaternion::identity());
                 let bounds =
-                    child_extent.transformed(pose.rotation.to_rotation_matrix().matrix(), &pose.translation.vector);
-                Some((Target::Assembly(assembly), pose, bounds))
+                    lowered.extent.transformed(pose.rotation.to_rotation_matrix().matrix(), &pose.translation.vector);
+                Some((Target::Assembly(lowered.assembly), pose, bounds))
             } else {
                 self.part(r, &split).map(|(part, offset, local)| {
                     let bounds = local.transformed(&rotation, &translation);
@@ -302,7 +313,11 @@ impl Lowering<'_> {
         let moved = Extent { min: extent.min + shift.translation.vector, max: extent.max + shift.translation.vector };
         let name = self.unique_name(&file.name);
         self.out.assemblies.push(AssemblyDef { name, file: file.name.clone(), steps, span: file.span });
-        let done = Some((self.out.assemblies.len() - 1, moved));
+        let done = Some(LoweredFile {
+            assembly: self.out.assemblies.len() - 1,
+            extent: moved,
+            shift: shift.translation.vector,
+        });
         self.assembly_of.insert(index, done);
         done
     }
@@ -551,5 +566,28 @@ mod tests {
         assert!(main.steps[1].iter().all(|i| i.target == Target::Assembly(0)));
         assert_eq!(lowered.assemblies[0].steps.len(), 2);
         assert_eq!(lowered.part_count(), 5);
+    }
+
+    #[test]
+    fn a_submodel_lands_where_its_reference_puts_it() {
+        // The tower's own frame has its lowest brick's base at y = +24 (z = −9.6 mm): the
+        // placement must undo the move that puts that base on z = 0.
+        let text = "0 FILE main.ldr\n1 4 0 0 0 1 0 0 0 1 0 0 0 1 3958.dat\n0 STEP\n1 16 20 -24 0 1 0 0 0 1 0 0 0 1 tower.ldr\n\
+                    0 FILE tower.ldr\n1 4 0 0 0 1 0 0 0 1 0 0 0 1 3003.dat\n1 4 0 -24 0 1 0 0 0 1 0 0 0 1 3003.dat\n";
+        let (lowered, diagnostics) = lower_text(text);
+        assert!(diagnostics.is_empty(), "{diagnostics:?}");
+        let tower = &lowered.main().expect("main").steps[1][0];
+        let t = tower.pose.translation.vector;
+        // On the plate's top (3.2 mm), 20 LDU to +x of its centre.
+        assert!((t.z - 0.0032).abs() < 1e-12, "{t:?}");
+        assert!((t.x - 20.0 * LDU).abs() < 1e-12 && t.y.abs() < 1e-12, "{t:?}");
+        let checked = crate::driver::check_text(&crate::source::FsWorld, std::path::Path::new("t.mpd"), text.into());
+        let mut checked = checked;
+        assert!(crate::driver::select_root(&mut checked, None).is_none());
+        assert!(
+            crate::driver::plan(&crate::source::FsWorld, &mut checked, None).is_some(),
+            "{:?}",
+            checked.diagnostics
+        );
     }
 }
