@@ -30,10 +30,19 @@ impl Hasher for CellHasher {
 
 type CellMap = HashMap<(i64, i64, i64), Vec<u32>, BuildHasherDefault<CellHasher>>;
 
+/// Where the boxes of each cell are kept.
+enum Cells {
+    /// The cells of the model's bounding region, each a range of `items` (the usual
+    /// case: a compact model).
+    Dense { origin: (i64, i64, i64), dims: (i64, i64, i64), starts: Vec<u32>, items: Vec<u32> },
+    /// For boxes spread so far apart that a dense grid would be mostly empty.
+    Sparse(CellMap),
+}
+
 pub struct GridIndex {
     cell: f64,
     /// Each ordinary box sits in the one cell holding its min corner.
-    cells: CellMap,
+    cells: Cells,
     /// The largest extent of an ordinary box, per axis: how far back a query must look.
     reach: nalgebra::Vector3<f64>,
     /// Boxes much larger than a cell (a base plate), checked one by one.
@@ -48,9 +57,9 @@ impl GridIndex {
             boxes.iter().map(|b| b.extent().max()).filter(|s| s.is_finite() && *s > 0.0).collect();
         sizes.sort_by(f64::total_cmp);
         let cell = sizes.get(sizes.len() / 2).copied().unwrap_or(0.01).max(1e-3);
-        let mut cells = CellMap::default();
         let mut large = Vec::new();
         let mut reach = nalgebra::Vector3::zeros();
+        let mut ordinary: Vec<((i64, i64, i64), u32)> = Vec::with_capacity(boxes.len());
         for (i, b) in boxes.iter().enumerate() {
             let extent = b.extent();
             if !extent.iter().all(|e| e.is_finite()) || extent.max() > 4.0 * cell {
@@ -58,9 +67,44 @@ impl GridIndex {
                 continue;
             }
             reach = reach.sup(&extent);
-            cells.entry(key(cell, &b.min)).or_default().push(i as u32);
+            ordinary.push((key(cell, &b.min), i as u32));
         }
+        let cells = Self::cells(ordinary);
         GridIndex { cell, cells, reach, large, boxes }
+    }
+
+    fn cells(ordinary: Vec<((i64, i64, i64), u32)>) -> Cells {
+        let (mut lo, mut hi) = ((i64::MAX, i64::MAX, i64::MAX), (i64::MIN, i64::MIN, i64::MIN));
+        for ((x, y, z), _) in &ordinary {
+            lo = (lo.0.min(*x), lo.1.min(*y), lo.2.min(*z));
+            hi = (hi.0.max(*x), hi.1.max(*y), hi.2.max(*z));
+        }
+        let dims = (hi.0 - lo.0 + 1, hi.1 - lo.1 + 1, hi.2 - lo.2 + 1);
+        let volume = (dims.0 as f64) * (dims.1 as f64) * (dims.2 as f64);
+        if ordinary.is_empty() || volume > (8 * ordinary.len() + 4096) as f64 {
+            let mut map = CellMap::default();
+            for (k, i) in ordinary {
+                map.entry(k).or_default().push(i);
+            }
+            return Cells::Sparse(map);
+        }
+        let slot = |k: (i64, i64, i64)| (((k.0 - lo.0) * dims.1 + (k.1 - lo.1)) * dims.2 + (k.2 - lo.2)) as usize;
+        let mut starts = vec![0u32; volume as usize + 1];
+        for (k, _) in &ordinary {
+            starts[slot(*k) + 1] += 1;
+        }
+        for c in 1..starts.len() {
+            starts[c] += starts[c - 1];
+        }
+        let mut fill = starts.clone();
+        let mut items = vec![0u32; ordinary.len()];
+        // In index order within each cell, so queries stay deterministic.
+        for (k, i) in ordinary {
+            let at = &mut fill[slot(k)];
+            items[*at as usize] = i;
+            *at += 1;
+        }
+        Cells::Dense { origin: lo, dims, starts, items }
     }
 
     /// Indices of the boxes that overlap `query` (touching counts), each once, in a
@@ -69,13 +113,35 @@ impl GridIndex {
         let mut found: Vec<usize> = Vec::new();
         let lo = key(self.cell, &(query.min - self.reach));
         let hi = key(self.cell, &query.max);
-        // A query far larger than the model is clamped: the cells beyond hold nothing.
-        let cap = |l: i64, h: i64| l..=h.min(l + 4096);
-        for x in cap(lo.0, hi.0) {
-            for y in cap(lo.1, hi.1) {
-                for z in cap(lo.2, hi.2) {
-                    if let Some(ids) = self.cells.get(&(x, y, z)) {
-                        found.extend(ids.iter().map(|&id| id as usize).filter(|&id| overlaps(&self.boxes[id], query)));
+        let mut take = |ids: &[u32]| {
+            found.extend(ids.iter().map(|&id| id as usize).filter(|&id| overlaps(&self.boxes[id], query)))
+        };
+        match &self.cells {
+            Cells::Dense { origin, dims, starts, items } => {
+                let clamp = |l: i64, h: i64, o: i64, d: i64| (l.max(o) - o)..=((h.min(o + d - 1)) - o);
+                for x in clamp(lo.0, hi.0, origin.0, dims.0) {
+                    for y in clamp(lo.1, hi.1, origin.1, dims.1) {
+                        let row = ((x * dims.1 + y) * dims.2) as usize;
+                        let zs = clamp(lo.2, hi.2, origin.2, dims.2);
+                        if zs.is_empty() {
+                            continue;
+                        }
+                        let (z0, z1) = (*zs.start() as usize, *zs.end() as usize);
+                        // The cells of one column are contiguous: one slice for all of them.
+                        take(&items[starts[row + z0] as usize..starts[row + z1 + 1] as usize]);
+                    }
+                }
+            }
+            Cells::Sparse(map) => {
+                // A query far larger than the model is clamped: the cells beyond hold nothing.
+                let cap = |l: i64, h: i64| l..=h.min(l + 4096);
+                for x in cap(lo.0, hi.0) {
+                    for y in cap(lo.1, hi.1) {
+                        for z in cap(lo.2, hi.2) {
+                            if let Some(ids) = map.get(&(x, y, z)) {
+                                take(ids);
+                            }
+                        }
                     }
                 }
             }
@@ -118,5 +184,26 @@ mod tests {
         found.sort_unstable();
         assert_eq!(found, brute);
         assert_eq!(brute, vec![9, 10, 11]);
+    }
+
+    #[test]
+    fn sparse_and_dense_grids_agree() {
+        // Two clusters a kilometre apart: the grid falls back to a hash map.
+        let mut boxes: Vec<Aabb> =
+            (0..30).map(|i| cube((i % 5) as f64 * 0.01, (i / 5) as f64 * 0.01, 0.0, 0.008)).collect();
+        boxes.push(cube(1000.0, 0.0, 0.0, 0.008));
+        let sparse = GridIndex::new(boxes.clone());
+        assert!(matches!(sparse.cells, Cells::Sparse(_)));
+        let dense = GridIndex::new(boxes[..30].to_vec());
+        assert!(matches!(dense.cells, Cells::Dense { .. }));
+        for q in [cube(0.015, 0.015, 0.0, 0.02), cube(-1.0, -1.0, -1.0, 0.5), cube(0.0, 0.0, 0.0, 10.0)] {
+            let brute: Vec<usize> = (0..30).filter(|&i| overlaps(&boxes[i], &q)).collect();
+            let mut a = sparse.query(&q);
+            let mut b = dense.query(&q);
+            a.sort_unstable();
+            b.sort_unstable();
+            assert_eq!(a, brute);
+            assert_eq!(b, brute);
+        }
     }
 }

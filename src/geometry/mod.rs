@@ -35,17 +35,24 @@ pub struct Primitive {
 pub struct Volume {
     pub primitives: Vec<Primitive>,
     pub aabb: Aabb,
+    /// Per primitive: its bounds, and whether it is a box square to the axes (then its
+    /// bounds are the box itself, and two such boxes meet exactly when their bounds do).
+    bounds: Vec<(Aabb, bool)>,
 }
 
 impl Volume {
     fn new(primitives: Vec<Primitive>) -> Volume {
         let mut aabb = empty_aabb();
+        let mut bounds = Vec::with_capacity(primitives.len());
         for p in &primitives {
             let b = p.shape.compute_aabb(&p.pose);
-            aabb.min = aabb.min.inf(&b.mins.coords);
-            aabb.max = aabb.max.sup(&b.maxs.coords);
+            let own = Aabb { min: b.mins.coords, max: b.maxs.coords };
+            aabb.min = aabb.min.inf(&own.min);
+            aabb.max = aabb.max.sup(&own.max);
+            let square = p.shape.as_cuboid().is_some() && square_to_axes(&p.pose.rotation);
+            bounds.push((own, square));
         }
-        Volume { primitives, aabb }
+        Volume { primitives, aabb, bounds }
     }
 
     /// Whether the two volumes share more than a touching contact.
@@ -53,10 +60,21 @@ impl Volume {
         if !index::overlaps(&self.aabb, &other.aabb) {
             return false;
         }
-        self.primitives.iter().any(|a| {
-            other.primitives.iter().any(|b| intersection_test(&a.pose, &*a.shape, &b.pose, &*b.shape).unwrap_or(true))
+        self.primitives.iter().zip(&self.bounds).any(|(a, (a_box, a_square))| {
+            other.primitives.iter().zip(&other.bounds).any(|(b, (b_box, b_square))| {
+                if !index::overlaps(a_box, b_box) {
+                    return false;
+                }
+                (*a_square && *b_square) || intersection_test(&a.pose, &*a.shape, &b.pose, &*b.shape).unwrap_or(true)
+            })
         })
     }
+}
+
+/// A rotation that maps each axis onto an axis (quarter turns and half turns).
+fn square_to_axes(rotation: &UnitQuaternion<f64>) -> bool {
+    let m = rotation.to_rotation_matrix();
+    m.matrix().iter().all(|v| v.abs() < 1e-12 || (v.abs() - 1.0).abs() < 1e-12)
 }
 
 fn empty_aabb() -> Aabb {
