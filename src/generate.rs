@@ -43,7 +43,7 @@ pub fn ldraw_stack(parts: usize) -> String {
     let mut placed = 0;
     // A tower is four bricks high: it stands in the corners from every fourth layer on,
     // and those corners of the next three layers stay free for it.
-    let tower_from = |layer: usize| layer % 4 == 0 && layer + 4 <= layers;
+    let tower_from = |layer: usize| layer.is_multiple_of(4) && layer + 4 <= layers;
     for layer in 0..layers {
         for i in 0..side {
             for j in 0..side {
