@@ -25,6 +25,16 @@ struct Cli {
     /// default: the LDRAWDIR environment variable.
     #[arg(long, global = true, value_name = "DIR")]
     ldraw_library: Option<PathBuf>,
+    /// The collision shape of LDraw library parts: their bounding box, or (slower, closer)
+    /// their convex hull.
+    #[arg(long, global = true, value_enum, default_value = "box")]
+    ldraw_shape: LdrawShape,
+}
+
+#[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
+enum LdrawShape {
+    Box,
+    Hull,
 }
 
 static WORLD: std::sync::OnceLock<Box<dyn World + Send + Sync>> = std::sync::OnceLock::new();
@@ -154,8 +164,9 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    if let Some(library) = cli.ldraw_library {
-        let _ = WORLD.set(Box::new(WithLdrawLibrary { inner: FsWorld, library }));
+    if cli.ldraw_library.is_some() || cli.ldraw_shape == LdrawShape::Hull {
+        let hulls = cli.ldraw_shape == LdrawShape::Hull;
+        let _ = WORLD.set(Box::new(WithLdrawLibrary { inner: FsWorld, library: cli.ldraw_library, hulls }));
     }
     let code = match cli.command {
         Command::Import { file, output } => import(&file, output.as_deref()),

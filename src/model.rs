@@ -67,6 +67,8 @@ pub enum Shape {
     Cylinder { radius: f64, half_height: f64 },
     /// A triangle mesh file, in metres.
     Mesh { path: PathBuf, scale: f64 },
+    /// The convex hull of points (at least four, not all in one plane).
+    Hull { points: Vec<nalgebra::Point3<f64>> },
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -304,4 +306,23 @@ impl Default for PlanSettings {
             motion: MotionSettings { range: None, resolution: None, timeout: 1.0, seed: 0 },
         }
     }
+}
+
+/// Whether points span a solid: not all on one plane (within a micrometre).
+pub fn spans_volume(points: &[nalgebra::Point3<f64>]) -> bool {
+    let Some(first) = points.first() else { return false };
+    let far = |from: &dyn Fn(&nalgebra::Point3<f64>) -> f64| {
+        points.iter().map(|p| (from(p), *p)).max_by(|a, b| a.0.total_cmp(&b.0))
+    };
+    let Some((d1, second)) = far(&|p| (p - first).norm()) else { return false };
+    if d1 < 1e-6 {
+        return false;
+    }
+    let axis = (second - first) / d1;
+    let Some((d2, third)) = far(&|p| (p - first).cross(&axis).norm()) else { return false };
+    if d2 < 1e-6 {
+        return false;
+    }
+    let normal = (second - first).cross(&(third - first)).normalize();
+    far(&|p| (p - first).dot(&normal).abs()).is_some_and(|(d3, _)| d3 >= 1e-6)
 }

@@ -52,12 +52,19 @@ pub trait World {
     fn ldraw_library(&self) -> Option<PathBuf> {
         std::env::var_os("LDRAWDIR").filter(|v| !v.is_empty()).map(PathBuf::from)
     }
+
+    /// Whether LDraw parts get convex hulls instead of bounding boxes.
+    fn ldraw_hulls(&self) -> bool {
+        false
+    }
 }
 
 /// Another world with the LDraw library given explicitly (`--ldraw-library`).
 pub struct WithLdrawLibrary<W: World> {
     pub inner: W,
-    pub library: PathBuf,
+    /// `None`: the inner world's library.
+    pub library: Option<PathBuf>,
+    pub hulls: bool,
 }
 
 impl<W: World> World for WithLdrawLibrary<W> {
@@ -68,7 +75,10 @@ impl<W: World> World for WithLdrawLibrary<W> {
         self.inner.read_bytes(path)
     }
     fn ldraw_library(&self) -> Option<PathBuf> {
-        Some(self.library.clone())
+        self.library.clone().or_else(|| self.inner.ldraw_library())
+    }
+    fn ldraw_hulls(&self) -> bool {
+        self.hulls
     }
 }
 

@@ -21,7 +21,7 @@ fn shared() -> Option<PathBuf> {
 }
 
 fn world(shared: &Path) -> WithLdrawLibrary<FsWorld> {
-    WithLdrawLibrary { inner: FsWorld, library: shared.join("ldraw-parts") }
+    WithLdrawLibrary { inner: FsWorld, library: Some(shared.join("ldraw-parts")), hulls: false }
 }
 
 /// The shared models: file, parts after flattening submodels, steps over the distinct
@@ -340,4 +340,29 @@ mod random {
             }
         }
     }
+}
+
+#[test]
+fn convex_hulls_on_request() {
+    let Some(shared) = shared() else { return };
+    let world = WithLdrawLibrary { inner: FsWorld, library: Some(shared.join("ldraw-parts")), hulls: true };
+    let path = shared.join("ldraw/omr_4017-1_sea_helicopter.ldr");
+    let text = String::from_utf8_lossy(&std::fs::read(&path).expect("model")).into_owned();
+    let mut checked = driver::check_text(&world, &path, text);
+    assert!(driver::select_root(&mut checked, None).is_none() && !checked.has_errors(), "{}", rendered(&checked));
+    let hulls = checked
+        .model
+        .part_types
+        .iter()
+        .filter(|p| p.body.iter().any(|s| matches!(s.shape, asmc::model::Shape::Hull { .. })))
+        .count();
+    assert!(hulls >= 5, "{hulls} parts have hulls");
+    // A hull lies inside the bounding box the default gives the same part.
+    let boxes = check_model(&shared, "omr_4017-1_sea_helicopter.ldr");
+    for part in &checked.model.part_types {
+        let Some(same) = boxes.model.part_types.iter().find(|p| p.name == part.name) else { continue };
+        let (h, b) = (part.bounds, same.bounds);
+        assert!((h.min - b.min).min() >= -1e-9 && (b.max - h.max).min() >= -1e-9, "{}: {h:?} outside {b:?}", part.name);
+    }
+    assert!(driver::plan(&world, &mut checked, Some(exact())).is_some(), "{}", rendered(&checked));
 }

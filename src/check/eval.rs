@@ -508,10 +508,47 @@ impl Checker<'_> {
                 self.require_binary_file(&path, args[0]?.span, "mesh file");
                 Some(Shape::Mesh { path, scale })
             }
+            "hull" => {
+                let mut points = Vec::with_capacity(call.args.len());
+                let mut ok = true;
+                for arg in &call.args {
+                    if let Some(name) = &arg.name {
+                        self.report(
+                            Diagnostic::new(Code::BadArguments, name.span, "a hull's points are not named")
+                                .label("unexpected name")
+                                .help("write `hull((x, y, z), (x, y, z), ...)`"),
+                        );
+                        ok = false;
+                        continue;
+                    }
+                    match self.tuple(env, &arg.value, &[3], Dim::LENGTH, None, "a point") {
+                        Some(v) => points.push(nalgebra::Point3::new(v[0], v[1], v[2])),
+                        None => ok = false,
+                    }
+                }
+                if !ok {
+                    return None;
+                }
+                if !crate::model::spans_volume(&points) {
+                    self.report(
+                        Diagnostic::new(
+                            Code::BadArguments,
+                            call.span,
+                            "a hull needs four points or more, not all in one plane",
+                        )
+                        .label(format!("{} points that span no volume", points.len()))
+                        .help(
+                            "give the corners of a solid: `hull((0, 0, 0), (1 mm, 0, 0), (0, 1 mm, 0), (0, 0, 1 mm))`",
+                        ),
+                    );
+                    return None;
+                }
+                Some(Shape::Hull { points })
+            }
             _ => {
-                let help = match closest(&name, ["box", "cylinder", "mesh"]) {
+                let help = match closest(&name, ["box", "cylinder", "mesh", "hull"]) {
                     Some(s) => format!("did you mean `{s}`?"),
-                    None => "shapes are `box(...)`, `cylinder(...)` and `mesh(...)`".to_string(),
+                    None => "shapes are `box(...)`, `cylinder(...)`, `mesh(...)` and `hull(...)`".to_string(),
                 };
                 self.report(
                     Diagnostic::new(Code::UnknownKind, call.callee.span, format!("unknown shape `{name}`"))

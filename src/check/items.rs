@@ -1159,6 +1159,14 @@ pub fn bounds_of(solids: &[Solid]) -> Aabb {
             Shape::Cuboid { half_extents } => *half_extents,
             Shape::Cylinder { radius, half_height } => Vector3::new(*radius, *radius, *half_height),
             Shape::Mesh { .. } => continue,
+            Shape::Hull { points } => {
+                for p in points {
+                    let p = solid.pose * p;
+                    min = min.inf(&p.coords);
+                    max = max.sup(&p.coords);
+                }
+                continue;
+            }
         };
         for corner in 0..8 {
             let local = Point3::new(

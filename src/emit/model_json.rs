@@ -52,6 +52,7 @@ pub enum ShapeDoc {
     Box { size: [f64; 3] },
     Cylinder { radius: f64, height: f64 },
     Mesh { file: String, scale: f64 },
+    Hull { points: Vec<[f64; 3]> },
 }
 
 #[derive(Serialize)]
@@ -68,6 +69,7 @@ impl SolidDoc {
                 ShapeDoc::Cylinder { radius: round(*radius), height: round(half_height * 2.0) }
             }
             m::Shape::Mesh { path, scale } => ShapeDoc::Mesh { file: path.display().to_string(), scale: *scale },
+            m::Shape::Hull { points } => ShapeDoc::Hull { points: points.iter().map(|p| round3(&p.coords)).collect() },
         };
         SolidDoc { shape, pose: PoseDoc::new(&solid.pose) }
     }

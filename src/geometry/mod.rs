@@ -247,6 +247,20 @@ impl Builder<'_> {
                     shape,
                 });
             }
+            Shape::Hull { points } => {
+                // Shrunk towards its centre by the tolerance, as boxes are.
+                let centre = points.iter().fold(Vector3::zeros(), |s, p| s + p.coords) / points.len().max(1) as f64;
+                let shrunk: Vec<Point3<f64>> = points
+                    .iter()
+                    .map(|p| {
+                        let d = p.coords - centre;
+                        let n = d.norm();
+                        Point3::from(if n > TOLERANCE { centre + d * ((n - TOLERANCE) / n) } else { p.coords })
+                    })
+                    .collect();
+                // The checker made sure the points span a volume.
+                SharedShape::convex_hull(&shrunk)?
+            }
             Shape::Mesh { path, scale } => {
                 let points = match self.world.read_bytes(path).map(|bytes| crate::mesh::stl_points(&bytes)) {
                     Ok(Ok(points)) => points,

@@ -73,6 +73,9 @@ impl Extent {
 #[derive(Clone, Debug)]
 pub struct PartShape {
     pub body: Extent,
+    /// The vertices of the body's convex hull (without studs), when the library was asked
+    /// for hulls; LDU, part frame.
+    pub hull: Vec<Vector3<f64>>,
     pub studs: Extent,
     /// The number the part was moved to, when the file is a `~Moved To` alias.
     pub moved_to: Option<String>,
@@ -81,6 +84,7 @@ pub struct PartShape {
 
 pub struct Library {
     root: Option<PathBuf>,
+    hulls: bool,
     /// Per library folder (relative, lower case): file names in lower case to paths.
     listings: HashMap<String, HashMap<String, PathBuf>>,
     shapes: HashMap<String, Option<Rc<PartShape>>>,
@@ -89,7 +93,13 @@ pub struct Library {
 
 impl Library {
     pub fn new(root: Option<PathBuf>) -> Library {
-        Library { root, listings: HashMap::new(), shapes: HashMap::new(), embedded: HashMap::new() }
+        Library { root, hulls: false, listings: HashMap::new(), shapes: HashMap::new(), embedded: HashMap::new() }
+    }
+
+    /// Also compute each part's convex hull (slower than boxes alone).
+    pub fn with_hulls(mut self) -> Library {
+        self.hulls = true;
+        self
     }
 
     pub fn root(&self) -> Option<&Path> {
@@ -133,13 +143,19 @@ impl Library {
         in_progress.push(key.to_string());
         let mut shape = PartShape {
             body: Extent::EMPTY,
+            hull: Vec::new(),
             studs: Extent::EMPTY,
             moved_to: file.moved_to.clone(),
             title: file.title.clone(),
         };
         for line in &file.lines {
             match line {
-                Line::Points(points) => points.iter().for_each(|p| shape.body.add_point(p)),
+                Line::Points(points) => {
+                    points.iter().for_each(|p| shape.body.add_point(p));
+                    if self.hulls {
+                        shape.hull.extend(points.iter().copied());
+                    }
+                }
                 Line::Ref(r) => {
                     let Some(child) = self.evaluate(&r.key, in_progress) else { continue };
                     let body = child.body.transformed(&r.matrix, &r.offset);
@@ -148,12 +164,14 @@ impl Library {
                         shape.studs.add(&body);
                     } else {
                         shape.body.add(&body);
+                        shape.hull.extend(child.hull.iter().map(|p| r.matrix * p + r.offset));
                     }
                     shape.studs.add(&studs);
                 }
                 Line::Step => {}
             }
         }
+        shape.hull = hull_vertices(std::mem::take(&mut shape.hull));
         in_progress.pop();
         let shape = Rc::new(shape);
         self.shapes.insert(key.to_string(), Some(shape.clone()));
@@ -208,6 +226,29 @@ fn list(root: &Path, relative: &str) -> HashMap<String, PathBuf> {
         }
     }
     out
+}
+
+/// The vertices of the points' convex hull; the points themselves (without repeats)
+/// when they span no volume, so that a flat face still counts in a larger part.
+fn hull_vertices(mut points: Vec<Vector3<f64>>) -> Vec<Vector3<f64>> {
+    if points.len() <= 4 {
+        return points;
+    }
+    let as_points: Vec<nalgebra::Point3<f64>> = points.iter().map(|p| nalgebra::Point3::from(*p)).collect();
+    match parry3d_f64::transformation::try_convex_hull(&as_points) {
+        Ok((vertices, _)) if vertices.len() >= 4 => vertices.into_iter().map(|p| p.coords).collect(),
+        _ => {
+            points.sort_by(|a, b| {
+                a.iter()
+                    .zip(b.iter())
+                    .map(|(x, y)| x.total_cmp(y))
+                    .find(|o| o.is_ne())
+                    .unwrap_or(std::cmp::Ordering::Equal)
+            });
+            points.dedup();
+            points
+        }
+    }
 }
 
 /// Stud primitives (`stud.dat`, `stud2.dat`, `stug-2x2.dat`, ...).

@@ -35,6 +35,8 @@ pub enum PartDef {
         number: String,
         min: Vector3<f64>,
         max: Vector3<f64>,
+        /// The convex hull's vertices (metres, part frame), when hulls were asked for.
+        hull: Option<Vec<Vector3<f64>>>,
         title: Option<String>,
         /// The first line that uses it, for diagnostics about the part type.
         span: Span,
@@ -378,6 +380,13 @@ impl Lowering<'_> {
                     number,
                     min: local.min,
                     max: local.max,
+                    hull: Some(shape.hull.iter().map(|p| c * split.shape * p * LDU).collect::<Vec<_>>()).filter(
+                        |points| {
+                            crate::model::spans_volume(
+                                &points.iter().map(|p| nalgebra::Point3::from(*p)).collect::<Vec<_>>(),
+                            )
+                        },
+                    ),
                     title: shape.title.clone(),
                     span: r.span,
                 });

@@ -31,11 +31,15 @@ pub fn translate(
     name: &str,
     text: &str,
     library: Option<PathBuf>,
+    hulls: bool,
     mode: &write::Mode,
     diagnostics: &mut Vec<Diagnostic>,
 ) -> (lower::Lowered, write::Written) {
     let files = read::read(file, name, text, diagnostics);
     let mut library = library::Library::new(library);
+    if hulls {
+        library = library.with_hulls();
+    }
     let lowered = lower::lower(&files, &mut library, diagnostics);
     let written = write::write(&lowered, name, mode);
     (lowered, written)

@@ -81,7 +81,7 @@ pub fn write(lowered: &Lowered, source_name: &str, mode: &Mode) -> Written {
         let _ = writeln!(text, "use {cell_module}::{cell}");
     }
     for part in &lowered.parts {
-        let PartDef::Box { name, number, min, max, title, span } = part else { continue };
+        let PartDef::Box { name, number, min, max, hull, title, span } = part else { continue };
         let size: Vector3<f64> = max - min;
         let centre: Vector3<f64> = (min + max) / 2.0;
         text.push('\n');
@@ -92,6 +92,14 @@ pub fn write(lowered: &Lowered, source_name: &str, mode: &Mode) -> Written {
         let _ = write!(text, "part {name}");
         origins.push((header..text.len(), *span));
         text.push_str(" {\n");
+        if let Some(points) = hull {
+            let points: Vec<String> =
+                points.iter().map(|p| format!("({}, {}, {})", mm(p.x), mm(p.y), mm(p.z))).collect();
+            let _ = writeln!(text, "    shape hull({})", points.join(", "));
+            let _ = writeln!(text, "    ldraw \"{number}\"");
+            text.push_str("}\n");
+            continue;
+        }
         let _ = writeln!(
             text,
             "    shape box({}, {}, {}) at ({}, {}, {})",

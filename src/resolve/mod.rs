@@ -237,8 +237,15 @@ impl Loader<'_> {
         let ldraw_file = self.sources.add(path.clone(), text.to_string());
         let mut found = Vec::new();
         let display = path.file_name().and_then(|n| n.to_str()).unwrap_or(&name).to_string();
-        let (_, written) =
-            crate::ldraw::translate(ldraw_file, &display, text, self.world.ldraw_library(), mode, &mut found);
+        let (_, written) = crate::ldraw::translate(
+            ldraw_file,
+            &display,
+            text,
+            self.world.ldraw_library(),
+            self.world.ldraw_hulls(),
+            mode,
+            &mut found,
+        );
         for d in found {
             diagnostics.push(d);
         }
