@@ -87,9 +87,6 @@ mod tests {
             let errors: Vec<String> =
                 checked.diagnostics.iter().take(3).map(|d| format!("{}: {}", d.code.as_str(), d.message)).collect();
             assert!(!checked.has_errors(), "{errors:?}");
-            if std::env::var_os("ASMC_WRITE_STACK").is_some() {
-                std::fs::write(format!("/tmp/stack{parts}.mpd"), super::ldraw_stack(parts)).unwrap();
-            }
         }
     }
 }
