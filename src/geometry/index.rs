@@ -133,13 +133,28 @@ impl GridIndex {
                 }
             }
             Cells::Sparse(map) => {
-                // A query far larger than the model is clamped: the cells beyond hold nothing.
-                let cap = |l: i64, h: i64| l..=h.min(l + 4096);
-                for x in cap(lo.0, hi.0) {
-                    for y in cap(lo.1, hi.1) {
-                        for z in cap(lo.2, hi.2) {
-                            if let Some(ids) = map.get(&(x, y, z)) {
-                                take(ids);
+                let span = |l: i64, h: i64| (h - l + 1).max(0) as f64;
+                let cells = span(lo.0, hi.0) * span(lo.1, hi.1) * span(lo.2, hi.2);
+                if cells > map.len() as f64 {
+                    // A query wider than the occupied cells: visit those instead, in key
+                    // order so the result stays deterministic.
+                    let mut keys: Vec<&(i64, i64, i64)> = map
+                        .keys()
+                        .filter(|k| {
+                            (lo.0..=hi.0).contains(&k.0) && (lo.1..=hi.1).contains(&k.1) && (lo.2..=hi.2).contains(&k.2)
+                        })
+                        .collect();
+                    keys.sort_unstable();
+                    for k in keys {
+                        take(&map[k]);
+                    }
+                } else {
+                    for x in lo.0..=hi.0 {
+                        for y in lo.1..=hi.1 {
+                            for z in lo.2..=hi.2 {
+                                if let Some(ids) = map.get(&(x, y, z)) {
+                                    take(ids);
+                                }
                             }
                         }
                     }

@@ -550,7 +550,29 @@ pub fn grasp_frame(assembly: &Assembly, local_bounds: &Aabb, pose: &Pose) -> (Aa
 }
 
 /// A box of the tool in the TCP frame: centre and half extents.
-type ToolBox = (Vector3<f64>, Vector3<f64>);
+pub type ToolBox = (Vector3<f64>, Vector3<f64>);
+
+/// A tool's boxes in its TCP frame with the fingers `opening` apart (a press's
+/// cylinders as their bounding boxes).
+pub fn tool_boxes(tool: &ToolKind, opening: f64) -> Vec<ToolBox> {
+    match tool {
+        ToolKind::ParallelGripper { palm, finger, depth, .. } => {
+            let fx = opening / 2.0 + finger.x / 2.0;
+            vec![
+                (Vector3::new(0.0, 0.0, -(depth + palm.z / 2.0)), *palm / 2.0),
+                (Vector3::new(fx, 0.0, -finger.z / 2.0), *finger / 2.0),
+                (Vector3::new(-fx, 0.0, -finger.z / 2.0), *finger / 2.0),
+            ]
+        }
+        ToolKind::Press { body_radius, body_height, tip_radius, tip_height, .. } => vec![
+            (Vector3::new(0.0, 0.0, -tip_height / 2.0), Vector3::new(*tip_radius, *tip_radius, tip_height / 2.0)),
+            (
+                Vector3::new(0.0, 0.0, -(tip_height + body_height / 2.0)),
+                Vector3::new(*body_radius, *body_radius, body_height / 2.0),
+            ),
+        ],
+    }
+}
 
 /// The tool of `grasp` holding a part with `bounds` (part frame) placed at `pose`.
 pub fn grasp_option(model: &Model, grasp_id: GraspId, bounds: &Aabb, pose: &Pose) -> Result<GraspOption, Dropped> {
@@ -584,48 +606,23 @@ pub fn grasp_option(model: &Model, grasp_id: GraspId, bounds: &Aabb, pose: &Pose
         UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_basis_unchecked(&[x_axis, y_axis, approach]));
     let (tcp_point, solids, opening, contacts_local): (Point3<f64>, Vec<ToolBox>, f64, Vec<Point3<f64>>) =
         match (&grasp.kind, &tool.kind) {
-            (
-                GraspKind::Pinch { .. },
-                ToolKind::ParallelGripper { palm, finger, depth, opening_min, opening_max, .. },
-            ) => {
+            (GraspKind::Pinch { .. }, ToolKind::ParallelGripper { opening_min, opening_max, .. }) => {
                 let needed = width + 2.0 * grasp.clearance;
                 if needed > opening_max + 1e-12 {
                     return Err(Dropped::TooWide { needed, opening: *opening_max });
                 }
                 let opening = needed.max(*opening_min);
                 let tcp = Point3::new(centre.x, centre.y, contact_z);
-                let fx = opening / 2.0 + finger.x / 2.0;
-                let solids = vec![
-                    (Vector3::new(0.0, 0.0, -(depth + palm.z / 2.0)), *palm / 2.0),
-                    (Vector3::new(fx, 0.0, -finger.z / 2.0), *finger / 2.0),
-                    (Vector3::new(-fx, 0.0, -finger.z / 2.0), *finger / 2.0),
-                ];
                 let contacts = vec![tcp - axis * (width / 2.0), tcp + axis * (width / 2.0)];
-                (tcp, solids, opening, contacts)
+                (tcp, tool_boxes(&tool.kind, opening), opening, contacts)
             }
-            (GraspKind::Top, ToolKind::ParallelGripper { palm, finger, depth, opening_min, .. }) => {
+            (GraspKind::Top, ToolKind::ParallelGripper { opening_min, .. }) => {
                 let tcp = Point3::new(centre.x, centre.y, bounds.max.z);
-                let fx = opening_min / 2.0 + finger.x / 2.0;
-                let solids = vec![
-                    (Vector3::new(0.0, 0.0, -(depth + palm.z / 2.0)), *palm / 2.0),
-                    (Vector3::new(fx, 0.0, -finger.z / 2.0), *finger / 2.0),
-                    (Vector3::new(-fx, 0.0, -finger.z / 2.0), *finger / 2.0),
-                ];
-                (tcp, solids, *opening_min, vec![tcp])
+                (tcp, tool_boxes(&tool.kind, *opening_min), *opening_min, vec![tcp])
             }
-            (GraspKind::Top, ToolKind::Press { body_radius, body_height, tip_radius, tip_height, .. }) => {
+            (GraspKind::Top, ToolKind::Press { .. }) => {
                 let tcp = Point3::new(centre.x, centre.y, bounds.max.z);
-                let solids = vec![
-                    (
-                        Vector3::new(0.0, 0.0, -tip_height / 2.0),
-                        Vector3::new(*tip_radius, *tip_radius, tip_height / 2.0),
-                    ),
-                    (
-                        Vector3::new(0.0, 0.0, -(tip_height + body_height / 2.0)),
-                        Vector3::new(*body_radius, *body_radius, body_height / 2.0),
-                    ),
-                ];
-                (tcp, solids, 0.0, vec![tcp])
+                (tcp, tool_boxes(&tool.kind, 0.0), 0.0, vec![tcp])
             }
             // The checker rejects a pinch on a press tool.
             (GraspKind::Pinch { .. }, ToolKind::Press { .. }) => {
