@@ -266,3 +266,39 @@ fn dropped_grasps(model: &crate::model::Model, geometry: &crate::geometry::Geome
         })
         .collect()
 }
+
+/// Motion for every action of a verified plan, itself verified: `None` (with the
+/// diagnostics added to `checked`) when the robot cannot be loaded, a part cannot be
+/// reached, a motion is not found in time, or (never expected) verification fails.
+pub fn plan_motion(
+    world: &dyn World,
+    checked: &mut Checked,
+    planned: &Planned,
+    package_paths: &[std::path::PathBuf],
+    progress: &(dyn Fn() + Sync),
+) -> Option<crate::motion::Motions> {
+    let model = &checked.model;
+    let arm = match crate::motion::Arm::load(world, model, package_paths) {
+        Ok(arm) => arm,
+        Err(diagnostics) => {
+            checked.diagnostics.extend(diagnostics);
+            return None;
+        }
+    };
+    let geometry = &planned.analyzed.geometry;
+    let motions = match crate::motion::plan(model, geometry, &planned.sequence, &arm, progress) {
+        Ok(m) => m,
+        Err(diagnostics) => {
+            checked.diagnostics.extend(diagnostics);
+            return None;
+        }
+    };
+    let tasks = crate::motion::tasks(model, geometry, &planned.sequence);
+    let resolution = crate::motion::resolution(&arm.robot, &model.plan.motion);
+    let problems = crate::verify::motion::verify(&arm, &tasks, &motions, resolution);
+    if !problems.is_empty() {
+        checked.diagnostics.extend(problems);
+        return None;
+    }
+    Some(motions)
+}

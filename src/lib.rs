@@ -16,6 +16,7 @@ pub mod graph;
 pub mod ldraw;
 pub mod mesh;
 pub mod model;
+pub mod motion;
 pub mod resolve;
 pub mod sequence;
 pub mod source;

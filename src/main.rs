@@ -108,10 +108,13 @@ enum Command {
         /// impossible (also `relax_steps` in the file's `plan`); the plan lists every crossing.
         #[arg(long)]
         relax_steps: bool,
-        /// Stop after sequencing (motion planning is not part of this release yet, so this
-        /// is what compile does either way).
+        /// Stop after sequencing: no trajectories.
         #[arg(long)]
         no_motion: bool,
+        /// Where `package://NAME/...` URIs of URDF files are looked up (also
+        /// ROS_PACKAGE_PATH); may be given several times.
+        #[arg(long, value_name = "DIR")]
+        package_path: Vec<PathBuf>,
         /// Write stage timings (seconds) as JSON here; they never go into the plan.
         #[arg(long)]
         timings: Option<PathBuf>,
@@ -179,11 +182,12 @@ fn main() -> ExitCode {
             assembly,
             sequencer,
             relax_steps,
-            no_motion: _,
+            no_motion,
+            package_path,
             timings,
             message_format,
         } => {
-            let options = CompileOptions { emit, assembly, sequencer, relax_steps, timings };
+            let options = CompileOptions { emit, assembly, sequencer, relax_steps, timings, no_motion, package_path };
             compile(&file, output.as_deref(), &options, message_format)
         }
         Command::Verify { file, plan, assembly, message_format } => {
@@ -319,6 +323,8 @@ struct CompileOptions {
     sequencer: Option<SequencerArg>,
     relax_steps: bool,
     timings: Option<PathBuf>,
+    no_motion: bool,
+    package_path: Vec<PathBuf>,
 }
 
 fn compile(file: &Path, output: Option<&Path>, options: &CompileOptions, format: MessageFormat) -> u8 {
@@ -356,8 +362,28 @@ fn compile(file: &Path, output: Option<&Path>, options: &CompileOptions, format:
             });
             let relax = options.relax_steps || checked.model.plan.relax_steps;
             let planned = driver::plan_with(world, &mut checked, sequencer, relax);
+            let Some(planned) = planned else {
+                report(&checked, &extra, format);
+                return EXIT_INPUT;
+            };
+            let sequenced_at = started.elapsed().as_secs_f64();
+            let motions = if options.no_motion || options.emit == Emit::PlanText {
+                None
+            } else {
+                let actions: usize = planned.sequence.assemblies.iter().map(|a| a.actions.len()).sum();
+                let bar = progress_bar(actions as u64);
+                let tick = || bar.inc(1);
+                let motions = driver::plan_motion(world, &mut checked, &planned, &options.package_path, &tick);
+                bar.finish_and_clear();
+                match motions {
+                    Some(m) => Some(m),
+                    None => {
+                        report(&checked, &extra, format);
+                        return EXIT_INPUT;
+                    }
+                }
+            };
             report(&checked, &extra, format);
-            let Some(planned) = planned else { return EXIT_INPUT };
             let total = started.elapsed().as_secs_f64();
             let stats = &planned.sequence;
             eprintln!(
@@ -375,19 +401,24 @@ fn compile(file: &Path, output: Option<&Path>, options: &CompileOptions, format:
                 total
             );
             if let Some(path) = &options.timings {
-                let timings = serde_json::json!({ "check": checked_at, "total": total });
+                let timings = serde_json::json!({ "check": checked_at, "sequence": sequenced_at, "total": total });
                 if let Err(error) = std::fs::write(path, format!("{timings}\n")) {
                     eprintln!("error[{}]: cannot write {}: {error}", Code::Io.as_str(), path.display());
                     return EXIT_USAGE;
                 }
             }
-            let doc = plan_doc::plan_doc(
+            let mut doc = plan_doc::plan_doc(
                 &checked.model,
                 &planned.analyzed.geometry,
                 &planned.sequence,
                 &checked.program.sources,
                 &source,
             );
+            if let Some(motions) = &motions {
+                plan_doc::add_motions(&mut doc, motions);
+                let points: usize = motions.actions.iter().map(|a| a.points.len()).sum();
+                eprintln!("planned motions: {} trajectories, {points} points, verified", motions.actions.len());
+            }
             if options.emit == Emit::PlanText {
                 let grasps = cell_grasp_names(&checked.model);
                 plan_doc::plan_text(&checked.model, &doc, &checked.program.sources, &grasps)
@@ -619,4 +650,16 @@ fn import(file: &Path, output: Option<&Path>) -> u8 {
         return code;
     }
     if checked.has_errors() { EXIT_INPUT } else { 0 }
+}
+
+/// A progress bar on a terminal; hidden otherwise (and so in tests and pipes).
+fn progress_bar(length: u64) -> indicatif::ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(length);
+    if let Ok(style) = indicatif::ProgressStyle::with_template("planning motions {bar:30} {pos}/{len} actions") {
+        bar.set_style(style);
+    }
+    bar
 }

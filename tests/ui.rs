@@ -41,7 +41,8 @@ fn render(input: &Path) -> (String, Vec<Code>) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let relative = input.strip_prefix(root).expect("input is in the project");
     let text = String::from_utf8_lossy(&std::fs::read(input).expect("input is readable")).into_owned();
-    let compile = text.starts_with("// mode: compile") || text.starts_with("0 // mode: compile");
+    let motion = text.starts_with("// mode: motion");
+    let compile = motion || text.starts_with("// mode: compile") || text.starts_with("0 // mode: compile");
     // Cargo runs tests in the package root, so relative paths resolve and snapshots
     // show the same paths on every machine.
     let mut checked = driver::check_text(&UiWorld, relative, text);
@@ -50,6 +51,9 @@ fn render(input: &Path) -> (String, Vec<Code>) {
         diagnostics.extend(driver::select_root(&mut checked, None));
         if !checked.has_errors() && checked.model.root.is_some() {
             let planned = driver::plan(&UiWorld, &mut checked, None);
+            if let (true, Some(planned)) = (motion, &planned) {
+                let _ = driver::plan_motion(&UiWorld, &mut checked, planned, &[], &|| {});
+            }
             diagnostics = checked.diagnostics.clone();
             // `// verify: FILE` checks that plan file (relative to tests/ui) instead.
             if let (Some(planned), Some(plan)) = (planned, text_directive(input, "// verify: ")) {
@@ -99,8 +103,12 @@ fn ui_snapshots() {
         failures.join("\n")
     );
     assert!(inputs.len() >= 25, "only {} UI inputs", inputs.len());
-    // Every code the checker can produce has a UI test; E0601 is the CLI's own.
-    let missing: Vec<&str> =
-        Code::ALL.iter().filter(|c| **c != Code::Io && !seen.contains(c)).map(|c| c.as_str()).collect();
+    // Every code the checker can produce has a UI test; E0601 is the CLI's own, and
+    // E0804 (no motion within the timeout) depends on time: src/motion/rrt.rs tests it.
+    let missing: Vec<&str> = Code::ALL
+        .iter()
+        .filter(|c| **c != Code::Io && **c != Code::NoMotion && !seen.contains(c))
+        .map(|c| c.as_str())
+        .collect();
     assert!(missing.is_empty(), "no UI test produces {missing:?}");
 }

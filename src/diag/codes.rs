@@ -201,6 +201,15 @@ codes! {
         "The LDraw file's main model contains no part, directly or through its submodels, so \
          there is nothing to build.";
 
+    Unreachable = "E0803", Error, "the arm cannot reach a part",
+        "No collision-free configuration of the cell's robot puts the tool where the action \
+         needs it: above the part at the feeder, above its place, or on the straight way down \
+         into it. The message says how far beyond the arm's reach the place is, when it is. Move \
+         the assembly or the robot.";
+    NoMotion = "E0804", Error, "no motion found",
+        "RRT-Connect found no collision-free motion for an action within the plan's motion \
+         `timeout`. The arm may be boxed in by placed parts or fixtures, or the timeout too short.";
+
     Io = "E0601", Error, "cannot read input",
         "An input file given on the command line cannot be read.";
 }

@@ -61,6 +61,55 @@ pub struct ActionDoc {
     pub opening: f64,
     /// Direction the part moves while placed, in the frame of `assembly`.
     pub approach: [f64; 3],
+    /// The arm's motion for this action (absent with `--no-motion`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub trajectory: Option<TrajectoryDoc>,
+    /// How much work the motion planner did for it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub planning: Option<PlanningDoc>,
+}
+
+/// The shape of a ROS `trajectory_msgs/JointTrajectory`.
+#[derive(Serialize, Deserialize)]
+pub struct TrajectoryDoc {
+    pub joint_names: Vec<String>,
+    pub points: Vec<TrajectoryPointDoc>,
+}
+
+#[derive(Serialize, Deserialize)]
+pub struct TrajectoryPointDoc {
+    pub positions: Vec<f64>,
+    pub velocities: Vec<f64>,
+    /// Seconds from the start of this action.
+    pub time_from_start: f64,
+}
+
+#[derive(Serialize, Deserialize)]
+pub struct PlanningDoc {
+    /// RRT-Connect iterations.
+    pub iterations: u64,
+    /// Configurations checked for collision (IK, Cartesian steps and RRT edges).
+    pub collision_checks: u64,
+}
+
+/// Puts each action's trajectory into the plan document (actions in the same order).
+pub fn add_motions(doc: &mut PlanDoc, motions: &crate::motion::Motions) {
+    for (action, motion) in doc.actions.iter_mut().zip(&motions.actions) {
+        action.trajectory = Some(TrajectoryDoc {
+            joint_names: motions.joint_names.clone(),
+            points: motion
+                .points
+                .iter()
+                .map(|p| TrajectoryPointDoc {
+                    positions: p.positions.iter().map(|v| round(*v)).collect(),
+                    velocities: p.velocities.iter().map(|v| round(*v)).collect(),
+                    time_from_start: round(p.time),
+                })
+                .collect(),
+        });
+        action.planning =
+            Some(PlanningDoc { iterations: motion.iterations, collision_checks: motion.collision_checks });
+    }
 }
 
 #[derive(Serialize, Deserialize)]
@@ -179,6 +228,8 @@ fn flatten(
             grasp_pose: PoseDoc::new(&option.tcp),
             opening: round(option.opening),
             approach: [round(option.approach.x), round(option.approach.y), round(option.approach.z)],
+            trajectory: None,
+            planning: None,
         });
     }
 }

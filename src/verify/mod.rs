@@ -3,6 +3,8 @@
 //! bookkeeping with the sequencer. Every plan is verified before it is written, and
 //! `asmc verify` runs this on any plan file.
 
+pub mod motion;
+
 use crate::diag::{Code, Diagnostic};
 use crate::geometry::{self, AssemblyGeometry, Geometry};
 use crate::model::{AssemblyId, GraspId, Model};

@@ -1,0 +1,112 @@
+//! Inverse kinematics: damped least squares on the flange pose, within the joint limits,
+//! from several seeds; the solution nearest the previous configuration wins.
+
+use nalgebra::{DMatrix, DVector, Vector3};
+
+use super::rng::Rng;
+use super::robot::Robot;
+use crate::model::Pose;
+
+/// Position and orientation tolerances of a solution: 10 µm and 0.1 mrad.
+pub const POSITION_TOLERANCE: f64 = 1e-5;
+pub const ANGLE_TOLERANCE: f64 = 1e-4;
+const ITERATIONS: usize = 150;
+const DAMPING: f64 = 0.02;
+
+/// The 6-vector from `current` to `target`: position, then rotation (axis × angle).
+fn error(current: &Pose, target: &Pose) -> [f64; 6] {
+    let dp = target.translation.vector - current.translation.vector;
+    let dr = (target.rotation * current.rotation.inverse()).scaled_axis();
+    [dp.x, dp.y, dp.z, dr.x, dr.y, dr.z]
+}
+
+fn converged(e: &[f64; 6]) -> bool {
+    Vector3::new(e[0], e[1], e[2]).norm() < POSITION_TOLERANCE
+        && Vector3::new(e[3], e[4], e[5]).norm() < ANGLE_TOLERANCE
+}
+
+/// One solution from `seed`, or `None` if it does not converge within the limits.
+pub fn solve_from(robot: &Robot, target: &Pose, seed: &[f64]) -> Option<Vec<f64>> {
+    let n = robot.variables.len();
+    let mut q = seed.to_vec();
+    for _ in 0..ITERATIONS {
+        let current = robot.flange_pose(&q);
+        let e = error(&current, target);
+        if converged(&e) {
+            return Some(q);
+        }
+        // The Jacobian by forward differences: FK is cheap and this works for any tree.
+        let h = 1e-7;
+        let mut jacobian = DMatrix::<f64>::zeros(6, n);
+        for k in 0..n {
+            let mut moved = q.clone();
+            moved[k] += h;
+            let d = error(&current, &robot.flange_pose(&moved));
+            for r in 0..6 {
+                jacobian[(r, k)] = d[r] / h;
+            }
+        }
+        let jt = jacobian.transpose();
+        let mut square = &jacobian * &jt;
+        for d in 0..6 {
+            square[(d, d)] += DAMPING * DAMPING;
+        }
+        let step = jt * square.lu().solve(&DVector::from_column_slice(&e))?;
+        for k in 0..n {
+            let v = &robot.variables[k];
+            q[k] += step[k];
+            if !v.continuous {
+                q[k] = q[k].clamp(v.lower, v.upper);
+            }
+        }
+    }
+    let e = error(&robot.flange_pose(&q), target);
+    converged(&e).then_some(q)
+}
+
+/// Distance in joint space.
+pub fn distance(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt()
+}
+
+/// Solutions from the previous configuration, then `extra` seeds, then `random` random
+/// seeds; of those `valid` accepts, the one nearest `previous`.
+pub fn solve_near(
+    robot: &Robot,
+    target: &Pose,
+    previous: &[f64],
+    extra: &[&[f64]],
+    random: usize,
+    rng: &mut Rng,
+    valid: &mut dyn FnMut(&[f64]) -> bool,
+) -> Option<Vec<f64>> {
+    let mut best: Option<(f64, Vec<f64>)> = None;
+    let mut consider = |q: Vec<f64>, best: &mut Option<(f64, Vec<f64>)>| {
+        let d = distance(&q, previous);
+        if best.as_ref().is_none_or(|(b, _)| d < *b) && valid(&q) {
+            *best = Some((d, q));
+        }
+    };
+    if let Some(q) = solve_from(robot, target, previous) {
+        consider(q, &mut best);
+        // The nearest solution is usually the one from the previous configuration.
+        if best.is_some() {
+            return best.map(|(_, q)| q);
+        }
+    }
+    for seed in extra {
+        if let Some(q) = solve_from(robot, target, seed) {
+            consider(q, &mut best);
+        }
+    }
+    for _ in 0..random {
+        if best.is_some() {
+            break;
+        }
+        let seed: Vec<f64> = robot.variables.iter().map(|v| rng.range(v.lower, v.upper)).collect();
+        if let Some(q) = solve_from(robot, target, &seed) {
+            consider(q, &mut best);
+        }
+    }
+    best.map(|(_, q)| q)
+}

@@ -1,0 +1,581 @@
+//! Stage 8: motion. For every action of the sequence, a joint-space trajectory of the
+//! cell's robot: from where the last action ended to above the part at the feeder (or
+//! the subassembly on its build fixture), down, close, up, across to above the target,
+//! a straight descent along the approach, open, and back up. Free-space moves are
+//! planned with RRT-Connect, shortcut and timed; straight moves follow the tool in
+//! Cartesian steps through IK. Key configurations are chained action by action; the
+//! free-space queries, each in the world of its own action, are then planned in parallel.
+
+pub mod ik;
+pub mod rng;
+pub mod robot;
+pub mod rrt;
+pub mod scene;
+pub mod trajectory;
+
+use std::collections::HashSet;
+use std::time::{Duration, Instant};
+
+use nalgebra::{Isometry3, Vector3};
+use parry3d_f64::shape::SharedShape;
+use rayon::prelude::*;
+
+use crate::diag::{Code, Diagnostic};
+use crate::geometry::{Geometry, GraspOption};
+use crate::model::{AssemblyId, Cell, InstanceKind, Model, Pose};
+use crate::sequence::Sequence;
+use crate::source::World;
+use rng::Rng;
+use robot::Robot;
+use scene::{Attached, Body, Scene};
+use trajectory::Point;
+
+/// Edges are checked every 0.25 % of the joint space's extent by default: OMPL's 1 % lets
+/// a 6-axis arm's links move several centimetres between checks.
+const RESOLUTION: f64 = 0.0025;
+/// Straight moves are solved every 5 mm of tool travel.
+const CARTESIAN_STEP: f64 = 0.005;
+/// Acceleration limits, per joint, as a multiple of the velocity limit (URDF has none).
+const ACCELERATION_PER_VELOCITY: f64 = 2.0;
+/// Random configurations sampled for the allowed-collision matrix.
+const ACM_SAMPLES: usize = 400;
+
+/// What the arm carries, and what stands in the cell, from a point of a trajectory on.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Phase {
+    /// To the part, with nothing held, the part not yet placed.
+    Empty,
+    /// Carrying the part to its place.
+    Holding,
+    /// Back up from the placed part.
+    Released,
+}
+
+/// One action's motion, in the order of the plan's actions.
+#[derive(Clone, Debug, Default)]
+pub struct ActionMotion {
+    pub points: Vec<Point>,
+    /// From which point on each phase holds, in order.
+    pub phases: Vec<(usize, Phase)>,
+    /// The point where the part is in its place.
+    pub place_index: usize,
+    pub iterations: u64,
+    pub collision_checks: u64,
+}
+
+pub struct Motions {
+    pub joint_names: Vec<String>,
+    pub actions: Vec<ActionMotion>,
+}
+
+/// Everything an action's motion needs, found in build order.
+pub struct Task {
+    /// `cell_T_tcp` above the pick, at the pick, above the target, at the target.
+    pub pick_above: Pose,
+    pub pick: Pose,
+    pub place_above: Pose,
+    pub place: Pose,
+    /// The carried body in the flange frame, once held.
+    pub held: Attached,
+    pub tool: Attached,
+    /// `flange_T_tcp` of the tool.
+    pub flange_t_tcp: Pose,
+    /// What is in the cell before the action, and after it (the part placed).
+    pub before: Vec<Body>,
+    pub after: Vec<Body>,
+    /// Placed parts the carried part is joined to (see [`Scene::joined`]).
+    pub joined: Vec<usize>,
+    /// Instance span, for diagnostics.
+    pub span: crate::source::Span,
+    pub name: String,
+}
+
+impl Task {
+    /// The world before the action (`after`: with the part placed).
+    pub fn scene<'a>(&self, arm: &'a Arm, after: bool) -> Scene<'a> {
+        let mut scene = Scene::new(
+            &arm.robot,
+            arm.base,
+            if after { self.after.clone() } else { self.before.clone() },
+            &arm.allowed,
+        );
+        scene.joined = self.joined.clone();
+        scene
+    }
+}
+
+/// The robot of the root's cell, loaded and with its allowed-collision matrix.
+pub struct Arm {
+    pub robot: Robot,
+    pub allowed: HashSet<(usize, usize)>,
+    pub base: Pose,
+    pub home: Vec<f64>,
+    pub tool_length: f64,
+}
+
+impl Arm {
+    pub fn load(
+        world: &dyn World,
+        model: &Model,
+        package_paths: &[std::path::PathBuf],
+    ) -> Result<Arm, Vec<Diagnostic>> {
+        let root = model.root.expect("a root");
+        let (cell_id, _) = model.assembly(root).placement.expect("the root is in a cell");
+        let cell = model.cell(cell_id);
+        let declared = model.robot(cell.robot);
+        let robot = Robot::load(world, &declared.urdf, &declared.flange, package_paths, declared.span)?;
+        let tool = cell
+            .grasps
+            .first()
+            .map(|g| model.tool(model.grasp(*g).tool))
+            .map(|t| attached_tool(t, opening_max(t)))
+            .unwrap_or_default();
+        let allowed = scene::allowed_collisions(&robot, &tool, ACM_SAMPLES, model.plan.motion.seed);
+        let tool_length = cell
+            .grasps
+            .iter()
+            .map(|g| model.tool(model.grasp(*g).tool).flange_t_tcp.translation.vector.norm())
+            .fold(0.0, f64::max);
+        Ok(Arm { robot, allowed, base: cell.robot_base, home: cell.home.clone(), tool_length })
+    }
+}
+
+/// The diagonal of the joint space.
+fn extent(robot: &Robot) -> f64 {
+    robot.variables.iter().map(|v| (v.upper - v.lower).powi(2)).sum::<f64>().sqrt()
+}
+
+/// The joint-space step edges are checked at: the plan's, or [`RESOLUTION`] of the
+/// space's extent.
+pub fn resolution(robot: &Robot, settings: &crate::model::MotionSettings) -> f64 {
+    settings.resolution.unwrap_or(RESOLUTION * extent(robot))
+}
+
+fn opening_max(tool: &crate::model::Tool) -> f64 {
+    match tool.kind {
+        crate::model::ToolKind::ParallelGripper { opening_max, .. } => opening_max,
+        crate::model::ToolKind::Press { .. } => 0.0,
+    }
+}
+
+/// The tool's boxes in the flange frame with the fingers `opening` apart.
+fn attached_tool(tool: &crate::model::Tool, opening: f64) -> Attached {
+    crate::geometry::tool_boxes(&tool.kind, opening)
+        .into_iter()
+        .map(|(centre, half)| {
+            (
+                tool.flange_t_tcp * Isometry3::translation(centre.x, centre.y, centre.z),
+                SharedShape::cuboid(half.x, half.y, half.z),
+            )
+        })
+        .collect()
+}
+
+fn cell_obstacles(cell: &Cell) -> Vec<Body> {
+    cell.table
+        .iter()
+        .chain(&cell.fixtures)
+        .filter_map(|o| match &o.solid.shape {
+            crate::model::Shape::Cuboid { half_extents } => {
+                Some(Body::new(o.solid.pose, SharedShape::cuboid(half_extents.x, half_extents.y, half_extents.z)))
+            }
+            crate::model::Shape::Cylinder { radius, half_height } => {
+                let turn = nalgebra::UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2);
+                Some(Body::new(
+                    o.solid.pose * Isometry3::from_parts(nalgebra::Translation3::identity(), turn),
+                    SharedShape::cylinder(*half_height, *radius),
+                ))
+            }
+            _ => None,
+        })
+        .collect()
+}
+
+/// Where subassemblies are built: halfway between the feeder and the assembly, where
+/// the arm works anyway, on the feeder's surface; one nested inside another a tenth of
+/// a metre further towards the feeder for each level, so the two do not share a place.
+pub fn fixture_pose(cell: &Cell, cell_t_root: &Pose, depth: usize) -> Pose {
+    let feeder = cell.feeder.translation.vector;
+    let root = cell_t_root.translation.vector;
+    let towards = Vector3::new(feeder.x - root.x, feeder.y - root.y, 0.0);
+    let step = if towards.norm() > 1e-9 { towards.normalize() * 0.1 } else { Vector3::new(0.1, 0.0, 0.0) };
+    let at = (feeder + root) / 2.0 + step * depth.saturating_sub(1) as f64;
+    Isometry3::translation(at.x, at.y, feeder.z)
+}
+
+/// The tasks of every action, in the plan's order (a subassembly's actions before its
+/// placement), each in the frame where its assembly is built.
+pub fn tasks(model: &Model, geometry: &Geometry, sequence: &Sequence) -> Vec<Task> {
+    let root = model.root.expect("a root");
+    let (cell_id, cell_t_root) = model.assembly(root).placement.expect("the root is in a cell");
+    let cell = model.cell(cell_id);
+    let mut out = Vec::new();
+    let fixture = |depth: usize| fixture_pose(cell, &cell_t_root, depth);
+    collect(model, geometry, sequence, cell, &fixture, 0, root, cell_t_root, &mut out);
+    out
+}
+
+fn bodies_of(geometry: &crate::geometry::AssemblyGeometry, instance: usize, frame: &Pose) -> Vec<Body> {
+    geometry.parts[instance]
+        .body
+        .primitives
+        .iter()
+        .map(|p| Body::new(frame * p.pose, p.shape.clone()).of_instance(instance))
+        .collect()
+}
+
+#[allow(clippy::too_many_arguments)]
+fn collect(
+    model: &Model,
+    geometry: &Geometry,
+    sequence: &Sequence,
+    cell: &Cell,
+    fixtures: &dyn Fn(usize) -> Pose,
+    depth: usize,
+    id: AssemblyId,
+    cell_t_assembly: Pose,
+    out: &mut Vec<Task>,
+) {
+    let (Some(plan), Some(geo)) = (sequence.get(id), geometry.get(id)) else { return };
+    let assembly = model.assembly(id);
+    // Subassemblies of this assembly are built one level deeper.
+    let fixture = fixtures(depth + 1);
+    let mut placed: Vec<Body> = cell_obstacles(cell);
+    for action in &plan.actions {
+        let instance = &assembly.instances[action.instance];
+        if let InstanceKind::Subassembly(sub) = instance.kind {
+            collect(model, geometry, sequence, cell, fixtures, depth + 1, sub, fixture, out);
+        }
+        let option: &GraspOption = &geo.parts[action.instance].grasps[action.option];
+        let tool = model.tool(model.grasp(action.grasp).tool);
+        let place = cell_t_assembly * option.tcp;
+        // Where it is picked up: a part from the feeder, upright as it will be placed; a
+        // subassembly from the fixture it was built on.
+        let pick = match instance.kind {
+            InstanceKind::Part(_) => {
+                let b = geo.parts[action.instance].bounds;
+                let bottom_centre = cell_t_assembly
+                    * nalgebra::Point3::new((b.min.x + b.max.x) / 2.0, (b.min.y + b.max.y) / 2.0, b.min.z);
+                let feeder = cell.feeder.translation.vector;
+                Isometry3::translation(
+                    feeder.x - bottom_centre.x,
+                    feeder.y - bottom_centre.y,
+                    feeder.z - bottom_centre.z,
+                ) * place
+            }
+            InstanceKind::Subassembly(_) => fixture * instance.pose.inverse() * option.tcp,
+        };
+        let up = |p: &Pose, d: f64| Isometry3::translation(0.0, 0.0, d) * p;
+        let back = |p: &Pose, d: f64| {
+            let dir = cell_t_assembly.rotation * option.approach;
+            Isometry3::translation(-dir.x * d, -dir.y * d, -dir.z * d) * p
+        };
+        let distance = model.grasp(action.grasp).distance.max(0.01);
+        let flange_at_place = place * tool.flange_t_tcp.inverse();
+        let here = bodies_of(geo, action.instance, &cell_t_assembly);
+        let held: Attached = here.iter().map(|b| (flange_at_place.inverse() * b.pose, b.shape.clone())).collect();
+        let before = placed.clone();
+        placed.extend(here);
+        out.push(Task {
+            pick_above: up(&pick, distance),
+            pick,
+            place_above: back(&place, distance),
+            place,
+            held,
+            tool: attached_tool(tool, option.opening),
+            flange_t_tcp: tool.flange_t_tcp,
+            before,
+            after: placed.clone(),
+            joined: geo.parts[action.instance].connected.clone(),
+            span: instance.span,
+            name: instance.name.clone(),
+        });
+    }
+}
+
+/// Key configurations of one action, chained from the previous action's end.
+struct Keys {
+    start: Vec<f64>,
+    pick_above: Vec<f64>,
+    /// Down to the pick and back up (holding on the way up), then down to the place and
+    /// back up (empty): dense Cartesian paths.
+    descend_pick: Vec<Vec<f64>>,
+    descend_place: Vec<Vec<f64>>,
+    place_above: Vec<f64>,
+    end: Vec<f64>,
+}
+
+/// Plans every action's motion. `progress` is called after each action is planned.
+pub fn plan(
+    model: &Model,
+    geometry: &Geometry,
+    sequence: &Sequence,
+    arm: &Arm,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Motions, Vec<Diagnostic>> {
+    let settings = &model.plan.motion;
+    let tasks = tasks(model, geometry, sequence);
+    let robot = &arm.robot;
+    let range = settings.range.unwrap_or(0.2 * extent(robot));
+    let resolution = resolution(robot, settings);
+    let to_base = arm.base.inverse();
+    let no_held: Attached = Vec::new();
+    let mut rng = Rng::new(settings.seed);
+    let mut keys: Vec<Keys> = Vec::with_capacity(tasks.len());
+    let mut errors = Vec::new();
+    let mut previous = arm.home.clone();
+    let mut checks = vec![0u64; tasks.len()];
+    for (k, task) in tasks.iter().enumerate() {
+        let scene_before = task.scene(arm, false);
+        let scene_after = task.scene(arm, true);
+        let target = |tcp: &Pose| to_base * tcp * task.flange_t_tcp.inverse();
+        let solve = |tcp: &Pose, seed: &[f64], scene: &Scene, held: &Attached, rng: &mut Rng| {
+            ik::solve_near(robot, &target(tcp), seed, &[&arm.home], 24, rng, &mut |q| scene.valid(q, &task.tool, held))
+        };
+        let result = (|| -> Result<Keys, String> {
+            let pick_above =
+                solve(&task.pick_above, &previous, &scene_before, &no_held, &mut rng).ok_or("above the feeder")?;
+            let descend_pick = cartesian(robot, &task.pick_above, &task.pick, &pick_above, &target, &mut |q| {
+                scene_before.valid(q, &task.tool, &no_held)
+            })
+            .ok_or("down to the part at the feeder")?;
+            let place_above = solve(
+                &task.place_above,
+                descend_pick.first().unwrap_or(&pick_above),
+                &scene_before,
+                &task.held,
+                &mut rng,
+            )
+            .ok_or("above its place")?;
+            let descend_place = cartesian(robot, &task.place_above, &task.place, &place_above, &target, &mut |q| {
+                scene_before.valid(q, &task.tool, &task.held)
+            })
+            .ok_or("straight down into its place")?;
+            // Back up along the approach with the fingers open: the part is now placed.
+            let clear = descend_place.iter().rev().skip(1).all(|q| scene_after.valid(q, &task.tool, &no_held));
+            if !clear {
+                return Err("back up from its place".to_string());
+            }
+            Ok(Keys {
+                start: previous.clone(),
+                pick_above,
+                descend_pick,
+                descend_place,
+                place_above: place_above.clone(),
+                end: place_above,
+            })
+        })();
+        checks[k] = scene_before.checks.get() + scene_after.checks.get();
+        match result {
+            Ok(found) => {
+                previous = found.end.clone();
+                keys.push(found);
+            }
+            Err(what) => {
+                errors.push(unreachable(arm, task, &what));
+                break;
+            }
+        }
+    }
+    if !errors.is_empty() {
+        return Err(errors);
+    }
+    let bounds: Vec<(f64, f64)> = robot.variables.iter().map(|v| (v.lower, v.upper)).collect();
+    let velocity: Vec<f64> = robot.variables.iter().map(|v| v.velocity).collect();
+    let acceleration: Vec<f64> = velocity.iter().map(|v| v * ACCELERATION_PER_VELOCITY).collect();
+    let timeout = Duration::from_secs_f64(settings.timeout.max(1e-3));
+    // Free-space queries in parallel: each action has its own world and its own seed.
+    let planned: Vec<Result<ActionMotion, Diagnostic>> = tasks
+        .par_iter()
+        .zip(keys.par_iter())
+        .enumerate()
+        .map(|(k, (task, key))| {
+            // An edge checked at the planner's resolution can graze what the verifier's
+            // finer check sees: then plan that action again at a finer resolution.
+            let mut result = Err(None);
+            for attempt in 0..4 {
+                let fine = resolution / f64::from(1u32 << (2 * attempt));
+                let planned = plan_action(
+                    k,
+                    task,
+                    key,
+                    arm,
+                    &bounds,
+                    &velocity,
+                    &acceleration,
+                    range,
+                    fine,
+                    timeout,
+                    settings.seed,
+                    checks[k],
+                );
+                match planned {
+                    Ok(motion)
+                        if crate::verify::motion::collision_free(
+                            arm,
+                            task,
+                            &motion,
+                            resolution / crate::verify::motion::FINER,
+                        ) =>
+                    {
+                        result = Ok(motion);
+                        break;
+                    }
+                    Ok(_) => result = Err(None),
+                    Err(d) => {
+                        result = Err(Some(d));
+                        break;
+                    }
+                }
+            }
+            progress();
+            result.map_err(|d| {
+                d.unwrap_or_else(|| {
+                    Diagnostic::new(
+                        Code::NoMotion,
+                        task.span,
+                        format!("no motion for `{}` stays clear at the verifier's resolution", task.name),
+                    )
+                    .label("while planning this part's action")
+                    .help(
+                        "give the arm more room around this part, or a finer `resolution` in `motion rrt_connect(...)`",
+                    )
+                })
+            })
+        })
+        .collect();
+    let mut actions = Vec::with_capacity(planned.len());
+    for p in planned {
+        match p {
+            Ok(a) => actions.push(a),
+            Err(d) => errors.push(d),
+        }
+    }
+    if !errors.is_empty() {
+        return Err(errors);
+    }
+    Ok(Motions { joint_names: robot.variables.iter().map(|v| v.name.clone()).collect(), actions })
+}
+
+/// Joint configurations every [`CARTESIAN_STEP`] along the straight line from `from` to
+/// `to` (tool poses in the cell), each solved from the one before; `None` if a step has
+/// no valid solution or the arm would jump.
+fn cartesian(
+    robot: &Robot,
+    from: &Pose,
+    to: &Pose,
+    start: &[f64],
+    target: &dyn Fn(&Pose) -> Pose,
+    valid: &mut dyn FnMut(&[f64]) -> bool,
+) -> Option<Vec<Vec<f64>>> {
+    let length = (to.translation.vector - from.translation.vector).norm();
+    let steps = (length / CARTESIAN_STEP).ceil().max(1.0) as usize;
+    let mut path = vec![start.to_vec()];
+    for s in 1..=steps {
+        let pose = from.lerp_slerp(to, s as f64 / steps as f64);
+        let last = path.last().expect("a start");
+        let q = ik::solve_from(robot, &target(&pose), last)?;
+        // A step of a few millimetres moves no joint far; a big change is a flip.
+        if ik::distance(&q, last) > 0.5 || !valid(&q) {
+            return None;
+        }
+        path.push(q);
+    }
+    Some(path)
+}
+
+fn unreachable(arm: &Arm, task: &Task, what: &str) -> Diagnostic {
+    let base = arm.base.translation.vector;
+    let reach = reach_of(&arm.robot) + arm.tool_length;
+    let target = task.place.translation.vector;
+    let distance = (target - base).norm() - reach;
+    let how = if distance > 0.0 {
+        format!("it is {:.0} mm beyond the arm's reach", distance * 1e3)
+    } else {
+        "no collision-free arm pose reaches it".to_string()
+    };
+    Diagnostic::new(Code::Unreachable, task.span, format!("the arm cannot reach `{}` {what}: {how}", task.name))
+        .label("this part")
+        .help("move the assembly closer to the robot, or the robot closer to it (`robot ... at (...)` in the cell)")
+}
+
+/// The farthest the flange gets from the base over sampled configurations.
+fn reach_of(robot: &Robot) -> f64 {
+    let mut rng = Rng::new(7);
+    (0..2000)
+        .map(|_| {
+            let q: Vec<f64> = robot.variables.iter().map(|v| rng.range(v.lower, v.upper)).collect();
+            robot.flange_pose(&q).translation.vector.norm()
+        })
+        .fold(0.0, f64::max)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn plan_action(
+    k: usize,
+    task: &Task,
+    key: &Keys,
+    arm: &Arm,
+    bounds: &[(f64, f64)],
+    velocity: &[f64],
+    acceleration: &[f64],
+    range: f64,
+    resolution: f64,
+    timeout: Duration,
+    seed: u64,
+    key_checks: u64,
+) -> Result<ActionMotion, Diagnostic> {
+    let mut rng = Rng::new(seed.wrapping_mul(0x100_0000_01b3).wrapping_add(k as u64));
+    let scene = task.scene(arm, false);
+    let rrt_settings = rrt::Settings { range, resolution, deadline: Instant::now() + timeout, max_iterations: 200_000 };
+    let mut counts = rrt::Counts::default();
+    let free = |from: &[f64], to: &[f64], held: &Attached, rng: &mut Rng, counts: &mut rrt::Counts| {
+        let mut valid = |q: &[f64]| scene.valid(q, &task.tool, held);
+        let mut path = rrt::plan(from, to, bounds, &rrt_settings, rng, &mut valid, counts)?;
+        trajectory::shortcut(&mut path, 60, resolution, rng, &mut valid);
+        Some(path)
+    };
+    let to_pick = free(&key.start, &key.pick_above, &Vec::new(), &mut rng, &mut counts);
+    let transfer =
+        free(key.descend_pick.first().unwrap_or(&key.pick_above), &key.place_above, &task.held, &mut rng, &mut counts);
+    let (Some(to_pick), Some(transfer)) = (to_pick, transfer) else {
+        return Err(Diagnostic::new(
+            Code::NoMotion,
+            task.span,
+            format!("no collision-free motion found for `{}` within {:.1} s", task.name, timeout.as_secs_f64()),
+        )
+        .label("while planning this part's action")
+        .help(
+            "raise the `timeout` of `motion rrt_connect(...)` in the plan, or give the arm more room around this part",
+        ));
+    };
+    let mut points = Vec::new();
+    let mut phases = Vec::new();
+    let mut t = 0.0;
+    let push =
+        |path: &[Vec<f64>], phase: Phase, points: &mut Vec<Point>, phases: &mut Vec<(usize, Phase)>, t: &mut f64| {
+            let timed = trajectory::time_path(path, velocity, acceleration, *t);
+            *t = timed.last().map_or(*t, |p| p.time);
+            // Consecutive pieces share their end point.
+            let skip = usize::from(!points.is_empty());
+            phases.push((points.len().saturating_sub(1), phase));
+            points.extend(timed.into_iter().skip(skip));
+        };
+    // The straight paths run downwards; the way back up is the same path reversed.
+    let up = |path: &[Vec<f64>]| path.iter().rev().cloned().collect::<Vec<_>>();
+    push(&to_pick, Phase::Empty, &mut points, &mut phases, &mut t);
+    push(&key.descend_pick, Phase::Empty, &mut points, &mut phases, &mut t);
+    push(&up(&key.descend_pick), Phase::Holding, &mut points, &mut phases, &mut t);
+    push(&transfer, Phase::Holding, &mut points, &mut phases, &mut t);
+    push(&key.descend_place, Phase::Holding, &mut points, &mut phases, &mut t);
+    let place_index = points.len() - 1;
+    push(&up(&key.descend_place), Phase::Released, &mut points, &mut phases, &mut t);
+    phases.dedup_by(|b, a| a.1 == b.1);
+    Ok(ActionMotion {
+        points,
+        phases,
+        place_index,
+        iterations: counts.iterations,
+        collision_checks: scene.checks.get() + key_checks,
+    })
+}

@@ -1,0 +1,385 @@
+//! A robot from URDF: its kinematic tree, joint limits and collision shapes, and forward
+//! kinematics. Meshes are read through the [`World`] and replaced by their convex hulls;
+//! `package://` URIs are resolved here (never by urdf-rs, which needs ROS).
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
+use parry3d_f64::shape::SharedShape;
+
+use crate::diag::{Code, Diagnostic};
+use crate::model::Pose;
+use crate::source::{Span, World};
+
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub enum JointKind {
+    Fixed,
+    Revolute,
+    /// Unbounded, whatever limits the file gives.
+    Continuous,
+    Prismatic,
+}
+
+/// How a joint's value is found from the configuration.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub enum Drive {
+    None,
+    /// The configuration's variable with this index.
+    Variable(usize),
+    /// `multiplier · q[variable] + offset`.
+    Mimic {
+        variable: usize,
+        multiplier: f64,
+        offset: f64,
+    },
+}
+
+#[derive(Clone, Debug)]
+pub struct Joint {
+    pub name: String,
+    pub kind: JointKind,
+    pub parent: usize,
+    pub child: usize,
+    /// `parent_T_joint` at zero.
+    pub origin: Pose,
+    pub axis: Unit<Vector3<f64>>,
+    pub drive: Drive,
+}
+
+/// One configuration variable (a movable joint that is not a mimic).
+#[derive(Clone, Debug)]
+pub struct Variable {
+    pub name: String,
+    pub lower: f64,
+    pub upper: f64,
+    /// rad/s or m/s.
+    pub velocity: f64,
+    pub continuous: bool,
+}
+
+pub struct Link {
+    pub name: String,
+    /// `link_T_shape`, convex.
+    pub shapes: Vec<(Pose, SharedShape)>,
+}
+
+pub struct Robot {
+    pub name: String,
+    pub links: Vec<Link>,
+    /// Parents before children.
+    pub joints: Vec<Joint>,
+    pub variables: Vec<Variable>,
+    /// Link index of the flange.
+    pub flange: usize,
+}
+
+/// The range a continuous joint is sampled in.
+const CONTINUOUS_RANGE: f64 = std::f64::consts::PI;
+
+impl Robot {
+    /// Loads `urdf`. Diagnostics name the file, the link and point at `span` (the `.asm`
+    /// line that declared the robot).
+    pub fn load(
+        world: &dyn World,
+        urdf: &Path,
+        flange: &str,
+        package_paths: &[PathBuf],
+        span: Span,
+    ) -> Result<Robot, Vec<Diagnostic>> {
+        let fail = |message: String, help: &str| {
+            vec![Diagnostic::new(Code::BadUrdf, span, message).label("this robot").help(help.to_string())]
+        };
+        let text = world
+            .read(urdf)
+            .map_err(|e| fail(format!("cannot read `{}`: {e}", urdf.display()), "check the `urdf` path"))?;
+        let parsed = urdf_rs::read_from_string(&text).map_err(|e| {
+            fail(format!("`{}` is not valid URDF: {e}", urdf.display()), "check the file with `check_urdf`")
+        })?;
+        let index: HashMap<&str, usize> = parsed.links.iter().enumerate().map(|(i, l)| (l.name.as_str(), i)).collect();
+        let mut diagnostics = Vec::new();
+        let mut meshes: HashMap<PathBuf, Option<SharedShape>> = HashMap::new();
+        let mut links = Vec::with_capacity(parsed.links.len());
+        for link in &parsed.links {
+            let mut shapes = Vec::new();
+            for collision in &link.collision {
+                let origin = pose_of(&collision.origin);
+                let shape = match &collision.geometry {
+                    urdf_rs::Geometry::Box { size } => {
+                        Some(SharedShape::cuboid(size[0] / 2.0, size[1] / 2.0, size[2] / 2.0))
+                    }
+                    urdf_rs::Geometry::Cylinder { radius, length } | urdf_rs::Geometry::Capsule { radius, length } => {
+                        // URDF cylinders run along z, parry's along y.
+                        let turn = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2);
+                        shapes.push((
+                            origin * Isometry3::from_parts(Translation3::identity(), turn),
+                            SharedShape::cylinder(length / 2.0, *radius),
+                        ));
+                        None
+                    }
+                    urdf_rs::Geometry::Sphere { radius } => Some(SharedShape::ball(*radius)),
+                    urdf_rs::Geometry::Mesh { filename, scale } => {
+                        let scale = scale.as_ref().map_or([1.0; 3], |s| [s[0], s[1], s[2]]);
+                        match resolve_uri(filename, urdf, package_paths) {
+                            None => {
+                                diagnostics.push(
+                                    Diagnostic::new(Code::BadUrdf, span, format!("link `{}` of `{}`: cannot find mesh `{filename}`", link.name, urdf.display()))
+                                        .label("this robot")
+                                        .help("`package://NAME/...` is looked up in --package-path, ROS_PACKAGE_PATH, then a folder NAME above the URDF"),
+                                );
+                                None
+                            }
+                            Some(path) => {
+                                let hull = meshes.entry(path.clone()).or_insert_with(|| mesh_hull(world, &path, scale));
+                                if hull.is_none() {
+                                    diagnostics.push(
+                                        Diagnostic::new(
+                                            Code::BadUrdf,
+                                            span,
+                                            format!(
+                                                "link `{}` of `{}`: mesh `{}` cannot be read as STL",
+                                                link.name,
+                                                urdf.display(),
+                                                path.display()
+                                            ),
+                                        )
+                                        .label("this robot")
+                                        .help("collision meshes are binary or ASCII STL files"),
+                                    );
+                                }
+                                hull.clone()
+                            }
+                        }
+                    }
+                };
+                if let Some(shape) = shape {
+                    shapes.push((origin, shape));
+                }
+            }
+            links.push(Link { name: link.name.clone(), shapes });
+        }
+        // Variables in URDF order, as the `.asm` file's joint lists are.
+        let movable = |j: &urdf_rs::Joint| {
+            matches!(
+                j.joint_type,
+                urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous | urdf_rs::JointType::Prismatic
+            )
+        };
+        let mut variables = Vec::new();
+        let mut variable_of: HashMap<&str, usize> = HashMap::new();
+        for j in parsed.joints.iter().filter(|j| movable(j) && j.mimic.is_none()) {
+            let continuous = j.joint_type == urdf_rs::JointType::Continuous;
+            let (lower, upper) =
+                if continuous { (-CONTINUOUS_RANGE, CONTINUOUS_RANGE) } else { (j.limit.lower, j.limit.upper) };
+            let velocity = if j.limit.velocity > 0.0 { j.limit.velocity } else { 1.0 };
+            variable_of.insert(j.name.as_str(), variables.len());
+            variables.push(Variable { name: j.name.clone(), lower, upper, velocity, continuous });
+        }
+        let mut joints = Vec::new();
+        for j in &parsed.joints {
+            let (Some(&parent), Some(&child)) = (index.get(j.parent.link.as_str()), index.get(j.child.link.as_str()))
+            else {
+                diagnostics.push(
+                    Diagnostic::new(
+                        Code::BadUrdf,
+                        span,
+                        format!("joint `{}` of `{}` joins a link that does not exist", j.name, urdf.display()),
+                    )
+                    .label("this robot")
+                    .help("every joint's parent and child must be links of the file"),
+                );
+                continue;
+            };
+            let kind = match j.joint_type {
+                urdf_rs::JointType::Revolute => JointKind::Revolute,
+                urdf_rs::JointType::Continuous => JointKind::Continuous,
+                urdf_rs::JointType::Prismatic => JointKind::Prismatic,
+                _ => JointKind::Fixed,
+            };
+            let drive = match (&j.mimic, kind) {
+                (_, JointKind::Fixed) => Drive::None,
+                (Some(m), _) => match variable_of.get(m.joint.as_str()) {
+                    Some(&variable) => Drive::Mimic {
+                        variable,
+                        multiplier: m.multiplier.unwrap_or(1.0),
+                        offset: m.offset.unwrap_or(0.0),
+                    },
+                    None => {
+                        diagnostics.push(
+                            Diagnostic::new(Code::BadUrdf, span, format!("joint `{}` of `{}` mimics `{}`, which is not a movable joint", j.name, urdf.display(), m.joint))
+                                .label("this robot")
+                                .help("a mimic joint follows a revolute, continuous or prismatic joint that is not itself a mimic"),
+                        );
+                        Drive::None
+                    }
+                },
+                (None, _) => Drive::Variable(variable_of[j.name.as_str()]),
+            };
+            let axis = Vector3::new(j.axis.xyz[0], j.axis.xyz[1], j.axis.xyz[2]);
+            let axis = Unit::try_new(axis, 1e-12).unwrap_or(Vector3::x_axis());
+            joints.push(Joint { name: j.name.clone(), kind, parent, child, origin: pose_of(&j.origin), axis, drive });
+        }
+        // Parents before children: a breadth-first walk from the root.
+        let children: Vec<usize> = joints.iter().map(|j| j.child).collect();
+        let root = (0..links.len()).find(|l| !children.contains(l));
+        let mut ordered = Vec::with_capacity(joints.len());
+        let mut frontier: Vec<usize> = root.into_iter().collect();
+        while let Some(link) = frontier.pop() {
+            for j in joints.iter().filter(|j| j.parent == link) {
+                frontier.push(j.child);
+                ordered.push(j.clone());
+            }
+            if ordered.len() > joints.len() {
+                break;
+            }
+        }
+        if root.is_none() || ordered.len() != joints.len() {
+            diagnostics.push(
+                Diagnostic::new(Code::BadUrdf, span, format!("the links of `{}` do not form one tree", urdf.display()))
+                    .label("this robot")
+                    .help("a URDF has one root link, and every other link is the child of exactly one joint"),
+            );
+        }
+        let Some(&flange) = index.get(flange) else {
+            diagnostics.push(
+                Diagnostic::new(Code::BadUrdf, span, format!("`{}` has no link `{flange}`", urdf.display()))
+                    .label("this robot")
+                    .help("name the link the tool is mounted on"),
+            );
+            return Err(diagnostics);
+        };
+        if !diagnostics.is_empty() {
+            return Err(diagnostics);
+        }
+        Ok(Robot { name: parsed.name.clone(), links, joints: ordered, variables, flange })
+    }
+
+    /// `base_T_link` of every link at configuration `q`.
+    pub fn link_poses(&self, q: &[f64]) -> Vec<Pose> {
+        let mut poses = vec![Pose::identity(); self.links.len()];
+        for j in &self.joints {
+            let value = match j.drive {
+                Drive::None => 0.0,
+                Drive::Variable(v) => q[v],
+                Drive::Mimic { variable, multiplier, offset } => multiplier * q[variable] + offset,
+            };
+            let motion = match j.kind {
+                JointKind::Fixed => Pose::identity(),
+                JointKind::Revolute | JointKind::Continuous => {
+                    Isometry3::from_parts(Translation3::identity(), UnitQuaternion::from_axis_angle(&j.axis, value))
+                }
+                JointKind::Prismatic => Isometry3::translation(j.axis.x * value, j.axis.y * value, j.axis.z * value),
+            };
+            poses[j.child] = poses[j.parent] * j.origin * motion;
+        }
+        poses
+    }
+
+    /// `base_T_flange` at `q`.
+    pub fn flange_pose(&self, q: &[f64]) -> Pose {
+        self.link_poses(q)[self.flange]
+    }
+
+    /// Pairs of links joined by a joint: their shapes meet at the joint by design.
+    pub fn adjacent_links(&self) -> Vec<(usize, usize)> {
+        self.joints.iter().map(|j| (j.parent.min(j.child), j.parent.max(j.child))).collect()
+    }
+}
+
+fn pose_of(p: &urdf_rs::Pose) -> Pose {
+    Isometry3::from_parts(
+        Translation3::new(p.xyz[0], p.xyz[1], p.xyz[2]),
+        UnitQuaternion::from_euler_angles(p.rpy[0], p.rpy[1], p.rpy[2]),
+    )
+}
+
+fn mesh_hull(world: &dyn World, path: &Path, scale: [f64; 3]) -> Option<SharedShape> {
+    let bytes = world.read_bytes(path).ok()?;
+    let points = crate::mesh::stl_points(&bytes).ok()?;
+    let points: Vec<Point3<f64>> =
+        points.iter().map(|p| Point3::new(p.x * scale[0], p.y * scale[1], p.z * scale[2])).collect();
+    SharedShape::convex_hull(&points)
+}
+
+/// Where a URDF file reference points: `package://NAME/REST`, `file://PATH` or a path
+/// relative to the URDF.
+pub fn resolve_uri(uri: &str, urdf: &Path, package_paths: &[PathBuf]) -> Option<PathBuf> {
+    let base = urdf.parent().unwrap_or(Path::new(""));
+    if let Some(rest) = uri.strip_prefix("file://") {
+        let path = PathBuf::from(rest);
+        return Some(if path.is_absolute() { path } else { base.join(path) });
+    }
+    let Some(rest) = uri.strip_prefix("package://") else { return Some(base.join(uri)) };
+    let (package, inside) = rest.split_once('/')?;
+    let env: Vec<PathBuf> =
+        std::env::var_os("ROS_PACKAGE_PATH").map(|v| std::env::split_paths(&v).collect()).unwrap_or_default();
+    for root in package_paths.iter().chain(&env) {
+        for candidate in [root.join(package).join(inside), root.join(inside)] {
+            let named = candidate == root.join(inside) && root.file_name().is_some_and(|n| n == package);
+            if (named || candidate.starts_with(root.join(package))) && candidate.exists() {
+                return Some(candidate);
+            }
+        }
+    }
+    // The ancestor folder named after the package, or one that holds it.
+    for ancestor in base.ancestors() {
+        if ancestor.file_name().is_some_and(|n| n == package) {
+            return Some(ancestor.join(inside));
+        }
+        let sibling = ancestor.join(package).join(inside);
+        if sibling.exists() {
+            return Some(sibling);
+        }
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::source::FsWorld;
+
+    fn stdlib_arm() -> Robot {
+        let path = crate::stdlib::module_path("robots").expect("std::robots").with_file_name("urdf/kr5_sixx.urdf");
+        Robot::load(&FsWorld, &path, "flange", &[], Span::new(crate::source::FileId(0), 0, 0))
+            .map_err(|d| format!("{d:?}"))
+            .expect("loads")
+    }
+
+    #[test]
+    fn flange_at_zero_matches_the_published_dimensions() {
+        let arm = stdlib_arm();
+        assert_eq!(arm.variables.len(), 6);
+        let flange = arm.flange_pose(&[0.0; 6]);
+        let t = flange.translation.vector;
+        assert!((t - Vector3::new(0.448, 0.0, 0.693)).norm() < 1e-9, "{t:?}");
+        // +z of the flange points along +x of the base.
+        let z = flange.rotation * Vector3::z();
+        assert!((z - Vector3::x()).norm() < 1e-9, "{z:?}");
+    }
+
+    #[test]
+    fn flange_after_turning_the_first_joint() {
+        let arm = stdlib_arm();
+        let mut q = [0.0; 6];
+        q[0] = std::f64::consts::FRAC_PI_2;
+        // A quarter turn about the vertical axis swings the flange from +x to +y.
+        let t = arm.flange_pose(&q).translation.vector;
+        assert!((t - Vector3::new(0.0, 0.448, 0.693)).norm() < 1e-9, "{t:?}");
+    }
+
+    #[test]
+    fn package_uris_resolve_through_the_ancestor_folder() {
+        let urdf = Path::new("/data/urdf/my_robot/urdf/robot.urdf");
+        assert_eq!(
+            resolve_uri("package://my_robot/meshes/a.stl", urdf, &[]),
+            Some(PathBuf::from("/data/urdf/my_robot/meshes/a.stl"))
+        );
+        assert_eq!(
+            resolve_uri("meshes/b.stl", urdf, &[]),
+            Some(PathBuf::from("/data/urdf/my_robot/urdf/meshes/b.stl"))
+        );
+        assert_eq!(resolve_uri("file:///abs/c.stl", urdf, &[]), Some(PathBuf::from("/abs/c.stl")));
+        assert_eq!(resolve_uri("package://other-pkg/x.stl", urdf, &[]), None);
+    }
+}
