@@ -142,7 +142,21 @@ pub fn plan_with(
     sequencer: Option<crate::model::Sequencer>,
     relax: bool,
 ) -> Option<Planned> {
-    let analyzed = analyze(world, checked)?;
+    plan_for_arm(world, checked, sequencer, relax, None)
+}
+
+/// [`plan_with`], where grasps `arm` cannot reach collision-free are not used.
+pub fn plan_for_arm(
+    world: &dyn World,
+    checked: &mut Checked,
+    sequencer: Option<crate::model::Sequencer>,
+    relax: bool,
+    arm: Option<&crate::motion::Arm>,
+) -> Option<Planned> {
+    let mut analyzed = analyze(world, checked)?;
+    if let Some(arm) = arm {
+        crate::motion::drop_unreachable(arm, &checked.model, &mut analyzed.geometry);
+    }
     if checked.has_errors() {
         return None;
     }
@@ -209,7 +223,10 @@ fn infeasible_diagnostic(model: &crate::model::Model, inf: &crate::sequence::Inf
     }
     let has_before = assembly.before.iter().any(|b| inf.parts.iter().any(|(i, _)| *i == b.first || *i == b.then));
     let from_below = inf.parts.iter().find(|(_, why)| why.contains("cannot be lowered into place"));
-    let help = if assembly.interlocking && from_below.is_some() {
+    let out_of_reach = inf.parts.iter().any(|(_, why)| why.contains("arm's reach") || why.contains("arm pose"));
+    let help = if out_of_reach {
+        "the arm cannot hold these parts where they go: move the assembly closer to the robot (`assembly ... in CELL at (...)`), or the robot closer to it".to_string()
+    } else if assembly.interlocking && from_below.is_some() {
         format!(
             "asmc lowers every part from above, and here a part goes in from below or the side: it needs `{}` turned over (or a side insertion); in LDraw, a submodel built the other way up and placed as one unit does this",
             assembly.name
@@ -237,6 +254,12 @@ fn dropped_grasps(model: &crate::model::Model, geometry: &crate::geometry::Geome
                     }
                     crate::geometry::Dropped::AbovePart { .. } => "its contact height is above them".to_string(),
                     crate::geometry::Dropped::HitsObstacle { name } => format!("the tool hits {name}"),
+                    crate::geometry::Dropped::Unreachable { beyond } if *beyond > 0.0 => {
+                        format!("they lie up to {:.0} mm beyond the arm's reach", beyond * 1e3)
+                    }
+                    crate::geometry::Dropped::Unreachable { .. } => {
+                        "the arm reaches them only through a collision".to_string()
+                    }
                 };
                 let key = (geo.assembly, *grasp, why);
                 match groups.iter_mut().find(|(k, _)| *k == key) {
@@ -271,22 +294,14 @@ fn dropped_grasps(model: &crate::model::Model, geometry: &crate::geometry::Geome
 /// diagnostics added to `checked`) when the robot cannot be loaded, a part cannot be
 /// reached, a motion is not found in time, or (never expected) verification fails.
 pub fn plan_motion(
-    world: &dyn World,
     checked: &mut Checked,
     planned: &Planned,
-    package_paths: &[std::path::PathBuf],
+    arm: &crate::motion::Arm,
     progress: &(dyn Fn() + Sync),
 ) -> Option<crate::motion::Motions> {
     let model = &checked.model;
-    let arm = match crate::motion::Arm::load(world, model, package_paths) {
-        Ok(arm) => arm,
-        Err(diagnostics) => {
-            checked.diagnostics.extend(diagnostics);
-            return None;
-        }
-    };
     let geometry = &planned.analyzed.geometry;
-    let motions = match crate::motion::plan(model, geometry, &planned.sequence, &arm, progress) {
+    let motions = match crate::motion::plan(model, geometry, &planned.sequence, arm, progress) {
         Ok(m) => m,
         Err(diagnostics) => {
             checked.diagnostics.extend(diagnostics);
@@ -295,10 +310,27 @@ pub fn plan_motion(
     };
     let tasks = crate::motion::tasks(model, geometry, &planned.sequence);
     let resolution = crate::motion::resolution(&arm.robot, &model.plan.motion);
-    let problems = crate::verify::motion::verify(&arm, &tasks, &motions, resolution);
+    let problems = crate::verify::motion::verify(arm, &tasks, &motions, resolution);
     if !problems.is_empty() {
         checked.diagnostics.extend(problems);
         return None;
     }
     Some(motions)
+}
+
+/// The robot of the root's cell, for motion planning; `None` (diagnostics added) when it
+/// cannot be loaded.
+pub fn load_arm(
+    world: &dyn World,
+    checked: &mut Checked,
+    package_paths: &[std::path::PathBuf],
+) -> Option<crate::motion::Arm> {
+    checked.model.root?;
+    match crate::motion::Arm::load(world, &checked.model, package_paths) {
+        Ok(arm) => Some(arm),
+        Err(diagnostics) => {
+            checked.diagnostics.extend(diagnostics);
+            None
+        }
+    }
 }

@@ -361,19 +361,29 @@ fn compile(file: &Path, output: Option<&Path>, options: &CompileOptions, format:
                 (SequencerArg::Exact, asmc::model::Sequencer::Greedy) => asmc::model::PlanSettings::default().sequencer,
             });
             let relax = options.relax_steps || checked.model.plan.relax_steps;
-            let planned = driver::plan_with(world, &mut checked, sequencer, relax);
+            let with_motion = !options.no_motion && options.emit != Emit::PlanText;
+            let arm = if with_motion {
+                match driver::load_arm(world, &mut checked, &options.package_path) {
+                    Some(arm) => Some(arm),
+                    None => {
+                        report(&checked, &extra, format);
+                        return EXIT_INPUT;
+                    }
+                }
+            } else {
+                None
+            };
+            let planned = driver::plan_for_arm(world, &mut checked, sequencer, relax, arm.as_ref());
             let Some(planned) = planned else {
                 report(&checked, &extra, format);
                 return EXIT_INPUT;
             };
             let sequenced_at = started.elapsed().as_secs_f64();
-            let motions = if options.no_motion || options.emit == Emit::PlanText {
-                None
-            } else {
+            let motions = if let Some(arm) = &arm {
                 let actions: usize = planned.sequence.assemblies.iter().map(|a| a.actions.len()).sum();
                 let bar = progress_bar(actions as u64);
                 let tick = || bar.inc(1);
-                let motions = driver::plan_motion(world, &mut checked, &planned, &options.package_path, &tick);
+                let motions = driver::plan_motion(&mut checked, &planned, arm, &tick);
                 bar.finish_and_clear();
                 match motions {
                     Some(m) => Some(m),
@@ -382,6 +392,8 @@ fn compile(file: &Path, output: Option<&Path>, options: &CompileOptions, format:
                         return EXIT_INPUT;
                     }
                 }
+            } else {
+                None
             };
             report(&checked, &extra, format);
             let total = started.elapsed().as_secs_f64();

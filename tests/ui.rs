@@ -50,9 +50,11 @@ fn render(input: &Path) -> (String, Vec<Code>) {
     if compile {
         diagnostics.extend(driver::select_root(&mut checked, None));
         if !checked.has_errors() && checked.model.root.is_some() {
-            let planned = driver::plan(&UiWorld, &mut checked, None);
-            if let (true, Some(planned)) = (motion, &planned) {
-                let _ = driver::plan_motion(&UiWorld, &mut checked, planned, &[], &|| {});
+            let arm = if motion { driver::load_arm(&UiWorld, &mut checked, &[]) } else { None };
+            let relax = checked.model.plan.relax_steps;
+            let planned = driver::plan_for_arm(&UiWorld, &mut checked, None, relax, arm.as_ref());
+            if let (Some(arm), Some(planned)) = (&arm, &planned) {
+                let _ = driver::plan_motion(&mut checked, planned, arm, &|| {});
             }
             diagnostics = checked.diagnostics.clone();
             // `// verify: FILE` checks that plan file (relative to tests/ui) instead.

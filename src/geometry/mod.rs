@@ -90,6 +90,9 @@ pub enum Dropped {
     AbovePart { contact: f64, height: f64 },
     /// The tool's volume hits a fixture of the cell or the build surface.
     HitsObstacle { name: String },
+    /// No collision-free arm configuration puts the tool there; `beyond` is how far the
+    /// place lies outside the arm's reach (0 when within it).
+    Unreachable { beyond: f64 },
 }
 
 /// One way to hold a part, with the space the tool sweeps.

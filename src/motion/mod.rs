@@ -487,7 +487,8 @@ fn cartesian(
 fn unreachable(arm: &Arm, task: &Task, what: &str) -> Diagnostic {
     let base = arm.base.translation.vector;
     let reach = reach_of(&arm.robot) + arm.tool_length;
-    let target = task.place.translation.vector;
+    let at_feeder = what.contains("feeder");
+    let target = if at_feeder { task.pick } else { task.place }.translation.vector;
     let distance = (target - base).norm() - reach;
     let how = if distance > 0.0 {
         format!("it is {:.0} mm beyond the arm's reach", distance * 1e3)
@@ -496,7 +497,11 @@ fn unreachable(arm: &Arm, task: &Task, what: &str) -> Diagnostic {
     };
     Diagnostic::new(Code::Unreachable, task.span, format!("the arm cannot reach `{}` {what}: {how}", task.name))
         .label("this part")
-        .help("move the assembly closer to the robot, or the robot closer to it (`robot ... at (...)` in the cell)")
+        .help(if at_feeder {
+            "move the cell's `feeder` (or the build fixture, halfway between the feeder and the assembly) within the arm's reach"
+        } else {
+            "move the assembly closer to the robot, or the robot closer to it (`robot ... at (...)` in the cell)"
+        })
 }
 
 /// The farthest the flange gets from the base over sampled configurations.
@@ -578,4 +583,46 @@ fn plan_action(
         iterations: counts.iterations,
         collision_checks: scene.checks.get() + key_checks,
     })
+}
+
+/// Drops the grasps of the root's parts that the arm cannot reach at their place (or
+/// above it, where the straight descent starts) without a collision with the cell: the
+/// sequencer then never chooses them. Subassemblies are built on their fixture, and their
+/// actions are checked when their motion is planned.
+pub fn drop_unreachable(arm: &Arm, model: &Model, geometry: &mut Geometry) {
+    let Some(root) = model.root else { return };
+    let Some((cell_id, cell_t_root)) = model.assembly(root).placement else { return };
+    let cell = model.cell(cell_id);
+    let reach = reach_of(&arm.robot) + arm.tool_length;
+    let obstacles = cell_obstacles(cell);
+    let scene = Scene::new(&arm.robot, arm.base, obstacles, &arm.allowed);
+    let mut rng = Rng::new(model.plan.motion.seed);
+    let Some(geo) = geometry.assemblies.iter_mut().find(|g| g.assembly == root) else { return };
+    let to_base = arm.base.inverse();
+    for part in &mut geo.parts {
+        let mut kept = Vec::with_capacity(part.grasps.len());
+        for option in part.grasps.drain(..) {
+            let grasp = model.grasp(option.grasp);
+            let tool = model.tool(grasp.tool);
+            let attached = attached_tool(tool, option.opening);
+            let place = cell_t_root * option.tcp;
+            let dir = cell_t_root.rotation * option.approach;
+            let d = grasp.distance.max(0.01);
+            let above = Isometry3::translation(-dir.x * d, -dir.y * d, -dir.z * d) * place;
+            let reaches = |tcp: &Pose, rng: &mut Rng| {
+                let target = to_base * tcp * tool.flange_t_tcp.inverse();
+                ik::solve_near(&arm.robot, &target, &arm.home, &[], 12, rng, &mut |q| {
+                    scene.valid(q, &attached, &Vec::new())
+                })
+                .is_some()
+            };
+            if reaches(&place, &mut rng) && reaches(&above, &mut rng) {
+                kept.push(option);
+            } else {
+                let beyond = ((place.translation.vector - arm.base.translation.vector).norm() - reach).max(0.0);
+                part.dropped.push((option.grasp, crate::geometry::Dropped::Unreachable { beyond }));
+            }
+        }
+        part.grasps = kept;
+    }
 }
