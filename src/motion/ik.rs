@@ -10,8 +10,10 @@ use crate::model::Pose;
 /// Position and orientation tolerances of a solution: 10 µm and 0.1 mrad.
 pub const POSITION_TOLERANCE: f64 = 1e-5;
 pub const ANGLE_TOLERANCE: f64 = 1e-4;
-const ITERATIONS: usize = 150;
+const ITERATIONS: usize = 200;
 const DAMPING: f64 = 0.02;
+/// The longest step in joint space per iteration, radians (or metres).
+const MAX_STEP: f64 = 0.4;
 
 /// The 6-vector from `current` to `target`: position, then rotation (axis × angle).
 fn error(current: &Pose, target: &Pose) -> [f64; 6] {
@@ -26,12 +28,16 @@ fn converged(e: &[f64; 6]) -> bool {
 }
 
 /// One solution from `seed`, or `None` if it does not converge within the limits.
+/// Levenberg–Marquardt style: a damped least-squares step, accepted only if it reduces
+/// the error (else the damping grows), and never longer than [`MAX_STEP`].
 pub fn solve_from(robot: &Robot, target: &Pose, seed: &[f64]) -> Option<Vec<f64>> {
     let n = robot.variables.len();
     let mut q = seed.to_vec();
+    clamp(robot, &mut q);
+    let mut current = robot.flange_pose(&q);
+    let mut e = error(&current, target);
+    let mut damping = DAMPING;
     for _ in 0..ITERATIONS {
-        let current = robot.flange_pose(&q);
-        let e = error(&current, target);
         if converged(&e) {
             return Some(q);
         }
@@ -49,19 +55,45 @@ pub fn solve_from(robot: &Robot, target: &Pose, seed: &[f64]) -> Option<Vec<f64>
         let jt = jacobian.transpose();
         let mut square = &jacobian * &jt;
         for d in 0..6 {
-            square[(d, d)] += DAMPING * DAMPING;
+            square[(d, d)] += damping * damping;
         }
-        let step = jt * square.lu().solve(&DVector::from_column_slice(&e))?;
+        let mut step = jt * square.lu().solve(&DVector::from_column_slice(&e))?;
+        let length = step.norm();
+        if length > MAX_STEP {
+            step *= MAX_STEP / length;
+        }
+        let mut next = q.clone();
         for k in 0..n {
-            let v = &robot.variables[k];
-            q[k] += step[k];
-            if !v.continuous {
-                q[k] = q[k].clamp(v.lower, v.upper);
+            next[k] += step[k];
+        }
+        clamp(robot, &mut next);
+        let pose = robot.flange_pose(&next);
+        let e_next = error(&pose, target);
+        if norm(&e_next) < norm(&e) {
+            q = next;
+            current = pose;
+            e = e_next;
+            damping = (damping * 0.5).max(1e-4);
+        } else {
+            damping *= 4.0;
+            if damping > 10.0 {
+                break;
             }
         }
     }
-    let e = error(&robot.flange_pose(&q), target);
     converged(&e).then_some(q)
+}
+
+fn norm(e: &[f64; 6]) -> f64 {
+    e.iter().map(|v| v * v).sum::<f64>().sqrt()
+}
+
+fn clamp(robot: &Robot, q: &mut [f64]) {
+    for (x, v) in q.iter_mut().zip(&robot.variables) {
+        if !v.continuous {
+            *x = x.clamp(v.lower, v.upper);
+        }
+    }
 }
 
 /// Distance in joint space.

@@ -1,0 +1,180 @@
+//! Motion planning a user relies on: forward and inverse kinematics of the stdlib arm,
+//! the real KR5 and PG70 descriptions (from `../shared/data/urdf`, skipped where that
+//! folder is absent — a user's own clone; CI always has it), the tower planned with the
+//! real arm, verified trajectories, and the same output for the same seed.
+
+use std::path::{Path, PathBuf};
+
+use proptest::prelude::*;
+
+use asmc::driver::{self, Checked};
+use asmc::motion::robot::Robot;
+use asmc::source::{FileId, FsWorld, Span};
+
+fn stdlib_arm() -> Robot {
+    let path = asmc::stdlib::module_path("robots").expect("std::robots").with_file_name("urdf/kr5_sixx.urdf");
+    Robot::load(&FsWorld, &path, "flange", &[], Span::new(FileId(0), 0, 0)).ok().expect("the stdlib arm loads")
+}
+
+fn shared_urdf() -> Option<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/urdf");
+    if dir.is_dir() {
+        Some(dir)
+    } else {
+        eprintln!("skipped: ../shared/data/urdf is absent");
+        None
+    }
+}
+
+#[test]
+fn forward_kinematics_by_hand() {
+    let arm = stdlib_arm();
+    // Upper arm straight up, forearm along +x: with the shoulder pitched a quarter turn
+    // forward, the upper arm lies along +x too, and the flange drops by the shoulder
+    // height above the A2 axis.
+    let q0 = arm.flange_pose(&[0.0; 6]).translation.vector;
+    assert!((q0 - nalgebra::Vector3::new(0.448, 0.0, 0.693)).norm() < 1e-9);
+    let mut q = [0.0; 6];
+    q[1] = std::f64::consts::FRAC_PI_2;
+    let t = arm.flange_pose(&q).translation.vector;
+    // A2 sits at (0.075, 0, 0.333); the flange is 0.373 m forward and 0.36 m above it at
+    // q = 0; turning 90° about +y maps (dx, dz) to (dz, -dx).
+    let (ax, az) = (0.075, 0.333);
+    let (dx, dz) = (0.448 - ax, 0.693 - az);
+    assert!((t.x - (ax + dz)).abs() < 1e-6 && (t.z - (az - dx)).abs() < 1e-6, "{t:?}");
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, failure_persistence: None, ..ProptestConfig::default() })]
+
+    #[test]
+    fn inverse_kinematics_round_trip(fractions in prop::collection::vec(0.1f64..0.9, 6), seed in any::<u64>()) {
+        let arm = stdlib_arm();
+        let q: Vec<f64> = arm.variables.iter().zip(&fractions).map(|(v, f)| v.lower + f * (v.upper - v.lower)).collect();
+        let target = arm.flange_pose(&q);
+        let mut rng = asmc::motion::rng::Rng::new(seed);
+        let home = vec![0.0, 0.0, 0.0, 0.0, std::f64::consts::FRAC_PI_2, 0.0];
+        let solution = asmc::motion::ik::solve_near(&arm, &target, &home, &[], 48, &mut rng, &mut |_| true);
+        let solution = solution.expect("a reachable pose has a solution");
+        let reached = arm.flange_pose(&solution);
+        prop_assert!((reached.translation.vector - target.translation.vector).norm() < 1e-4);
+        prop_assert!(reached.rotation.angle_to(&target.rotation) < 1e-3);
+        for (v, x) in arm.variables.iter().zip(&solution) {
+            prop_assert!(*x >= v.lower - 1e-9 && *x <= v.upper + 1e-9, "{} = {x} outside its limits", v.name);
+        }
+    }
+}
+
+#[test]
+fn shared_urdfs_load_with_meshes_and_mimic_joints() {
+    let Some(dir) = shared_urdf() else { return };
+    let span = Span::new(FileId(0), 0, 0);
+    let kr5 = dir.join("kr5sixx_r650wp/kr5sixx_r650wp_description/robots/kr5sixx_r650wp_description.URDF");
+    let arm = Robot::load(&FsWorld, &kr5, "palm", &[], span).map_err(|d| format!("{d:?}")).expect("KR5 loads");
+    assert_eq!(arm.variables.len(), 6);
+    // Every link's collision mesh is found through package:// and becomes a hull.
+    assert!(arm.links.iter().filter(|l| !l.shapes.is_empty()).count() >= 7);
+    let palm = arm.flange_pose(&[0.0; 6]).translation.vector;
+    assert!((palm - nalgebra::Vector3::new(0.420, 0.0, 0.693)).norm() < 1e-6, "{palm:?}");
+    let pg70 = dir.join("schunk_pg70/schunk_pg70_description/robots/schunk_pg70_description.URDF");
+    let gripper =
+        Robot::load(&FsWorld, &pg70, "tool_frame", &[], span).map_err(|d| format!("{d:?}")).expect("PG70 loads");
+    // One finger drives, the other mimics it: one variable.
+    assert_eq!(gripper.variables.len(), 1);
+    assert!(gripper.joints.iter().any(|j| matches!(j.drive, asmc::motion::robot::Drive::Mimic { .. })));
+}
+
+#[test]
+fn a_missing_mesh_names_the_link_and_the_file() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let urdf = dir.path().join("arm.urdf");
+    std::fs::write(
+        &urdf,
+        r#"<robot name="a"><link name="base"/><link name="tip"><collision><geometry><mesh filename="package://arm_pkg/meshes/tip.stl"/></geometry></collision></link>
+           <joint name="j" type="continuous"><parent link="base"/><child link="tip"/><axis xyz="0 0 1"/></joint></robot>"#,
+    )
+    .expect("write");
+    let errors = match Robot::load(&FsWorld, &urdf, "tip", &[], Span::new(FileId(0), 0, 0)) {
+        Ok(_) => panic!("a missing mesh is an error"),
+        Err(errors) => errors,
+    };
+    assert_eq!(errors.len(), 1);
+    assert!(errors[0].message.contains("link `tip`") && errors[0].message.contains("tip.stl"), "{}", errors[0].message);
+    assert_eq!(errors[0].code.as_str(), "E0512");
+}
+
+/// The tower example, in a cell with the real KR5 from ../shared and a PG70-sized
+/// gripper mounted on its `palm` link (whose +x points out of the flange).
+fn real_tower(dir: &Path) -> String {
+    let tower = std::fs::read_to_string("examples/tower.asm").expect("example");
+    let body = &tower[tower.find("assembly tower").expect("assembly")..];
+    let urdf = dir.join("kr5sixx_r650wp/kr5sixx_r650wp_description/robots/kr5sixx_r650wp_description.URDF");
+    format!(
+        "use std::lego::{{plate_6x6, brick_2x2, brick_2x4, brick_1x2}}\n\n\
+         robot kr5_real {{\n    urdf \"{}\"\n    flange \"palm\"\n    home [0 deg, 0 deg, 0 deg, 0 deg, 90 deg, 0 deg]\n}}\n\n\
+         tool pg70_on_palm: parallel_gripper {{\n    palm box(157 mm, 83 mm, 93 mm)\n    finger box(3.2 mm, 16 mm, 75 mm)\n    depth 65 mm\n    opening 0 mm .. 58.2 mm\n    length 186 mm\n    mount at (28 mm, 0, 0) rot (0, 90 deg, 0)\n}}\n\n\
+         grasp pinch_x: pinch(x) {{\n    tool pg70_on_palm\n    contact 50 %\n    approach -z\n    distance 20 mm\n    clearance 1 mm\n    cost 1\n}}\n\n\
+         grasp pinch_y: pinch(y) {{\n    tool pg70_on_palm\n    contact 50 %\n    approach -z\n    distance 20 mm\n    clearance 1 mm\n    cost 1\n}}\n\n\
+         grasp top: top {{\n    tool pg70_on_palm\n    contact 100 %\n    approach -z\n    distance 20 mm\n    cost 10\n    fallback\n}}\n\n\
+         cell bench {{\n    robot kr5_real at (0, 0, 0)\n    grasps pinch_x, pinch_y, top\n    table box(800 mm, 800 mm, 20 mm) at (300 mm, 0, -10 mm)\n    feeder at (250 mm, -300 mm, 0)\n}}\n\n{body}",
+        urdf.display()
+    )
+}
+
+fn compile_with_motion(path: &Path, text: String) -> (Checked, Option<asmc::motion::Motions>) {
+    let mut checked = driver::check_text(&FsWorld, path, text);
+    assert!(driver::select_root(&mut checked, None).is_none());
+    assert!(!checked.has_errors(), "{:?}", checked.diagnostics);
+    let arm = driver::load_arm(&FsWorld, &mut checked, &[]).expect("the arm loads");
+    let planned = driver::plan_for_arm(&FsWorld, &mut checked, None, false, Some(&arm)).expect("the tower sequences");
+    let motions = driver::plan_motion(&mut checked, &planned, &arm, &|| {});
+    (checked, motions)
+}
+
+#[test]
+fn the_real_kr5_plans_the_tower() {
+    let Some(dir) = shared_urdf() else { return };
+    let text = real_tower(&dir);
+    let (checked, motions) = compile_with_motion(Path::new("real_tower.asm"), text);
+    let motions = motions.unwrap_or_else(|| panic!("no motion: {:?}", checked.diagnostics));
+    assert_eq!(motions.actions.len(), 7);
+    assert_eq!(motions.joint_names.len(), 6);
+    for action in &motions.actions {
+        assert!(action.points.len() >= 4);
+        assert!(action.points.last().expect("points").velocities.iter().all(|v| v.abs() < 1e-9), "ends at rest");
+    }
+}
+
+#[test]
+fn same_seed_same_trajectories() {
+    let text = std::fs::read_to_string("examples/tower.asm").expect("example");
+    let path = Path::new("examples/tower.asm");
+    let (_, first) = compile_with_motion(path, text.clone());
+    let (_, second) = compile_with_motion(path, text);
+    let (first, second) = (first.expect("plans"), second.expect("plans"));
+    assert_eq!(first.actions.len(), second.actions.len());
+    for (a, b) in first.actions.iter().zip(&second.actions) {
+        assert_eq!(a.points, b.points);
+        assert_eq!(a.iterations, b.iterations);
+    }
+}
+
+#[test]
+fn cli_writes_trajectories_that_verify() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let plan = dir.path().join("plan.json");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_asmc"))
+        .args(["compile", "examples/tower.asm", "-o"])
+        .arg(&plan)
+        .output()
+        .expect("runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let doc: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&plan).expect("plan")).expect("JSON");
+    let action = &doc["actions"][0];
+    let names = action["trajectory"]["joint_names"].as_array().expect("joint names");
+    assert_eq!(names.len(), 6);
+    let points = action["trajectory"]["points"].as_array().expect("points");
+    assert!(points.len() >= 4);
+    assert_eq!(points[0]["time_from_start"], 0.0);
+    assert!(action["planning"]["collision_checks"].as_u64().expect("checks") > 0);
+}
