@@ -192,6 +192,9 @@ pub struct Robot {
     /// Names of the movable joints, in URDF order.
     pub joints: Vec<String>,
     pub home: Vec<f64>,
+    /// Link pairs the file says never to check (`true`: `allow_collision`) or always to
+    /// check (`false`: `check_collision`), overriding the computed matrix.
+    pub collisions: Vec<(String, String, bool)>,
     pub span: Span,
 }
 

@@ -13,7 +13,8 @@ use asmc::source::{FileId, FsWorld, Span};
 
 fn stdlib_arm() -> Robot {
     let path = asmc::stdlib::module_path("robots").expect("std::robots").with_file_name("urdf/kr5_sixx.urdf");
-    Robot::load(&FsWorld, &path, "flange", &[], Span::new(FileId(0), 0, 0)).unwrap_or_else(|d| panic!("the stdlib arm loads: {d:?}"))
+    Robot::load(&FsWorld, &path, "flange", &[], Span::new(FileId(0), 0, 0))
+        .unwrap_or_else(|d| panic!("the stdlib arm loads: {d:?}"))
 }
 
 fn shared_urdf() -> Option<PathBuf> {

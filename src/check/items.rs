@@ -693,7 +693,7 @@ impl Checker<'_> {
             return *id;
         }
         self.robots.insert(item, None);
-        const PROPS: &[&str] = &["urdf", "flange", "home"];
+        const PROPS: &[&str] = &["urdf", "flange", "home", "allow_collision", "check_collision"];
         let decl = self.decl(item);
         let env = Env::module(item.module);
         let span = decl.name.as_ref().map_or(decl.span, |n| n.span);
@@ -742,9 +742,45 @@ impl Checker<'_> {
             );
             return None;
         }
+        let mut collisions = Vec::new();
+        let mut collisions_ok = true;
+        for (key, allowed) in [("allow_collision", true), ("check_collision", false)] {
+            for p in props.all(key).collect::<Vec<_>>() {
+                let names: Vec<Option<(String, Span)>> =
+                    p.values.iter().map(|e| self.string(e, "a link name").map(|s| (s.to_string(), e.span))).collect();
+                let [Some((a, a_span)), Some((b, b_span))] = names.as_slice() else {
+                    self.report(
+                        Diagnostic::new(Code::TypeMismatch, p.span, format!("`{key}` takes two link names"))
+                            .label("expected two links")
+                            .help(format!("e.g. `{key} \"link_3\", \"link_5\"`")),
+                    );
+                    collisions_ok = false;
+                    continue;
+                };
+                for (name, at) in [(a, a_span), (b, b_span)] {
+                    if !urdf_robot.links.iter().any(|l| &l.name == name) {
+                        let help = match closest(name, urdf_robot.links.iter().map(|l| l.name.as_str())) {
+                            Some(s) => format!("did you mean \"{s}\"?"),
+                            None => "name links of the robot's URDF".to_string(),
+                        };
+                        self.report(
+                            Diagnostic::new(Code::BadUrdf, *at, format!("the URDF has no link \"{name}\""))
+                                .label("not a link of this robot")
+                                .with_secondary(urdf_span, "in this file")
+                                .help(help),
+                        );
+                        collisions_ok = false;
+                    }
+                }
+                collisions.push((a.clone(), b.clone(), allowed));
+            }
+        }
         let joints = movable_joints(urdf_robot);
         let refs: Vec<&urdf_rs::Joint> = joints.iter().collect();
         let home = self.joint_values(env, home?, &refs, "home")?;
+        if !collisions_ok {
+            return None;
+        }
         let id = RobotId(self.model.robots.len() as u32);
         self.model.robots.push(Robot {
             name: self.program.qualified_name(item),
@@ -752,6 +788,7 @@ impl Checker<'_> {
             flange,
             joints: joints.iter().map(|j| j.name.clone()).collect(),
             home,
+            collisions,
             span,
         });
         self.robot_joints.insert(id, joints);

@@ -130,7 +130,18 @@ impl Arm {
             .map(|g| model.tool(model.grasp(*g).tool))
             .map(|t| attached_tool(t, opening_max(t)))
             .unwrap_or_default();
-        let allowed = scene::allowed_collisions(&robot, &tool, ACM_SAMPLES, model.plan.motion.seed);
+        let mut allowed = scene::allowed_collisions(&robot, &tool, ACM_SAMPLES, model.plan.motion.seed);
+        let link = |name: &str| robot.links.iter().position(|l| l.name == name);
+        for (a, b, allow) in &declared.collisions {
+            if let (Some(a), Some(b)) = (link(a), link(b)) {
+                let pair = (a.min(b), a.max(b));
+                if *allow {
+                    allowed.insert(pair);
+                } else {
+                    allowed.remove(&pair);
+                }
+            }
+        }
         let tool_length = cell
             .grasps
             .iter()

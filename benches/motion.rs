@@ -1,0 +1,67 @@
+//! The motion stage on the tower example: forward kinematics, inverse kinematics, one
+//! collision check of the whole arm (with tool and held part) against the tower, an
+//! RRT-Connect query in the tower cell, and the whole compile with motion.
+
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+use criterion::{Criterion, criterion_group, criterion_main};
+
+use asmc::driver;
+use asmc::motion::{self, ik, rng::Rng, rrt};
+use asmc::source::FsWorld;
+
+fn tower() -> driver::Checked {
+    let path = Path::new("examples/tower.asm");
+    let mut checked = driver::check_text(&FsWorld, path, std::fs::read_to_string(path).expect("the example"));
+    assert!(driver::select_root(&mut checked, None).is_none());
+    checked
+}
+
+fn motion_bench(c: &mut Criterion) {
+    let mut checked = tower();
+    let arm = driver::load_arm(&FsWorld, &mut checked, &[]).expect("the arm");
+    let planned = driver::plan_for_arm(&FsWorld, &mut checked, None, false, Some(&arm)).expect("sequenced");
+    let tasks = motion::tasks(&checked.model, &planned.analyzed.geometry, &planned.sequence);
+    // The last part: the whole tower but it stands in the cell.
+    let task = tasks.last().expect("tasks");
+    let scene = task.scene(&arm, false);
+    let to_base = arm.base.inverse();
+    let target = to_base * task.place_above * task.flange_t_tcp.inverse();
+    let mut rng = Rng::new(1);
+    let goal = ik::solve_near(&arm.robot, &target, &arm.home, &[], 24, &mut rng, &mut |q| {
+        scene.valid(q, &task.tool, &task.held)
+    })
+    .expect("the place is reachable");
+    let mut group = c.benchmark_group("motion");
+    group.bench_function("fk", |b| b.iter(|| arm.robot.link_poses(&arm.home)));
+    group.bench_function("ik", |b| b.iter(|| ik::solve_from(&arm.robot, &target, &arm.home)));
+    group.bench_function("collision check", |b| b.iter(|| scene.valid(&goal, &task.tool, &task.held)));
+    let bounds: Vec<(f64, f64)> = arm.robot.variables.iter().map(|v| (v.lower, v.upper)).collect();
+    group.bench_function("rrt_connect home to above the last place", |b| {
+        b.iter(|| {
+            let settings = rrt::Settings {
+                range: 0.3,
+                resolution: 0.01,
+                deadline: Instant::now() + Duration::from_secs(5),
+                max_iterations: 100_000,
+            };
+            let mut counts = rrt::Counts::default();
+            let mut valid = |q: &[f64]| scene.valid(q, &task.tool, &task.held);
+            rrt::plan(&arm.home, &goal, &bounds, &settings, &mut Rng::new(3), &mut valid, &mut counts).expect("a path")
+        })
+    });
+    group.sample_size(10);
+    group.bench_function("compile tower with motion", |b| {
+        b.iter(|| {
+            let mut checked = tower();
+            let arm = driver::load_arm(&FsWorld, &mut checked, &[]).expect("the arm");
+            let planned = driver::plan_for_arm(&FsWorld, &mut checked, None, false, Some(&arm)).expect("sequenced");
+            driver::plan_motion(&mut checked, &planned, &arm, &|| {}).expect("motion")
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, motion_bench);
+criterion_main!(benches);
