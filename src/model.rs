@@ -286,7 +286,7 @@ pub struct MotionSettings {
     /// RRT-Connect's step in joint space; `None`: chosen from the robot's joint ranges,
     /// as OMPL does (a fifth of the space's extent).
     pub range: Option<f64>,
-    /// Edge collision-check resolution in joint space; `None`: a hundredth of the extent.
+    /// Edge collision-check resolution in joint space; `None`: 0.25 % of the extent.
     pub resolution: Option<f64>,
     pub timeout: f64,
     pub seed: u64,

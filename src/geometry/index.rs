@@ -107,6 +107,38 @@ impl GridIndex {
         Cells::Dense { origin: lo, dims, starts, items }
     }
 
+    /// Whether `test` holds for some box that overlaps `query`; no allocation, and it
+    /// stops at the first.
+    pub fn any(&self, query: &Aabb, test: &mut dyn FnMut(usize) -> bool) -> bool {
+        let lo = key(self.cell, &(query.min - self.reach));
+        let hi = key(self.cell, &query.max);
+        if self.large.iter().any(|&id| overlaps(&self.boxes[id as usize], query) && test(id as usize)) {
+            return true;
+        }
+        let mut hit =
+            |ids: &[u32]| ids.iter().any(|&id| overlaps(&self.boxes[id as usize], query) && test(id as usize));
+        match &self.cells {
+            Cells::Dense { origin, dims, starts, items } => {
+                let clamp = |l: i64, h: i64, o: i64, d: i64| (l.max(o) - o)..=((h.min(o + d - 1)) - o);
+                for x in clamp(lo.0, hi.0, origin.0, dims.0) {
+                    for y in clamp(lo.1, hi.1, origin.1, dims.1) {
+                        let row = ((x * dims.1 + y) * dims.2) as usize;
+                        let zs = clamp(lo.2, hi.2, origin.2, dims.2);
+                        if zs.is_empty() {
+                            continue;
+                        }
+                        let (z0, z1) = (*zs.start() as usize, *zs.end() as usize);
+                        if hit(&items[starts[row + z0] as usize..starts[row + z1 + 1] as usize]) {
+                            return true;
+                        }
+                    }
+                }
+                false
+            }
+            Cells::Sparse(_) => self.query(query).into_iter().any(test),
+        }
+    }
+
     /// Indices of the boxes that overlap `query` (touching counts), each once, in a
     /// deterministic order.
     pub fn query(&self, query: &Aabb) -> Vec<usize> {

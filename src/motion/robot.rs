@@ -256,7 +256,15 @@ impl Robot {
 
     /// `base_T_link` of every link at configuration `q`.
     pub fn link_poses(&self, q: &[f64]) -> Vec<Pose> {
-        let mut poses = vec![Pose::identity(); self.links.len()];
+        let mut poses = Vec::new();
+        self.link_poses_into(q, &mut poses);
+        poses
+    }
+
+    /// [`Robot::link_poses`] into a buffer, for the collision checker's hot path.
+    pub fn link_poses_into(&self, q: &[f64], poses: &mut Vec<Pose>) {
+        poses.clear();
+        poses.resize(self.links.len(), Pose::identity());
         for j in &self.joints {
             let value = match j.drive {
                 Drive::None => 0.0,
@@ -272,7 +280,6 @@ impl Robot {
             };
             poses[j.child] = poses[j.parent] * j.origin * motion;
         }
-        poses
     }
 
     /// `base_T_flange` at `q`.

@@ -2,7 +2,7 @@
 //! parts placed before it, all in the cell frame; plus the arm itself (outside the
 //! allowed-collision matrix), the tool and, while carried, the part.
 
-use std::cell::Cell;
+use std::cell::{Cell, RefCell};
 use std::collections::HashSet;
 
 use nalgebra::Isometry3;
@@ -100,6 +100,8 @@ pub struct Scene<'a> {
     /// `cell_T_base`.
     pub base: Pose,
     pub obstacles: Vec<Body>,
+    /// The obstacles' bounds, for the broad phase.
+    index: crate::geometry::GridIndex,
     pub allowed: &'a HashSet<(usize, usize)>,
     /// Links whose pose does not depend on the configuration (the base, bolted to the
     /// cell): they stand on the table by design and are not checked against the cell.
@@ -108,6 +110,21 @@ pub struct Scene<'a> {
     /// them by design, so it is not checked against them.
     pub joined: Vec<usize>,
     pub checks: Cell<u64>,
+    /// Buffers reused by every check, so that a check allocates nothing.
+    work: RefCell<Work>,
+}
+
+#[derive(Default)]
+struct Work {
+    poses: Vec<Pose>,
+    /// Each shape placed at the configuration: owner (a link, `links.len()` for the tool,
+    /// `links.len() + 1` for the held part), which shape, where, and its bounds.
+    placed: Vec<(usize, usize, Pose, Aabb)>,
+}
+
+/// A parry bounding box as the model's, for the grid index.
+fn model_aabb(b: &Aabb) -> crate::model::Aabb {
+    crate::model::Aabb { min: b.mins.coords, max: b.maxs.coords }
 }
 
 impl<'a> Scene<'a> {
@@ -121,7 +138,18 @@ impl<'a> Scene<'a> {
         for (l, fixed) in fixed_links.iter_mut().enumerate() {
             *fixed = !moving[l];
         }
-        Scene { robot, base, obstacles, allowed, fixed_links, joined: Vec::new(), checks: Cell::new(0) }
+        let index = crate::geometry::GridIndex::new(obstacles.iter().map(|o| model_aabb(&o.aabb)).collect());
+        Scene {
+            robot,
+            base,
+            obstacles,
+            index,
+            allowed,
+            fixed_links,
+            joined: Vec::new(),
+            checks: Cell::new(0),
+            work: RefCell::new(Work::default()),
+        }
     }
 
     /// Whether the arm at `q`, carrying `tool` and `held` at the flange, is free of the
@@ -135,36 +163,62 @@ impl<'a> Scene<'a> {
         {
             return false;
         }
-        let mut bodies = arm_bodies(self.robot, &self.base, q, tool);
-        let held_from = bodies.len();
-        if !held.is_empty() {
-            let flange = self.base * self.robot.link_poses(q)[self.robot.flange];
-            bodies.extend(held.iter().map(|(pose, shape)| (n + 1, Body::new(flange * pose, shape.clone()))));
+        let mut work = self.work.borrow_mut();
+        let Work { poses, placed } = &mut *work;
+        self.robot.link_poses_into(q, poses);
+        placed.clear();
+        for (l, link) in self.robot.links.iter().enumerate() {
+            let at = self.base * poses[l];
+            for (k, (pose, shape)) in link.shapes.iter().enumerate() {
+                let p = at * pose;
+                placed.push((l, k, p, shape.compute_aabb(&p)));
+            }
         }
-        // The cell and the placed parts: broad phase on bounds first.
-        for (link, body) in &bodies {
-            if *link < n && self.fixed_links[*link] {
+        let flange = self.base * poses[self.robot.flange];
+        for (owner, carried) in [(n, tool), (n + 1, held)] {
+            for (k, (pose, shape)) in carried.iter().enumerate() {
+                let p = flange * pose;
+                placed.push((owner, k, p, shape.compute_aabb(&p)));
+            }
+        }
+        let shape_of = |owner: usize, k: usize| -> &SharedShape {
+            if owner < n {
+                &self.robot.links[owner].shapes[k].1
+            } else if owner == n {
+                &tool[k].1
+            } else {
+                &held[k].1
+            }
+        };
+        // The cell and the placed parts: broad phase through the grid, then the shapes.
+        for &(owner, k, pose, aabb) in placed.iter() {
+            if owner < n && self.fixed_links[owner] {
                 continue;
             }
-            let held = *link == n + 1;
-            let exempt = |o: &Body| held && o.instance.is_some_and(|i| self.joined.contains(&i));
-            if self.obstacles.iter().any(|o| !exempt(o) && collide(body, o)) {
+            let carried = owner == n + 1;
+            let shape = shape_of(owner, k);
+            let hit = self.index.any(&model_aabb(&aabb), &mut |i| {
+                let o = &self.obstacles[i];
+                let exempt = carried && o.instance.is_some_and(|p| self.joined.contains(&p));
+                !exempt
+                    && o.aabb.intersects(&aabb)
+                    && intersection_test(&pose, &**shape, &o.pose, &*o.shape).unwrap_or(true)
+            });
+            if hit {
                 return false;
             }
         }
-        // The arm against itself, the tool and the held part against the arm.
-        for a in 0..bodies.len() {
-            for b in a + 1..bodies.len() {
-                let (la, lb) = (bodies[a].0, bodies[b].0);
-                if la == lb || (a >= held_from && b >= held_from) {
+        // The arm against itself, and the tool and the held part against the arm; the held
+        // part is in the tool's fingers and otherwise counts as the tool.
+        for a in 0..placed.len() {
+            for b in a + 1..placed.len() {
+                let (la, lb) = (placed[a].0.min(n), placed[b].0.min(n));
+                if la == lb || self.allowed.contains(&(la.min(lb), la.max(lb))) || !placed[a].3.intersects(&placed[b].3)
+                {
                     continue;
                 }
-                // The held part is in the tool's fingers, and counts as the tool otherwise.
-                let key = (la.min(n).min(lb.min(n)), la.min(n).max(lb.min(n)));
-                if la.min(n) == lb.min(n) || self.allowed.contains(&key) {
-                    continue;
-                }
-                if collide(&bodies[a].1, &bodies[b].1) {
+                let (sa, sb) = (shape_of(placed[a].0, placed[a].1), shape_of(placed[b].0, placed[b].1));
+                if intersection_test(&placed[a].2, &**sa, &placed[b].2, &**sb).unwrap_or(true) {
                     return false;
                 }
             }
