@@ -74,6 +74,9 @@ impl GridIndex {
     }
 
     fn cells(ordinary: Vec<((i64, i64, i64), u32)>) -> Cells {
+        if ordinary.is_empty() {
+            return Cells::Sparse(CellMap::default());
+        }
         let (mut lo, mut hi) = ((i64::MAX, i64::MAX, i64::MAX), (i64::MIN, i64::MIN, i64::MIN));
         for ((x, y, z), _) in &ordinary {
             lo = (lo.0.min(*x), lo.1.min(*y), lo.2.min(*z));
@@ -81,7 +84,7 @@ impl GridIndex {
         }
         let dims = (hi.0 - lo.0 + 1, hi.1 - lo.1 + 1, hi.2 - lo.2 + 1);
         let volume = (dims.0 as f64) * (dims.1 as f64) * (dims.2 as f64);
-        if ordinary.is_empty() || volume > (8 * ordinary.len() + 4096) as f64 {
+        if volume > (8 * ordinary.len() + 4096) as f64 {
             let mut map = CellMap::default();
             for (k, i) in ordinary {
                 map.entry(k).or_default().push(i);
@@ -231,6 +234,14 @@ mod tests {
         found.sort_unstable();
         assert_eq!(found, brute);
         assert_eq!(brute, vec![9, 10, 11]);
+    }
+
+    #[test]
+    fn only_large_boxes() {
+        // A table and nothing else: every box is large, no cell holds anything.
+        let index = GridIndex::new(vec![cube(-1.0, -1.0, -0.02, 2.0)]);
+        assert_eq!(index.query(&cube(0.0, 0.0, 0.0, 0.01)), vec![0]);
+        assert!(GridIndex::new(Vec::new()).query(&cube(0.0, 0.0, 0.0, 1.0)).is_empty());
     }
 
     #[test]
