@@ -115,7 +115,7 @@ pub fn analyze(world: &dyn World, checked: &mut Checked) -> Option<Analyzed> {
     let mut diagnostics = Diagnostics::default();
     let geometry = crate::geometry::build(&checked.model, root, world, &mut diagnostics);
     let graph = crate::graph::build(&checked.model, &geometry);
-    for d in dropped_grasps(&checked.model, &geometry) {
+    for d in dropped_grasps(&checked.model, &geometry, false) {
         diagnostics.push(d);
     }
     checked.diagnostics.extend(diagnostics.into_sorted());
@@ -156,6 +156,8 @@ pub fn plan_for_arm(
     let mut analyzed = analyze(world, checked)?;
     if let Some(arm) = arm {
         crate::motion::drop_unreachable(arm, &checked.model, &mut analyzed.geometry);
+        let warnings = dropped_grasps(&checked.model, &analyzed.geometry, true);
+        checked.diagnostics.extend(warnings);
     }
     if checked.has_errors() {
         return None;
@@ -243,11 +245,16 @@ fn infeasible_diagnostic(model: &crate::model::Model, inf: &crate::sequence::Inf
 }
 
 /// One warning per grasp and reason, naming the parts it can never hold.
-fn dropped_grasps(model: &crate::model::Model, geometry: &crate::geometry::Geometry) -> Vec<Diagnostic> {
+/// `reach`: only the grasps dropped because the arm cannot reach them (found after the
+/// others, once the robot is loaded).
+fn dropped_grasps(model: &crate::model::Model, geometry: &crate::geometry::Geometry, reach: bool) -> Vec<Diagnostic> {
     let mut groups: Vec<((crate::model::AssemblyId, crate::model::GraspId, String), Vec<usize>)> = Vec::new();
     for geo in &geometry.assemblies {
         for (i, part) in geo.parts.iter().enumerate() {
             for (grasp, reason) in &part.dropped {
+                if reach != matches!(reason, crate::geometry::Dropped::Unreachable { .. }) {
+                    continue;
+                }
                 let why = match reason {
                     crate::geometry::Dropped::TooWide { opening, .. } => {
                         format!("they are too wide for its {:.1} mm opening", opening * 1e3)
