@@ -113,44 +113,31 @@ impl GridIndex {
     /// Whether `test` holds for some box that overlaps `query`; no allocation, and it
     /// stops at the first.
     pub fn any(&self, query: &Aabb, test: &mut dyn FnMut(usize) -> bool) -> bool {
-        let lo = key(self.cell, &(query.min - self.reach));
-        let hi = key(self.cell, &query.max);
         if self.large.iter().any(|&id| overlaps(&self.boxes[id as usize], query) && test(id as usize)) {
             return true;
         }
-        let mut hit =
-            |ids: &[u32]| ids.iter().any(|&id| overlaps(&self.boxes[id as usize], query) && test(id as usize));
-        match &self.cells {
-            Cells::Dense { origin, dims, starts, items } => {
-                let clamp = |l: i64, h: i64, o: i64, d: i64| (l.max(o) - o)..=((h.min(o + d - 1)) - o);
-                for x in clamp(lo.0, hi.0, origin.0, dims.0) {
-                    for y in clamp(lo.1, hi.1, origin.1, dims.1) {
-                        let row = ((x * dims.1 + y) * dims.2) as usize;
-                        let zs = clamp(lo.2, hi.2, origin.2, dims.2);
-                        if zs.is_empty() {
-                            continue;
-                        }
-                        let (z0, z1) = (*zs.start() as usize, *zs.end() as usize);
-                        if hit(&items[starts[row + z0] as usize..starts[row + z1 + 1] as usize]) {
-                            return true;
-                        }
-                    }
-                }
-                false
-            }
-            Cells::Sparse(_) => self.query(query).into_iter().any(test),
-        }
+        self.cell_slices(query, &mut |ids| {
+            ids.iter().any(|&id| overlaps(&self.boxes[id as usize], query) && test(id as usize))
+        })
     }
 
     /// Indices of the boxes that overlap `query` (touching counts), each once, in a
     /// deterministic order.
     pub fn query(&self, query: &Aabb) -> Vec<usize> {
         let mut found: Vec<usize> = Vec::new();
+        self.cell_slices(query, &mut |ids| {
+            found.extend(ids.iter().map(|&id| id as usize).filter(|&id| overlaps(&self.boxes[id], query)));
+            false
+        });
+        found.extend(self.large.iter().map(|&id| id as usize).filter(|&id| overlaps(&self.boxes[id], query)));
+        found
+    }
+
+    /// Visits the boxes of every cell a query may find something in, a slice at a time,
+    /// in a deterministic order, until `visit` returns true (the result).
+    fn cell_slices(&self, query: &Aabb, visit: &mut dyn FnMut(&[u32]) -> bool) -> bool {
         let lo = key(self.cell, &(query.min - self.reach));
         let hi = key(self.cell, &query.max);
-        let mut take = |ids: &[u32]| {
-            found.extend(ids.iter().map(|&id| id as usize).filter(|&id| overlaps(&self.boxes[id], query)))
-        };
         match &self.cells {
             Cells::Dense { origin, dims, starts, items } => {
                 let clamp = |l: i64, h: i64, o: i64, d: i64| (l.max(o) - o)..=((h.min(o + d - 1)) - o);
@@ -163,9 +150,12 @@ impl GridIndex {
                         }
                         let (z0, z1) = (*zs.start() as usize, *zs.end() as usize);
                         // The cells of one column are contiguous: one slice for all of them.
-                        take(&items[starts[row + z0] as usize..starts[row + z1 + 1] as usize]);
+                        if visit(&items[starts[row + z0] as usize..starts[row + z1 + 1] as usize]) {
+                            return true;
+                        }
                     }
                 }
+                false
             }
             Cells::Sparse(map) => {
                 let span = |l: i64, h: i64| (h - l + 1).max(0) as f64;
@@ -180,24 +170,23 @@ impl GridIndex {
                         })
                         .collect();
                     keys.sort_unstable();
-                    for k in keys {
-                        take(&map[k]);
-                    }
+                    keys.into_iter().any(|k| visit(&map[k]))
                 } else {
                     for x in lo.0..=hi.0 {
                         for y in lo.1..=hi.1 {
                             for z in lo.2..=hi.2 {
-                                if let Some(ids) = map.get(&(x, y, z)) {
-                                    take(ids);
+                                if let Some(ids) = map.get(&(x, y, z))
+                                    && visit(ids)
+                                {
+                                    return true;
                                 }
                             }
                         }
                     }
+                    false
                 }
             }
         }
-        found.extend(self.large.iter().map(|&id| id as usize).filter(|&id| overlaps(&self.boxes[id], query)));
-        found
     }
 }
 
