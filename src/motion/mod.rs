@@ -312,8 +312,8 @@ struct Keys {
     /// back up (empty): dense Cartesian paths.
     descend_pick: Vec<Vec<f64>>,
     descend_place: Vec<Vec<f64>>,
+    /// Where the action ends: back above the place.
     place_above: Vec<f64>,
-    end: Vec<f64>,
 }
 
 /// Plans every action's motion. `progress` is called after each action is planned.
@@ -367,19 +367,12 @@ pub fn plan(
             if !clear {
                 return Err("back up from its place".to_string());
             }
-            Ok(Keys {
-                start: previous.clone(),
-                pick_above,
-                descend_pick,
-                descend_place,
-                place_above: place_above.clone(),
-                end: place_above,
-            })
+            Ok(Keys { start: previous.clone(), pick_above, descend_pick, descend_place, place_above })
         })();
         checks[k] = scene_before.checks.get() + scene_after.checks.get();
         match result {
             Ok(found) => {
-                previous = found.end.clone();
+                previous = found.place_above.clone();
                 keys.push(found);
             }
             Err(what) => {

@@ -5,7 +5,6 @@
 use std::cell::{Cell, RefCell};
 use std::collections::HashSet;
 
-use nalgebra::Isometry3;
 use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
 use parry3d_f64::query::intersection_test;
 use parry3d_f64::shape::SharedShape;
@@ -225,9 +224,4 @@ impl<'a> Scene<'a> {
         }
         true
     }
-}
-
-/// A pose from parts.
-pub fn pose(translation: nalgebra::Vector3<f64>) -> Pose {
-    Isometry3::translation(translation.x, translation.y, translation.z)
 }
