@@ -182,23 +182,16 @@ fn attached_tool(tool: &crate::model::Tool, opening: f64) -> Attached {
         .collect()
 }
 
-fn cell_obstacles(cell: &Cell) -> Vec<Body> {
-    cell.table
-        .iter()
-        .chain(&cell.fixtures)
-        .filter_map(|o| match &o.solid.shape {
-            crate::model::Shape::Cuboid { half_extents } => {
-                Some(Body::new(o.solid.pose, SharedShape::cuboid(half_extents.x, half_extents.y, half_extents.z)))
-            }
-            crate::model::Shape::Cylinder { radius, half_height } => {
-                let turn = nalgebra::UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2);
-                Some(Body::new(
-                    o.solid.pose * Isometry3::from_parts(nalgebra::Translation3::identity(), turn),
-                    SharedShape::cylinder(*half_height, *radius),
-                ))
-            }
-            _ => None,
-        })
+/// The cell's table and fixtures in the cell frame, from the shapes geometry already
+/// built for the root (boxes, cylinders, meshes and hulls alike).
+fn cell_obstacles(geometry: &Geometry, root: AssemblyId, cell_t_root: &Pose) -> Vec<Body> {
+    geometry
+        .get(root)
+        .map(|g| g.obstacles.iter())
+        .into_iter()
+        .flatten()
+        .flat_map(|(_, volume)| volume.primitives.iter())
+        .map(|p| Body::new(cell_t_root * p.pose, p.shape.clone()))
         .collect()
 }
 
@@ -222,7 +215,9 @@ pub fn tasks(model: &Model, geometry: &Geometry, sequence: &Sequence) -> Vec<Tas
     let cell = model.cell(cell_id);
     let mut out = Vec::new();
     let fixture = |depth: usize| fixture_pose(cell, &cell_t_root, depth);
-    collect(model, geometry, sequence, cell, &fixture, 0, root, cell_t_root, &mut out);
+    let cell_bodies = cell_obstacles(geometry, root, &cell_t_root);
+    let context = Context { model, geometry, sequence, cell, cell_bodies: &cell_bodies, fixtures: &fixture };
+    collect(&context, 0, root, cell_t_root, &mut out);
     out
 }
 
@@ -235,27 +230,28 @@ fn bodies_of(geometry: &crate::geometry::AssemblyGeometry, instance: usize, fram
         .collect()
 }
 
-#[allow(clippy::too_many_arguments)]
-fn collect(
-    model: &Model,
-    geometry: &Geometry,
-    sequence: &Sequence,
-    cell: &Cell,
-    fixtures: &dyn Fn(usize) -> Pose,
-    depth: usize,
-    id: AssemblyId,
-    cell_t_assembly: Pose,
-    out: &mut Vec<Task>,
-) {
+/// What every level of [`collect`] shares.
+struct Context<'a> {
+    model: &'a Model,
+    geometry: &'a Geometry,
+    sequence: &'a Sequence,
+    cell: &'a Cell,
+    /// The table and fixtures, in the cell frame.
+    cell_bodies: &'a [Body],
+    fixtures: &'a dyn Fn(usize) -> Pose,
+}
+
+fn collect(context: &Context, depth: usize, id: AssemblyId, cell_t_assembly: Pose, out: &mut Vec<Task>) {
+    let Context { model, geometry, sequence, cell, .. } = *context;
     let (Some(plan), Some(geo)) = (sequence.get(id), geometry.get(id)) else { return };
     let assembly = model.assembly(id);
     // Subassemblies of this assembly are built one level deeper.
-    let fixture = fixtures(depth + 1);
-    let mut placed: Vec<Body> = cell_obstacles(cell);
+    let fixture = (context.fixtures)(depth + 1);
+    let mut placed: Vec<Body> = context.cell_bodies.to_vec();
     for action in &plan.actions {
         let instance = &assembly.instances[action.instance];
         if let InstanceKind::Subassembly(sub) = instance.kind {
-            collect(model, geometry, sequence, cell, fixtures, depth + 1, sub, fixture, out);
+            collect(context, depth + 1, sub, fixture, out);
         }
         let option: &GraspOption = &geo.parts[action.instance].grasps[action.option];
         let tool = model.tool(model.grasp(action.grasp).tool);
@@ -595,10 +591,9 @@ fn plan_action(
 /// actions are checked when their motion is planned.
 pub fn drop_unreachable(arm: &Arm, model: &Model, geometry: &mut Geometry) {
     let Some(root) = model.root else { return };
-    let Some((cell_id, cell_t_root)) = model.assembly(root).placement else { return };
-    let cell = model.cell(cell_id);
+    let Some((_, cell_t_root)) = model.assembly(root).placement else { return };
     let reach = reach_of(&arm.robot) + arm.tool_length;
-    let obstacles = cell_obstacles(cell);
+    let obstacles = cell_obstacles(geometry, root, &cell_t_root);
     let scene = Scene::new(&arm.robot, arm.base, obstacles, &arm.allowed);
     let mut rng = Rng::new(model.plan.motion.seed);
     let Some(geo) = geometry.assemblies.iter_mut().find(|g| g.assembly == root) else { return };

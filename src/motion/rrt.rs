@@ -220,6 +220,10 @@ pub fn plan(
 mod tests {
     use super::*;
 
+    fn settings(budget: std::time::Duration) -> Settings {
+        Settings { range: 0.3, resolution: 0.01, deadline: Instant::now() + budget, max_iterations: 1_000_000 }
+    }
+
     #[test]
     fn kd_tree_finds_the_nearest_point() {
         let mut rng = Rng::new(3);
@@ -241,12 +245,7 @@ mod tests {
     fn finds_a_way_around_a_wall_in_the_plane() {
         // A wall at x = 0 for |y| < 0.8: from (-1, 0) to (1, 0) the path must go round it.
         let mut valid = |q: &[f64]| !(q[0].abs() < 0.05 && q[1].abs() < 0.8);
-        let settings = Settings {
-            range: 0.3,
-            resolution: 0.01,
-            deadline: Instant::now() + std::time::Duration::from_secs(10),
-            max_iterations: 100_000,
-        };
+        let settings = settings(std::time::Duration::from_secs(10));
         let mut counts = Counts::default();
         let path = plan(
             &[-1.0, 0.0],
@@ -279,12 +278,7 @@ mod tests {
     fn an_enclosed_goal_fails_within_the_budget() {
         let mut valid =
             |q: &[f64]| (q[0] * q[0] + q[1] * q[1]).sqrt() < 0.5 || (q[0] * q[0] + q[1] * q[1]).sqrt() > 0.7;
-        let settings = Settings {
-            range: 0.3,
-            resolution: 0.01,
-            deadline: Instant::now() + std::time::Duration::from_millis(300),
-            max_iterations: 1_000_000,
-        };
+        let settings = settings(std::time::Duration::from_millis(300));
         let started = Instant::now();
         let path = plan(
             &[0.0, 0.0],
