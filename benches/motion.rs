@@ -20,7 +20,7 @@ fn tower() -> driver::Checked {
 
 fn motion_bench(c: &mut Criterion) {
     let mut checked = tower();
-    let arm = driver::load_arm(&FsWorld, &mut checked, &[]).expect("the arm");
+    let arm = driver::load_arm(&FsWorld, &mut checked).expect("the arm");
     let planned = driver::plan_for_arm(&FsWorld, &mut checked, None, false, Some(&arm)).expect("sequenced");
     let tasks = motion::tasks(&checked.model, &planned.analyzed.geometry, &planned.sequence);
     // The last part: the whole tower but it stands in the cell.
@@ -55,7 +55,7 @@ fn motion_bench(c: &mut Criterion) {
     group.bench_function("compile tower with motion", |b| {
         b.iter(|| {
             let mut checked = tower();
-            let arm = driver::load_arm(&FsWorld, &mut checked, &[]).expect("the arm");
+            let arm = driver::load_arm(&FsWorld, &mut checked).expect("the arm");
             let planned = driver::plan_for_arm(&FsWorld, &mut checked, None, false, Some(&arm)).expect("sequenced");
             driver::plan_motion(&mut checked, &planned, &arm, &|| {}).expect("motion")
         })

@@ -327,13 +327,9 @@ pub fn plan_motion(
 
 /// The robot of the root's cell, for motion planning; `None` (diagnostics added) when it
 /// cannot be loaded.
-pub fn load_arm(
-    world: &dyn World,
-    checked: &mut Checked,
-    package_paths: &[std::path::PathBuf],
-) -> Option<crate::motion::Arm> {
+pub fn load_arm(world: &dyn World, checked: &mut Checked) -> Option<crate::motion::Arm> {
     checked.model.root?;
-    match crate::motion::Arm::load(world, &checked.model, package_paths) {
+    match crate::motion::Arm::load(world, &checked.model) {
         Ok(arm) => Some(arm),
         Err(diagnostics) => {
             checked.diagnostics.extend(diagnostics);

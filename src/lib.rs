@@ -18,6 +18,7 @@ pub mod mesh;
 pub mod model;
 pub mod motion;
 pub mod resolve;
+pub mod robot;
 pub mod sequence;
 pub mod source;
 pub mod stdlib;

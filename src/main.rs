@@ -10,7 +10,7 @@ use asmc::diag::{self, Code, Diagnostic, Severity};
 use asmc::driver::{self, Checked};
 use asmc::emit::{model_json, plan_doc};
 use asmc::format;
-use asmc::source::{FsWorld, WithLdrawLibrary, World};
+use asmc::source::{Configured, FsWorld, World};
 
 /// Exit codes: 0 no errors, 1 errors in the input, 2 usage or I/O error.
 const EXIT_INPUT: u8 = 1;
@@ -29,6 +29,10 @@ struct Cli {
     /// their convex hull.
     #[arg(long, global = true, value_enum, default_value = "box")]
     ldraw_shape: LdrawShape,
+    /// Where `package://NAME/...` URIs of URDF files are looked up first (then
+    /// ROS_PACKAGE_PATH, then the URDF's ancestor folders); may be given several times.
+    #[arg(long, global = true, value_name = "DIR")]
+    package_path: Vec<PathBuf>,
 }
 
 #[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
@@ -111,10 +115,6 @@ enum Command {
         /// Stop after sequencing: no trajectories.
         #[arg(long)]
         no_motion: bool,
-        /// Where `package://NAME/...` URIs of URDF files are looked up (also
-        /// ROS_PACKAGE_PATH); may be given several times.
-        #[arg(long, value_name = "DIR")]
-        package_path: Vec<PathBuf>,
         /// Write stage timings (seconds) as JSON here; they never go into the plan.
         #[arg(long)]
         timings: Option<PathBuf>,
@@ -167,9 +167,11 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    if cli.ldraw_library.is_some() || cli.ldraw_shape == LdrawShape::Hull {
-        let hulls = cli.ldraw_shape == LdrawShape::Hull;
-        let _ = WORLD.set(Box::new(WithLdrawLibrary { inner: FsWorld, library: cli.ldraw_library, hulls }));
+    let hulls = cli.ldraw_shape == LdrawShape::Hull;
+    if cli.ldraw_library.is_some() || hulls || !cli.package_path.is_empty() {
+        let configured =
+            Configured { inner: FsWorld, library: cli.ldraw_library, hulls, package_paths: cli.package_path };
+        let _ = WORLD.set(Box::new(configured));
     }
     let code = match cli.command {
         Command::Import { file, output } => import(&file, output.as_deref()),
@@ -183,11 +185,10 @@ fn main() -> ExitCode {
             sequencer,
             relax_steps,
             no_motion,
-            package_path,
             timings,
             message_format,
         } => {
-            let options = CompileOptions { emit, assembly, sequencer, relax_steps, timings, no_motion, package_path };
+            let options = CompileOptions { emit, assembly, sequencer, relax_steps, timings, no_motion };
             compile(&file, output.as_deref(), &options, message_format)
         }
         Command::Verify { file, plan, assembly, message_format } => {
@@ -324,7 +325,6 @@ struct CompileOptions {
     relax_steps: bool,
     timings: Option<PathBuf>,
     no_motion: bool,
-    package_path: Vec<PathBuf>,
 }
 
 fn compile(file: &Path, output: Option<&Path>, options: &CompileOptions, format: MessageFormat) -> u8 {
@@ -363,7 +363,7 @@ fn compile(file: &Path, output: Option<&Path>, options: &CompileOptions, format:
             let relax = options.relax_steps || checked.model.plan.relax_steps;
             let with_motion = !options.no_motion && options.emit != Emit::PlanText;
             let arm = if with_motion {
-                match driver::load_arm(world, &mut checked, &options.package_path) {
+                match driver::load_arm(world, &mut checked) {
                     Some(arm) => Some(arm),
                     None => {
                         report(&checked, &extra, format);

@@ -42,6 +42,83 @@ pub fn stl_points(bytes: &[u8]) -> Result<Vec<Point3<f64>>, String> {
     check(points)
 }
 
+/// A convex piece's volume may exceed the solid's by this factor before the mesh is cut.
+const CONCAVE_RATIO: f64 = 1.5;
+/// At most this many slabs per mesh.
+const MAX_SLABS: usize = 16;
+
+/// Point sets whose convex hulls together cover the closed triangle mesh `triangles`
+/// (three points per triangle). Its convex hull, unless that is more than
+/// [`CONCAVE_RATIO`] times the solid's volume (a finger with its mounting block, say):
+/// then the mesh is cut into equal slabs across its longest axis, each covered by its own
+/// hull, with the fewest slabs (2, 4, 8 or 16) that bring the hulls within the ratio.
+/// A mesh that is not closed (no sensible volume) keeps its one hull.
+pub fn convex_pieces(triangles: &[Point3<f64>]) -> Vec<Vec<Point3<f64>>> {
+    let whole = vec![triangles.to_vec()];
+    let solid = closed_volume(triangles);
+    let hull_volume = |points: &[Point3<f64>]| -> f64 {
+        parry3d_f64::shape::SharedShape::convex_hull(points).map_or(0.0, |h| h.mass_properties(1.0).mass())
+    };
+    let hull = hull_volume(triangles);
+    if solid <= 0.0 || solid > hull * (1.0 + 1e-6) || hull <= CONCAVE_RATIO * solid {
+        return whole;
+    }
+    let (mut lo, mut hi) = (triangles[0].coords, triangles[0].coords);
+    for p in triangles {
+        lo = lo.inf(&p.coords);
+        hi = hi.sup(&p.coords);
+    }
+    let axis = (hi - lo).imax();
+    let mut best = whole;
+    for slabs in [2usize, 4, 8, MAX_SLABS] {
+        let width = (hi[axis] - lo[axis]) / slabs as f64;
+        let pieces: Vec<Vec<Point3<f64>>> = (0..slabs)
+            .map(|k| {
+                let (a, b) = (lo[axis] + width * k as f64, lo[axis] + width * (k + 1) as f64);
+                triangles.chunks_exact(3).flat_map(|t| clip_to_slab(t, axis, a, b)).collect::<Vec<_>>()
+            })
+            .filter(|piece| piece.len() >= 4)
+            .collect();
+        let total: f64 = pieces.iter().map(|p| hull_volume(p)).sum();
+        best = pieces;
+        if total <= CONCAVE_RATIO * solid {
+            break;
+        }
+    }
+    best
+}
+
+/// The volume a closed, consistently wound triangle mesh encloses (0 when it is not
+/// closed enough to tell).
+fn closed_volume(triangles: &[Point3<f64>]) -> f64 {
+    let signed: f64 = triangles.chunks_exact(3).map(|t| t[0].coords.dot(&t[1].coords.cross(&t[2].coords)) / 6.0).sum();
+    signed.abs()
+}
+
+/// The corners of triangle `t` clipped to `a <= p[axis] <= b`.
+fn clip_to_slab(t: &[Point3<f64>], axis: usize, a: f64, b: f64) -> Vec<Point3<f64>> {
+    let mut polygon: Vec<Point3<f64>> = t.to_vec();
+    for (limit, keep_below) in [(a, false), (b, true)] {
+        let inside = |p: &Point3<f64>| if keep_below { p[axis] <= limit } else { p[axis] >= limit };
+        let mut out = Vec::with_capacity(polygon.len() + 2);
+        for i in 0..polygon.len() {
+            let (p, q) = (polygon[i], polygon[(i + 1) % polygon.len()]);
+            if inside(&p) {
+                out.push(p);
+            }
+            if inside(&p) != inside(&q) {
+                let f = (limit - p[axis]) / (q[axis] - p[axis]);
+                out.push(p + (q - p) * f);
+            }
+        }
+        polygon = out;
+        if polygon.is_empty() {
+            break;
+        }
+    }
+    polygon
+}
+
 fn check(points: Vec<Point3<f64>>) -> Result<Vec<Point3<f64>>, String> {
     if points.is_empty() {
         return Err("it has no triangles".to_string());
@@ -72,5 +149,48 @@ mod tests {
         let points = stl_points(&binary).expect("binary");
         assert_eq!(points[2], Point3::new(0.0, 2.0, 0.0));
         assert!(stl_points(b"garbage").is_err());
+    }
+
+    /// The triangles of the box `lo`..`hi`, wound outwards.
+    fn box_triangles(lo: [f64; 3], hi: [f64; 3]) -> Vec<Point3<f64>> {
+        let c =
+            |i: usize| Point3::new([lo[0], hi[0]][i & 1], [lo[1], hi[1]][(i >> 1) & 1], [lo[2], hi[2]][(i >> 2) & 1]);
+        let quads = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
+        quads.iter().flat_map(|q| [c(q[0]), c(q[1]), c(q[2]), c(q[0]), c(q[2]), c(q[3])]).collect()
+    }
+
+    fn hull_volume(points: &[Point3<f64>]) -> f64 {
+        parry3d_f64::shape::SharedShape::convex_hull(points).expect("hull").mass_properties(1.0).mass()
+    }
+
+    #[test]
+    fn a_convex_mesh_stays_one_hull() {
+        let pieces = convex_pieces(&box_triangles([0.0; 3], [1.0, 2.0, 3.0]));
+        assert_eq!(pieces.len(), 1);
+        assert!((closed_volume(&box_triangles([0.0; 3], [1.0, 2.0, 3.0])) - 6.0).abs() < 1e-9);
+    }
+
+    /// A finger: a thin blade hanging from a block that reaches in past it. One hull
+    /// would fill the wedge between the block and the blade's tip.
+    #[test]
+    fn a_concave_mesh_is_cut_into_slabs_that_still_cover_it() {
+        let mut finger = box_triangles([0.0, 0.0, 0.0], [0.04, 0.02, 0.01]);
+        finger.extend(box_triangles([0.0, 0.0, 0.01], [0.003, 0.02, 0.1]));
+        let pieces = convex_pieces(&finger);
+        assert!(pieces.len() > 1, "cut into {} pieces", pieces.len());
+        let total: f64 = pieces.iter().map(|p| hull_volume(p)).sum();
+        let solid = 0.04 * 0.02 * 0.01 + 0.003 * 0.02 * 0.09;
+        assert!(total <= CONCAVE_RATIO * solid, "{total} vs {solid}");
+        // Every corner of the mesh lies in some piece's hull.
+        let hulls: Vec<_> =
+            pieces.iter().map(|p| parry3d_f64::shape::SharedShape::convex_hull(p).expect("hull")).collect();
+        for p in &finger {
+            let inside = hulls.iter().any(|h| h.distance_to_local_point(p, true) < 1e-9);
+            assert!(inside, "{p:?} is not covered");
+        }
+        // Near the blade's tip the pieces are no wider than the blade.
+        let near_tip: Vec<&Vec<Point3<f64>>> = pieces.iter().filter(|p| p.iter().all(|q| q.z > 0.05)).collect();
+        assert!(!near_tip.is_empty());
+        assert!(near_tip.iter().all(|p| p.iter().all(|q| q.x <= 0.003 + 1e-12)));
     }
 }

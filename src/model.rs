@@ -112,7 +112,10 @@ pub struct PartType {
 pub struct Tool {
     pub name: String,
     pub kind: ToolKind,
-    /// The tool's volume in the TCP frame (+z is the approach direction, out of the tool).
+    /// What the tool is made of: declared boxes and cylinders, or a URDF's links.
+    pub body: ToolBody,
+    /// The tool's volume in the TCP frame (+z is the approach direction, out of the tool),
+    /// fully open.
     pub solids: Vec<Solid>,
     /// `flange_T_tcp`.
     pub flange_t_tcp: Pose,
@@ -122,24 +125,90 @@ pub struct Tool {
 #[derive(Clone, Debug, PartialEq)]
 pub enum ToolKind {
     ParallelGripper {
-        /// Palm box size (x along the closing axis, y across it, z along the approach).
-        palm: Vector3<f64>,
-        /// One finger blade: thickness (x), width (y), length (z).
-        finger: Vector3<f64>,
-        /// How far the finger tips reach below the palm.
-        depth: f64,
         opening_min: f64,
         opening_max: f64,
         /// From the mount face to the finger tips.
         length: f64,
     },
     Press {
+        /// From the mount face to the end of the tip.
+        length: f64,
+    },
+}
+
+impl ToolKind {
+    pub fn length(&self) -> f64 {
+        match self {
+            ToolKind::ParallelGripper { length, .. } | ToolKind::Press { length } => *length,
+        }
+    }
+
+    /// How far the fingers open (0 for a press).
+    pub fn opening_max(&self) -> f64 {
+        match self {
+            ToolKind::ParallelGripper { opening_max, .. } => *opening_max,
+            ToolKind::Press { .. } => 0.0,
+        }
+    }
+}
+
+#[derive(Clone, Debug)]
+pub enum ToolBody {
+    Gripper {
+        /// Palm box size (x along the closing axis, y across it, z along the approach).
+        palm: Vector3<f64>,
+        /// One finger blade: thickness (x), width (y), length (z).
+        finger: Vector3<f64>,
+        /// How far the finger tips reach below the palm.
+        depth: f64,
+    },
+    Press {
         body_radius: f64,
         body_height: f64,
         tip_radius: f64,
         tip_height: f64,
-        length: f64,
     },
+    Urdf(std::sync::Arc<ToolUrdf>),
+}
+
+/// A tool described by a URDF file (`urdf "..."` in the tool): its links' collision
+/// shapes, posed by forward kinematics at each opening.
+pub struct ToolUrdf {
+    pub path: PathBuf,
+    pub robot: crate::robot::Robot,
+    /// `tcp_T_root`: where the URDF's root link lies in the TCP frame.
+    pub tcp_t_root: Pose,
+    /// The joint that moves the fingers; `None` for a press.
+    pub jaw: Option<Jaw>,
+}
+
+impl std::fmt::Debug for ToolUrdf {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ToolUrdf").field("path", &self.path).field("jaw", &self.jaw).finish_non_exhaustive()
+    }
+}
+
+/// A gripper's jaw joint and how its value maps to the opening.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct Jaw {
+    /// The configuration variable of the tool's URDF.
+    pub variable: usize,
+    /// `closes`: the value is how far each finger has moved in from fully open
+    /// (opening = max − 2q); otherwise how far each finger is from the centre (opening = 2q).
+    pub closes: bool,
+}
+
+impl ToolUrdf {
+    /// The URDF's configuration that opens the fingers `opening` apart.
+    pub fn configuration(&self, opening: f64, opening_max: f64) -> Vec<f64> {
+        let mut q = vec![0.0; self.robot.variables.len()];
+        if let Some(jaw) = self.jaw {
+            let v = &self.robot.variables[jaw.variable];
+            let value = if jaw.closes { (opening_max - opening) / 2.0 } else { opening / 2.0 };
+            q[jaw.variable] = value.clamp(v.lower, v.upper);
+        }
+        q
+    }
 }
 
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]

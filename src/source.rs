@@ -57,17 +57,31 @@ pub trait World {
     fn ldraw_hulls(&self) -> bool {
         false
     }
+
+    /// Folders searched first for `package://NAME/...` URIs in URDF files (before
+    /// `ROS_PACKAGE_PATH` and the URDF's ancestors).
+    fn package_paths(&self) -> &[PathBuf] {
+        &[]
+    }
 }
 
-/// Another world with the LDraw library given explicitly (`--ldraw-library`).
-pub struct WithLdrawLibrary<W: World> {
+/// Another world with the command line's settings (`--ldraw-library`, `--ldraw-shape`,
+/// `--package-path`).
+pub struct Configured<W: World> {
     pub inner: W,
     /// `None`: the inner world's library.
     pub library: Option<PathBuf>,
     pub hulls: bool,
+    pub package_paths: Vec<PathBuf>,
 }
 
-impl<W: World> World for WithLdrawLibrary<W> {
+impl<W: World> Configured<W> {
+    pub fn new(inner: W) -> Configured<W> {
+        Configured { inner, library: None, hulls: false, package_paths: Vec::new() }
+    }
+}
+
+impl<W: World> World for Configured<W> {
     fn read(&self, path: &Path) -> io::Result<String> {
         self.inner.read(path)
     }
@@ -79,6 +93,9 @@ impl<W: World> World for WithLdrawLibrary<W> {
     }
     fn ldraw_hulls(&self) -> bool {
         self.hulls
+    }
+    fn package_paths(&self) -> &[PathBuf] {
+        &self.package_paths
     }
 }
 

@@ -8,7 +8,7 @@ use std::process::Command;
 use asmc::diag::{self, Code, Severity};
 use asmc::driver::{self, Checked};
 use asmc::model::{InstanceKind, Model, Sequencer};
-use asmc::source::{FsWorld, WithLdrawLibrary};
+use asmc::source::{Configured, FsWorld};
 
 fn shared() -> Option<PathBuf> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data");
@@ -20,8 +20,8 @@ fn shared() -> Option<PathBuf> {
     }
 }
 
-fn world(shared: &Path) -> WithLdrawLibrary<FsWorld> {
-    WithLdrawLibrary { inner: FsWorld, library: Some(shared.join("ldraw-parts")), hulls: false }
+fn world(shared: &Path) -> Configured<FsWorld> {
+    Configured { library: Some(shared.join("ldraw-parts")), ..Configured::new(FsWorld) }
 }
 
 /// The shared models: file, parts after flattening submodels, steps over the distinct
@@ -345,7 +345,7 @@ mod random {
 #[test]
 fn convex_hulls_on_request() {
     let Some(shared) = shared() else { return };
-    let world = WithLdrawLibrary { inner: FsWorld, library: Some(shared.join("ldraw-parts")), hulls: true };
+    let world = Configured { library: Some(shared.join("ldraw-parts")), hulls: true, ..Configured::new(FsWorld) };
     let path = shared.join("ldraw/omr_4017-1_sea_helicopter.ldr");
     let text = String::from_utf8_lossy(&std::fs::read(&path).expect("model")).into_owned();
     let mut checked = driver::check_text(&world, &path, text);

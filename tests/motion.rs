@@ -13,7 +13,7 @@ use asmc::source::{FileId, FsWorld, Span};
 
 fn stdlib_arm() -> Robot {
     let path = asmc::stdlib::module_path("robots").expect("std::robots").with_file_name("urdf/kr5_sixx.urdf");
-    Robot::load(&FsWorld, &path, "flange", &[], Span::new(FileId(0), 0, 0))
+    Robot::load(&FsWorld, &path, "flange", Span::new(FileId(0), 0, 0))
         .unwrap_or_else(|d| panic!("the stdlib arm loads: {d:?}"))
 }
 
@@ -71,15 +71,14 @@ fn shared_urdfs_load_with_meshes_and_mimic_joints() {
     let Some(dir) = shared_urdf() else { return };
     let span = Span::new(FileId(0), 0, 0);
     let kr5 = dir.join("kr5sixx_r650wp/kr5sixx_r650wp_description/robots/kr5sixx_r650wp_description.URDF");
-    let arm = Robot::load(&FsWorld, &kr5, "palm", &[], span).map_err(|d| format!("{d:?}")).expect("KR5 loads");
+    let arm = Robot::load(&FsWorld, &kr5, "palm", span).map_err(|d| format!("{d:?}")).expect("KR5 loads");
     assert_eq!(arm.variables.len(), 6);
     // Every link's collision mesh is found through package:// and becomes a hull.
     assert!(arm.links.iter().filter(|l| !l.shapes.is_empty()).count() >= 7);
     let palm = arm.flange_pose(&[0.0; 6]).translation.vector;
     assert!((palm - nalgebra::Vector3::new(0.420, 0.0, 0.693)).norm() < 1e-6, "{palm:?}");
     let pg70 = dir.join("schunk_pg70/schunk_pg70_description/robots/schunk_pg70_description.URDF");
-    let gripper =
-        Robot::load(&FsWorld, &pg70, "tool_frame", &[], span).map_err(|d| format!("{d:?}")).expect("PG70 loads");
+    let gripper = Robot::load(&FsWorld, &pg70, "tool_frame", span).map_err(|d| format!("{d:?}")).expect("PG70 loads");
     // One finger drives, the other mimics it: one variable.
     assert_eq!(gripper.variables.len(), 1);
     assert!(gripper.joints.iter().any(|j| matches!(j.drive, asmc::motion::robot::Drive::Mimic { .. })));
@@ -95,7 +94,7 @@ fn a_missing_mesh_names_the_link_and_the_file() {
            <joint name="j" type="continuous"><parent link="base"/><child link="tip"/><axis xyz="0 0 1"/></joint></robot>"#,
     )
     .expect("write");
-    let errors = match Robot::load(&FsWorld, &urdf, "tip", &[], Span::new(FileId(0), 0, 0)) {
+    let errors = match Robot::load(&FsWorld, &urdf, "tip", Span::new(FileId(0), 0, 0)) {
         Ok(_) => panic!("a missing mesh is an error"),
         Err(errors) => errors,
     };
@@ -104,21 +103,25 @@ fn a_missing_mesh_names_the_link_and_the_file() {
     assert_eq!(errors[0].code.as_str(), "E0512");
 }
 
-/// The tower example, in a cell with the real KR5 from ../shared and a PG70-sized
-/// gripper mounted on its `palm` link (whose +x points out of the flange).
+/// The tower example, in a cell with the real KR5 and the real PG70 from ../shared: the
+/// gripper's URDF (approach +x, fingers closing along y) turned onto the tool frame
+/// (approach +z, closing along x), mounted on the arm's `palm` link (whose +x points out
+/// of the flange, 28 mm beyond the link's origin).
 fn real_tower(dir: &Path) -> String {
     let tower = std::fs::read_to_string("examples/tower.asm").expect("example");
     let body = &tower[tower.find("assembly tower").expect("assembly")..];
     let urdf = dir.join("kr5sixx_r650wp/kr5sixx_r650wp_description/robots/kr5sixx_r650wp_description.URDF");
+    let gripper = dir.join("schunk_pg70/schunk_pg70_description/robots/schunk_pg70_description.URDF");
     format!(
         "use std::lego::{{plate_6x6, brick_2x2, brick_2x4, brick_1x2}}\n\n\
          robot kr5_real {{\n    urdf \"{}\"\n    flange \"palm\"\n    home [0 deg, 0 deg, 0 deg, 0 deg, 90 deg, 0 deg]\n}}\n\n\
-         tool pg70_on_palm: parallel_gripper {{\n    palm box(157 mm, 83 mm, 93 mm)\n    finger box(3.2 mm, 16 mm, 75 mm)\n    depth 65 mm\n    opening 0 mm .. 58.2 mm\n    length 186 mm\n    mount at (28 mm, 0, 0) rot (0, 90 deg, 0)\n}}\n\n\
+         tool pg70_on_palm: parallel_gripper {{\n    urdf \"{}\" rot (-90 deg, -90 deg, 0)\n    jaw \"gripper_a\", closes\n    opening 0 mm .. 58.2 mm\n    length 186 mm\n    mount at (28 mm, 0, 0) rot (0, 90 deg, 0)\n}}\n\n\
          grasp pinch_x: pinch(x) {{\n    tool pg70_on_palm\n    contact 50 %\n    approach -z\n    distance 20 mm\n    clearance 1 mm\n    cost 1\n}}\n\n\
          grasp pinch_y: pinch(y) {{\n    tool pg70_on_palm\n    contact 50 %\n    approach -z\n    distance 20 mm\n    clearance 1 mm\n    cost 1\n}}\n\n\
          grasp top: top {{\n    tool pg70_on_palm\n    contact 100 %\n    approach -z\n    distance 20 mm\n    cost 10\n    fallback\n}}\n\n\
          cell bench {{\n    robot kr5_real at (0, 0, 0)\n    grasps pinch_x, pinch_y, top\n    table box(800 mm, 800 mm, 20 mm) at (300 mm, 0, -10 mm)\n    feeder at (250 mm, -300 mm, 0)\n}}\n\n{body}",
-        urdf.display()
+        urdf.display(),
+        gripper.display()
     )
 }
 
@@ -126,7 +129,7 @@ fn compile_with_motion(path: &Path, text: String) -> (Checked, Option<asmc::moti
     let mut checked = driver::check_text(&FsWorld, path, text);
     assert!(driver::select_root(&mut checked, None).is_none());
     assert!(!checked.has_errors(), "{:?}", checked.diagnostics);
-    let arm = driver::load_arm(&FsWorld, &mut checked, &[]).expect("the arm loads");
+    let arm = driver::load_arm(&FsWorld, &mut checked).expect("the arm loads");
     let planned = driver::plan_for_arm(&FsWorld, &mut checked, None, false, Some(&arm)).expect("the tower sequences");
     let motions = driver::plan_motion(&mut checked, &planned, &arm, &|| {});
     (checked, motions)
@@ -140,10 +143,64 @@ fn the_real_kr5_plans_the_tower() {
     let motions = motions.unwrap_or_else(|| panic!("no motion: {:?}", checked.diagnostics));
     assert_eq!(motions.actions.len(), 7);
     assert_eq!(motions.joint_names.len(), 6);
+    // The gripper is the PG70's own URDF. Its finger mesh (a blade hanging from a mounting
+    // block) is cut into several convex pieces, so the fingers do not swell into the part
+    // they hold; the housing stays one hull.
+    let tool = checked.model.tools.iter().find(|t| t.name == "pg70_on_palm").expect("tool");
+    let asmc::model::ToolBody::Urdf(urdf) = &tool.body else { panic!("the tool comes from its URDF") };
+    let shapes = |name: &str| urdf.robot.links.iter().find(|l| l.name == name).map_or(0, |l| l.shapes.len());
+    assert_eq!(shapes("tool_frame"), 1);
+    assert!(shapes("gripper_a_frame") > 1 && shapes("gripper_b_frame") > 1);
     for action in &motions.actions {
         assert!(action.points.len() >= 4);
         assert!(action.points.last().expect("points").velocities.iter().all(|v| v.abs() < 1e-9), "ends at rest");
     }
+}
+
+/// A tool whose shape is the test gripper's URDF (fingers 50 mm apart when open, tips
+/// 110 mm from the mount): its solids follow the jaw to each opening.
+fn urdf_tool(direction: &str) -> asmc::model::Tool {
+    let text = format!(
+        "tool g: parallel_gripper {{\n    urdf \"aux/gripper.urdf\"\n    jaw \"finger_left\", {direction}\n    opening 0 .. 50 mm\n    length 110 mm\n}}\n"
+    );
+    let checked = driver::check_text(&FsWorld, Path::new("tests/ui/tool.asm"), text);
+    assert!(!checked.has_errors(), "{:?}", checked.diagnostics);
+    checked.model.tools.into_iter().find(|t| t.name == "g").expect("the tool")
+}
+
+/// The x extent of the solids wholly within the bottom `height` of the tool.
+fn spread_near_tips(solids: &[asmc::geometry::ToolSolid], height: f64) -> Vec<(f64, f64)> {
+    let mut out = Vec::new();
+    for (pose, shape) in solids {
+        let aabb = shape.compute_aabb(pose);
+        if aabb.mins.z >= -height - 1e-9 {
+            out.push((aabb.mins.x, aabb.maxs.x));
+        }
+    }
+    out.sort_by(|a, b| a.0.total_cmp(&b.0));
+    out
+}
+
+#[test]
+fn a_urdf_gripper_opens_its_jaw_to_each_opening() {
+    let tool = urdf_tool("closes");
+    // The tips are at the TCP; the fingers are 60 mm long, the housing above them.
+    let solids = asmc::geometry::tool_solids(&tool, 0.03);
+    let fingers = spread_near_tips(&solids, 0.06);
+    assert_eq!(fingers.len(), 2, "{fingers:?}");
+    assert!((fingers[0].1 + 0.015).abs() < 1e-9 && (fingers[1].0 - 0.015).abs() < 1e-9, "{fingers:?}");
+    let lowest = solids.iter().map(|(p, s)| s.compute_aabb(p).mins.z).fold(f64::INFINITY, f64::min);
+    let highest = solids.iter().map(|(p, s)| s.compute_aabb(p).maxs.z).fold(f64::NEG_INFINITY, f64::max);
+    assert!((lowest + 0.11).abs() < 1e-9 && highest.abs() < 1e-9, "from the mount face to the tips");
+    // Fully open, and closed to 10 mm.
+    let open = spread_near_tips(&asmc::geometry::tool_solids(&tool, 0.05), 0.06);
+    assert!((open[0].1 + 0.025).abs() < 1e-9 && (open[1].0 - 0.025).abs() < 1e-9, "{open:?}");
+    let narrow = spread_near_tips(&asmc::geometry::tool_solids(&tool, 0.01), 0.06);
+    assert!((narrow[0].1 + 0.005).abs() < 1e-9, "{narrow:?}");
+    // `opens` reads the same joint as each finger's distance from the centre: asked for
+    // 30 mm, the joint is set to 15 mm, which on this URDF leaves the fingers 20 mm apart.
+    let opens = spread_near_tips(&asmc::geometry::tool_solids(&urdf_tool("opens"), 0.03), 0.06);
+    assert!((opens[0].1 + 0.01).abs() < 1e-9, "{opens:?}");
 }
 
 #[test]

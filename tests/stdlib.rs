@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use asmc::driver::{self, Checked};
-use asmc::model::{GraspKind, Shape, ToolKind};
+use asmc::model::{GraspKind, Shape, ToolBody, ToolKind};
 use asmc::source::FsWorld;
 use asmc::stdlib;
 
@@ -78,7 +78,8 @@ fn tools_grasps_and_robot_match_the_reference_hardware() {
     let checked = std_model();
     let model = &checked.model;
     let pg70 = model.tools.iter().find(|t| t.name == "std::tools::pg70").expect("pg70");
-    let ToolKind::ParallelGripper { finger, opening_max, length, .. } = pg70.kind else { panic!("a gripper") };
+    let ToolKind::ParallelGripper { opening_max, length, .. } = pg70.kind else { panic!("a gripper") };
+    let ToolBody::Gripper { finger, .. } = pg70.body else { panic!("declared by hand") };
     assert!(close(finger.x, 0.0032), "3.2 mm blades");
     assert!(close(opening_max, 0.0582));
     assert!(close(length, 0.186));

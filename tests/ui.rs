@@ -50,7 +50,7 @@ fn render(input: &Path) -> (String, Vec<Code>) {
     if compile {
         diagnostics.extend(driver::select_root(&mut checked, None));
         if !checked.has_errors() && checked.model.root.is_some() {
-            let arm = if motion { driver::load_arm(&UiWorld, &mut checked, &[]) } else { None };
+            let arm = if motion { driver::load_arm(&UiWorld, &mut checked) } else { None };
             let relax = checked.model.plan.relax_steps;
             let planned = driver::plan_for_arm(&UiWorld, &mut checked, None, relax, arm.as_ref());
             if let (Some(arm), Some(planned)) = (&arm, &planned) {

@@ -5,7 +5,7 @@ use std::collections::HashMap;
 use nalgebra::{Point3, Vector3};
 
 use super::eval::{Env, Quantity, describe};
-use super::{Checker, Prop};
+use super::{Checker, Prop, Props};
 use crate::diag::{Code, Diagnostic, closest};
 use crate::model::*;
 use crate::resolve::{ItemRef, ModuleId};
@@ -290,9 +290,9 @@ impl Checker<'_> {
             return None;
         };
         let kind_name = base.path.to_text();
-        let (kind, solids) = match kind_name.as_str() {
-            "parallel_gripper" => self.gripper(env, decl, name_span)?,
-            "press" => self.press(env, decl, name_span)?,
+        let (kind, body, solids) = match kind_name.as_str() {
+            "parallel_gripper" => self.gripper(item, env, decl, name_span)?,
+            "press" => self.press(item, env, decl, name_span)?,
             other => {
                 let help = match closest(other, ["parallel_gripper", "press"]) {
                     Some(s) => format!("did you mean `{s}`?"),
@@ -306,14 +306,13 @@ impl Checker<'_> {
                 return None;
             }
         };
-        let length = match kind {
-            ToolKind::ParallelGripper { length, .. } | ToolKind::Press { length, .. } => length,
-        };
+        let length = kind.length();
         let mount = self.tool_mount(env, decl)?;
         let id = ToolId(self.model.tools.len() as u32);
         self.model.tools.push(Tool {
             name: self.program.qualified_name(item),
             kind,
+            body,
             solids,
             flange_t_tcp: mount * Pose::translation(0.0, 0.0, length),
             span: name_span,
@@ -371,38 +370,65 @@ impl Checker<'_> {
         self.positive(env, expr, Dim::LENGTH, what)
     }
 
-    fn gripper(&mut self, env: Env, decl: &ast::Decl, span: Span) -> Option<(ToolKind, Vec<Solid>)> {
-        const PROPS: &[&str] = &["palm", "finger", "depth", "opening", "length", "mount"];
+    /// The opening range `min .. max` of a gripper.
+    fn opening_range(&mut self, env: Env, opening: Option<Prop>) -> Option<(f64, f64)> {
+        let p = opening?;
+        let expr = self.single(&p, "a range `min .. max`")?;
+        let ExprKind::Range(lo, hi) = &expr.kind else {
+            return self.type_error(expr, "an opening range `min .. max`", describe(expr));
+        };
+        let lo_v = self.non_negative(env, lo, Dim::LENGTH, "the minimum opening");
+        let hi_v = self.positive(env, hi, Dim::LENGTH, "the maximum opening");
+        let (lo_v, hi_v) = (lo_v?, hi_v?);
+        if lo_v > hi_v {
+            self.report(
+                Diagnostic::new(Code::OutOfRange, expr.span, "the minimum opening is larger than the maximum")
+                    .label(format!("{:.1} mm .. {:.1} mm", lo_v * 1e3, hi_v * 1e3))
+                    .help("write the range as `min .. max`"),
+            );
+            return None;
+        }
+        Some((lo_v, hi_v))
+    }
+
+    fn gripper(
+        &mut self,
+        item: ItemRef,
+        env: Env,
+        decl: &ast::Decl,
+        span: Span,
+    ) -> Option<(ToolKind, ToolBody, Vec<Solid>)> {
+        const PROPS: &[&str] = &["palm", "finger", "depth", "opening", "length", "mount", "urdf", "jaw"];
         let props = self.props(decl.body.as_ref(), PROPS, "a parallel gripper");
         let ctx = "this gripper";
-        let palm = props.required(self, "palm", span, ctx, "palm box(157 mm, 83 mm, 93 mm)");
-        let finger = props.required(self, "finger", span, ctx, "finger box(3.2 mm, 20 mm, 70 mm)");
-        let depth = props.required(self, "depth", span, ctx, "depth 60 mm");
         let opening = props.required(self, "opening", span, ctx, "opening 0 mm .. 58 mm");
         let length = props.required(self, "length", span, ctx, "length 186 mm");
         props.one(self, "mount");
+        let opening_range = self.opening_range(env, opening);
+        let length_value = self.tool_length(env, length, "the tool length");
+        if let Some(urdf) = props.one(self, "urdf") {
+            self.not_with_urdf(&props, &["palm", "finger", "depth"], &urdf, "gripper");
+            let jaw = props.required(self, "jaw", span, ctx, "jaw \"gripper_a\", closes");
+            let (lo, hi) = opening_range?;
+            let length_v = length_value?;
+            let kind = ToolKind::ParallelGripper { opening_min: lo, opening_max: hi, length: length_v };
+            let urdf = self.tool_urdf(item, env, urdf, jaw, true, length_v)?;
+            let solids = urdf_solids(&urdf, &kind);
+            return Some((kind, ToolBody::Urdf(urdf), solids));
+        }
+        if let Some(p) = props.one(self, "jaw") {
+            self.report(
+                Diagnostic::new(Code::MisplacedStatement, p.key.span, "`jaw` names a joint of the tool's URDF")
+                    .label("this gripper has no `urdf`")
+                    .help("add `urdf \"gripper.urdf\"`, or remove `jaw`"),
+            );
+        }
+        let palm = props.required(self, "palm", span, ctx, "palm box(157 mm, 83 mm, 93 mm)");
+        let finger = props.required(self, "finger", span, ctx, "finger box(3.2 mm, 20 mm, 70 mm)");
+        let depth = props.required(self, "depth", span, ctx, "depth 60 mm");
         let palm = self.tool_box(env, palm, "the palm");
         let finger = self.tool_box(env, finger, "a finger");
         let depth_value = self.tool_length(env, depth, "the finger depth");
-        let length_value = self.tool_length(env, length, "the tool length");
-        let opening_range = opening.and_then(|p| {
-            let expr = self.single(&p, "a range `min .. max`")?;
-            let ExprKind::Range(lo, hi) = &expr.kind else {
-                return self.type_error(expr, "an opening range `min .. max`", describe(expr));
-            };
-            let lo_v = self.non_negative(env, lo, Dim::LENGTH, "the minimum opening");
-            let hi_v = self.positive(env, hi, Dim::LENGTH, "the maximum opening");
-            let (lo_v, hi_v) = (lo_v?, hi_v?);
-            if lo_v > hi_v {
-                self.report(
-                    Diagnostic::new(Code::OutOfRange, expr.span, "the minimum opening is larger than the maximum")
-                        .label(format!("{:.1} mm .. {:.1} mm", lo_v * 1e3, hi_v * 1e3))
-                        .help("write the range as `min .. max`"),
-                );
-                return None;
-            }
-            Some((lo_v, hi_v))
-        });
         let (palm, finger, depth_v, length_v, (lo, hi)) = (palm?, finger?, depth_value?, length_value?, opening_range?);
         let mut ok = true;
         if depth_v > finger.z {
@@ -441,25 +467,150 @@ impl Checker<'_> {
             Solid { shape: finger_shape.clone(), pose: Pose::translation(finger_x, 0.0, -finger.z / 2.0) },
             Solid { shape: finger_shape, pose: Pose::translation(-finger_x, 0.0, -finger.z / 2.0) },
         ];
-        let kind = ToolKind::ParallelGripper {
-            palm,
-            finger,
-            depth: depth_v,
-            opening_min: lo,
-            opening_max: hi,
-            length: length_v,
-        };
-        Some((kind, solids))
+        let kind = ToolKind::ParallelGripper { opening_min: lo, opening_max: hi, length: length_v };
+        Some((kind, ToolBody::Gripper { palm, finger, depth: depth_v }, solids))
     }
 
-    fn press(&mut self, env: Env, decl: &ast::Decl, span: Span) -> Option<(ToolKind, Vec<Solid>)> {
-        const PROPS: &[&str] = &["body", "tip", "length", "mount"];
+    /// Reports the shape properties `keys` given beside a `urdf`, which gives the shape.
+    fn not_with_urdf(&mut self, props: &Props, keys: &[&str], urdf: &Prop, tool: &str) {
+        for key in keys {
+            if let Some(p) = props.one(self, key) {
+                self.report(
+                    Diagnostic::new(Code::MisplacedStatement, p.key.span, format!("`{key}` is not used with `urdf`"))
+                        .label(format!("the URDF gives the {tool}'s shape"))
+                        .with_secondary(urdf.key.span, format!("the {tool} comes from this URDF"))
+                        .help(format!("remove `{key}`, or the `urdf` line to declare the shape by hand")),
+                );
+            }
+        }
+    }
+
+    /// A tool's URDF (`urdf "PATH" [pose]`, the pose being `mount_T_root`), loaded with
+    /// its meshes, and its `jaw` joint for a gripper.
+    fn tool_urdf(
+        &mut self,
+        item: ItemRef,
+        env: Env,
+        urdf: Prop,
+        jaw: Option<Prop>,
+        gripper: bool,
+        length: f64,
+    ) -> Option<std::sync::Arc<ToolUrdf>> {
+        let expr = self.single_value(&urdf, "a file path", true)?;
+        let file = self.string(expr, "a URDF file path")?;
+        let path = self.relative_path(item.module, file);
+        let urdf_span = expr.span;
+        let mount_t_root = self.pose(env, urdf.pose, None)?;
+        let text = self.require_file(&path, urdf_span, "URDF file")?;
+        let parsed = match urdf_rs::read_from_string(&text) {
+            Ok(parsed) => parsed,
+            Err(error) => {
+                self.report(
+                    Diagnostic::new(Code::BadUrdf, urdf_span, format!("`{}` is not a valid URDF file", path.display()))
+                        .label(error.to_string())
+                        .help("check the file with a URDF validator such as `check_urdf`"),
+                );
+                return None;
+            }
+        };
+        let Some(root) = parsed.links.iter().find(|l| parsed.joints.iter().all(|j| j.child.link != l.name)) else {
+            self.report(
+                Diagnostic::new(Code::BadUrdf, urdf_span, format!("`{}` has no root link", path.display()))
+                    .label("every link is some joint's child")
+                    .help("a URDF has one root link, and every other link is the child of exactly one joint"),
+            );
+            return None;
+        };
+        let robot = match crate::robot::Robot::load(self.world, &path, &root.name, urdf_span) {
+            Ok(robot) => robot,
+            Err(errors) => {
+                for d in errors {
+                    self.report(d);
+                }
+                return None;
+            }
+        };
+        let jaw = match (gripper, jaw) {
+            (false, _) => None,
+            (true, None) => return None,
+            (true, Some(p)) => {
+                let [name_expr, direction] = p.values else {
+                    self.report(
+                        Diagnostic::new(Code::TypeMismatch, p.span, "`jaw` takes a joint name and `closes` or `opens`")
+                            .label("expected a joint and a direction")
+                            .help("e.g. `jaw \"gripper_a\", closes` (the joint is how far each finger has moved in)"),
+                    );
+                    return None;
+                };
+                let name = self.string(name_expr, "a joint name")?.to_string();
+                let closes = match &direction.kind {
+                    ExprKind::Path(path) if path.to_text() == "closes" => true,
+                    ExprKind::Path(path) if path.to_text() == "opens" => false,
+                    _ => {
+                        self.report(
+                            Diagnostic::new(Code::TypeMismatch, direction.span, "the jaw's direction is `closes` or `opens`")
+                                .label(describe(direction))
+                                .help("`closes`: the joint is how far each finger has moved in from fully open; `opens`: how far each finger is from the centre"),
+                        );
+                        return None;
+                    }
+                };
+                let Some(joint) = parsed.joints.iter().find(|j| j.name == name) else {
+                    let help = match closest(&name, parsed.joints.iter().map(|j| j.name.as_str())) {
+                        Some(s) => format!("did you mean \"{s}\"?"),
+                        None => "name the prismatic joint that moves a finger".to_string(),
+                    };
+                    self.report(
+                        Diagnostic::new(Code::BadUrdf, name_expr.span, format!("the URDF has no joint \"{name}\""))
+                            .label("not a joint of this tool")
+                            .with_secondary(urdf_span, "in this file")
+                            .help(help),
+                    );
+                    return None;
+                };
+                let variable = robot.variables.iter().position(|v| v.name == name);
+                let (true, Some(variable)) = (joint.joint_type == urdf_rs::JointType::Prismatic, variable) else {
+                    self.report(
+                        Diagnostic::new(
+                            Code::BadUrdf,
+                            name_expr.span,
+                            format!("joint \"{name}\" is not a prismatic joint of its own"),
+                        )
+                        .label("the jaw must be a prismatic joint that is not a mimic")
+                        .with_secondary(urdf_span, "in this file")
+                        .help("name the finger joint the others mimic"),
+                    );
+                    return None;
+                };
+                Some(Jaw { variable, closes })
+            }
+        };
+        let tcp_t_root = Pose::translation(0.0, 0.0, -length) * mount_t_root;
+        Some(std::sync::Arc::new(ToolUrdf { path, robot, tcp_t_root, jaw }))
+    }
+
+    fn press(
+        &mut self,
+        item: ItemRef,
+        env: Env,
+        decl: &ast::Decl,
+        span: Span,
+    ) -> Option<(ToolKind, ToolBody, Vec<Solid>)> {
+        const PROPS: &[&str] = &["body", "tip", "length", "mount", "urdf"];
         let props = self.props(decl.body.as_ref(), PROPS, "a press tool");
         let ctx = "this press tool";
-        let body = props.required(self, "body", span, ctx, "body cylinder(diameter: 40 mm, height: 100 mm)");
-        let tip = props.required(self, "tip", span, ctx, "tip cylinder(diameter: 6 mm, height: 60 mm)");
         let length = props.required(self, "length", span, ctx, "length 186 mm");
         props.one(self, "mount");
+        if let Some(urdf) = props.one(self, "urdf") {
+            self.not_with_urdf(&props, &["body", "tip"], &urdf, "press");
+            let length_v = self.tool_length(env, length, "the tool length")?;
+            let kind = ToolKind::Press { length: length_v };
+            let urdf = self.tool_urdf(item, env, urdf, None, false, length_v)?;
+            let solids = urdf_solids(&urdf, &kind);
+            return Some((kind, ToolBody::Urdf(urdf), solids));
+        }
+        let body = props.required(self, "body", span, ctx, "body cylinder(diameter: 40 mm, height: 100 mm)");
+        let tip = props.required(self, "tip", span, ctx, "tip cylinder(diameter: 6 mm, height: 60 mm)");
         let body = self.tool_cylinder(env, body, "the body");
         let tip = self.tool_cylinder(env, tip, "the tip");
         let length_v = self.tool_length(env, length, "the tool length");
@@ -488,14 +639,9 @@ impl Checker<'_> {
                 pose: Pose::translation(0.0, 0.0, -(tip_h + body_h / 2.0)),
             },
         ];
-        let kind = ToolKind::Press {
-            body_radius: body_r,
-            body_height: body_h,
-            tip_radius: tip_r,
-            tip_height: tip_h,
-            length: length_v,
-        };
-        Some((kind, solids))
+        let kind = ToolKind::Press { length: length_v };
+        let body = ToolBody::Press { body_radius: body_r, body_height: body_h, tip_radius: tip_r, tip_height: tip_h };
+        Some((kind, body, solids))
     }
 
     pub fn grasp(&mut self, item: ItemRef) -> Option<GraspId> {
@@ -1168,6 +1314,20 @@ impl Checker<'_> {
 
 /// The joints a configuration gives values for: revolute, continuous and prismatic
 /// joints that do not mimic another.
+/// A URDF tool's solids, fully open, as hulls in the TCP frame (for the plan's model
+/// section and the editor).
+fn urdf_solids(urdf: &ToolUrdf, kind: &ToolKind) -> Vec<Solid> {
+    let q = urdf.configuration(kind.opening_max(), kind.opening_max());
+    let poses = urdf.robot.link_poses(&q);
+    urdf.robot
+        .links
+        .iter()
+        .zip(&poses)
+        .flat_map(|(link, at)| link.shapes.iter().map(move |(pose, shape)| (urdf.tcp_t_root * at * pose, shape)))
+        .map(|(pose, shape)| Solid { shape: Shape::Hull { points: crate::robot::shape_points(shape) }, pose })
+        .collect()
+}
+
 fn movable_joints(robot: urdf_rs::Robot) -> Vec<urdf_rs::Joint> {
     robot
         .joints

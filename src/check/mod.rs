@@ -369,7 +369,12 @@ impl<'p> Checker<'p> {
     /// The single value of a property; reports a missing value, extra values, and a pose
     /// or block where none belongs.
     pub fn single<'b>(&mut self, prop: &Prop<'b>, what: &str) -> Option<&'b Expr> {
-        self.no_extras(prop, false);
+        self.single_value(prop, what, false)
+    }
+
+    /// [`Checker::single`] on a property that may also carry a pose.
+    pub fn single_value<'b>(&mut self, prop: &Prop<'b>, what: &str, pose_allowed: bool) -> Option<&'b Expr> {
+        self.no_extras(prop, pose_allowed);
         match prop.values {
             [value] => Some(value),
             [] => {

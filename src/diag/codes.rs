@@ -147,11 +147,12 @@ codes! {
         "`asmc compile` needs exactly one assembly placed in a cell (`assembly name in cell`). \
          The file has none, or several and no `--assembly` option chose one.";
     FileNotFound = "E0511", Error, "referenced file not found",
-        "A file named by a property (a robot's `urdf`, a part's `mesh`) cannot be read. Paths \
+        "A file named by a property (a robot's or tool's `urdf`, a part's `mesh`) cannot be read. Paths \
          are relative to the file that names them; standard-library paths to the stdlib.";
     BadUrdf = "E0512", Error, "robot description cannot be used",
-        "The URDF file of a robot is malformed, or lacks the link or joints the robot \
-         declaration names (its `flange` link, the joints of `home`).";
+        "The URDF file of a robot or a tool is malformed, lacks the link or joints the \
+         declaration names (a robot's `flange` link, the joints of `home`, a gripper's \
+         `jaw`), or names a mesh that cannot be found or read.";
     ToolKindMismatch = "E0513", Error, "grasp does not fit its tool",
         "A grasp's kind needs another kind of tool: a `pinch` needs a `parallel_gripper`, a \
          `top` grasp a `press` tool or a gripper.";

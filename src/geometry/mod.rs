@@ -552,29 +552,58 @@ pub fn grasp_frame(assembly: &Assembly, local_bounds: &Aabb, pose: &Pose) -> (Aa
     }
 }
 
-/// A box of the tool in the TCP frame: centre and half extents.
-pub type ToolBox = (Vector3<f64>, Vector3<f64>);
+/// A convex solid of the tool: `tcp_T_solid` and its shape.
+pub type ToolSolid = (Pose, SharedShape);
 
-/// A tool's boxes in its TCP frame with the fingers `opening` apart (a press's
-/// cylinders as their bounding boxes).
-pub fn tool_boxes(tool: &ToolKind, opening: f64) -> Vec<ToolBox> {
-    match tool {
-        ToolKind::ParallelGripper { palm, finger, depth, .. } => {
+/// A tool's solids in its TCP frame with the fingers `opening` apart: the declared
+/// palm and fingers (a press's cylinders as their bounding boxes), or the URDF's links.
+pub fn tool_solids(tool: &Tool, opening: f64) -> Vec<ToolSolid> {
+    let cuboid = |centre: Vector3<f64>, half: Vector3<f64>| {
+        (Isometry3::translation(centre.x, centre.y, centre.z), SharedShape::cuboid(half.x, half.y, half.z))
+    };
+    match &tool.body {
+        ToolBody::Gripper { palm, finger, depth } => {
             let fx = opening / 2.0 + finger.x / 2.0;
             vec![
-                (Vector3::new(0.0, 0.0, -(depth + palm.z / 2.0)), *palm / 2.0),
-                (Vector3::new(fx, 0.0, -finger.z / 2.0), *finger / 2.0),
-                (Vector3::new(-fx, 0.0, -finger.z / 2.0), *finger / 2.0),
+                cuboid(Vector3::new(0.0, 0.0, -(depth + palm.z / 2.0)), *palm / 2.0),
+                cuboid(Vector3::new(fx, 0.0, -finger.z / 2.0), *finger / 2.0),
+                cuboid(Vector3::new(-fx, 0.0, -finger.z / 2.0), *finger / 2.0),
             ]
         }
-        ToolKind::Press { body_radius, body_height, tip_radius, tip_height, .. } => vec![
-            (Vector3::new(0.0, 0.0, -tip_height / 2.0), Vector3::new(*tip_radius, *tip_radius, tip_height / 2.0)),
-            (
+        ToolBody::Press { body_radius, body_height, tip_radius, tip_height } => vec![
+            cuboid(Vector3::new(0.0, 0.0, -tip_height / 2.0), Vector3::new(*tip_radius, *tip_radius, tip_height / 2.0)),
+            cuboid(
                 Vector3::new(0.0, 0.0, -(tip_height + body_height / 2.0)),
                 Vector3::new(*body_radius, *body_radius, body_height / 2.0),
             ),
         ],
+        ToolBody::Urdf(urdf) => {
+            let q = urdf.configuration(opening, tool.kind.opening_max());
+            let poses = urdf.robot.link_poses(&q);
+            urdf.robot
+                .links
+                .iter()
+                .zip(&poses)
+                .flat_map(|(link, at)| {
+                    link.shapes.iter().map(move |(pose, shape)| (urdf.tcp_t_root * at * pose, shape.clone()))
+                })
+                .collect()
+        }
     }
+}
+
+/// A tool solid at `pose` swept back against `direction` over `distance`.
+fn sweep_solid(solid: &ToolSolid, pose: &Pose, direction: &Vector3<f64>, distance: f64) -> Volume {
+    let (local, shape) = solid;
+    let at = pose * local;
+    if let Some(c) = shape.as_cuboid() {
+        let half = c.half_extents;
+        return sweep_box(&Aabb { min: -half, max: half }, &at, direction, distance);
+    }
+    let back = -direction * distance;
+    let mut points: Vec<Point3<f64>> = crate::robot::shape_points(shape).iter().map(|p| at * p).collect();
+    points.extend(points.clone().into_iter().map(|p| p + back));
+    hull_volume(&points)
 }
 
 /// The tool of `grasp` holding a part with `bounds` (part frame) placed at `pose`.
@@ -607,7 +636,7 @@ pub fn grasp_option(model: &Model, grasp_id: GraspId, bounds: &Aabb, pose: &Pose
     let y_axis = approach.cross(&x_axis);
     let rotation =
         UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_basis_unchecked(&[x_axis, y_axis, approach]));
-    let (tcp_point, solids, opening, contacts_local): (Point3<f64>, Vec<ToolBox>, f64, Vec<Point3<f64>>) =
+    let (tcp_point, solids, opening, contacts_local): (Point3<f64>, Vec<ToolSolid>, f64, Vec<Point3<f64>>) =
         match (&grasp.kind, &tool.kind) {
             (GraspKind::Pinch { .. }, ToolKind::ParallelGripper { opening_min, opening_max, .. }) => {
                 let needed = width + 2.0 * grasp.clearance;
@@ -617,15 +646,15 @@ pub fn grasp_option(model: &Model, grasp_id: GraspId, bounds: &Aabb, pose: &Pose
                 let opening = needed.max(*opening_min);
                 let tcp = Point3::new(centre.x, centre.y, contact_z);
                 let contacts = vec![tcp - axis * (width / 2.0), tcp + axis * (width / 2.0)];
-                (tcp, tool_boxes(&tool.kind, opening), opening, contacts)
+                (tcp, tool_solids(tool, opening), opening, contacts)
             }
             (GraspKind::Top, ToolKind::ParallelGripper { opening_min, .. }) => {
                 let tcp = Point3::new(centre.x, centre.y, bounds.max.z);
-                (tcp, tool_boxes(&tool.kind, *opening_min), *opening_min, vec![tcp])
+                (tcp, tool_solids(tool, *opening_min), *opening_min, vec![tcp])
             }
             (GraspKind::Top, ToolKind::Press { .. }) => {
                 let tcp = Point3::new(centre.x, centre.y, bounds.max.z);
-                (tcp, tool_boxes(&tool.kind, 0.0), 0.0, vec![tcp])
+                (tcp, tool_solids(tool, 0.0), 0.0, vec![tcp])
             }
             // The checker rejects a pinch on a press tool.
             (GraspKind::Pinch { .. }, ToolKind::Press { .. }) => {
@@ -636,9 +665,8 @@ pub fn grasp_option(model: &Model, grasp_id: GraspId, bounds: &Aabb, pose: &Pose
     let assembly_t_tcp = pose * part_t_tcp;
     let direction = pose.rotation * approach;
     let mut primitives = Vec::new();
-    for (centre, half) in solids {
-        let local = Aabb { min: centre - half, max: centre + half };
-        primitives.extend(sweep_box(&local, &assembly_t_tcp, &direction, grasp.distance).primitives);
+    for solid in &solids {
+        primitives.extend(sweep_solid(solid, &assembly_t_tcp, &direction, grasp.distance).primitives);
     }
     Ok(GraspOption {
         grasp: grasp_id,

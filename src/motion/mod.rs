@@ -8,7 +8,7 @@
 
 pub mod ik;
 pub mod rng;
-pub mod robot;
+pub use crate::robot;
 pub mod rrt;
 pub mod scene;
 pub mod trajectory;
@@ -17,7 +17,6 @@ use std::collections::HashSet;
 use std::time::{Duration, Instant};
 
 use nalgebra::{Isometry3, Vector3};
-use parry3d_f64::shape::SharedShape;
 use rayon::prelude::*;
 
 use crate::diag::{Code, Diagnostic};
@@ -88,6 +87,8 @@ pub struct Task {
     /// Instance span, for diagnostics.
     pub span: crate::source::Span,
     pub name: String,
+    /// The names of the instances of the part's assembly, for diagnostics.
+    pub part_names: std::sync::Arc<[String]>,
 }
 
 impl Task {
@@ -114,21 +115,17 @@ pub struct Arm {
 }
 
 impl Arm {
-    pub fn load(
-        world: &dyn World,
-        model: &Model,
-        package_paths: &[std::path::PathBuf],
-    ) -> Result<Arm, Vec<Diagnostic>> {
+    pub fn load(world: &dyn World, model: &Model) -> Result<Arm, Vec<Diagnostic>> {
         let root = model.root.expect("a root");
         let (cell_id, _) = model.assembly(root).placement.expect("the root is in a cell");
         let cell = model.cell(cell_id);
         let declared = model.robot(cell.robot);
-        let robot = Robot::load(world, &declared.urdf, &declared.flange, package_paths, declared.span)?;
+        let robot = Robot::load(world, &declared.urdf, &declared.flange, declared.span)?;
         let tool = cell
             .grasps
             .first()
             .map(|g| model.tool(model.grasp(*g).tool))
-            .map(|t| attached_tool(t, opening_max(t)))
+            .map(|t| attached_tool(t, t.kind.opening_max()))
             .unwrap_or_default();
         let mut allowed = scene::allowed_collisions(&robot, &tool, ACM_SAMPLES, model.plan.motion.seed);
         let link = |name: &str| robot.links.iter().position(|l| l.name == name);
@@ -162,23 +159,11 @@ pub fn resolution(robot: &Robot, settings: &crate::model::MotionSettings) -> f64
     settings.resolution.unwrap_or(RESOLUTION * extent(robot))
 }
 
-fn opening_max(tool: &crate::model::Tool) -> f64 {
-    match tool.kind {
-        crate::model::ToolKind::ParallelGripper { opening_max, .. } => opening_max,
-        crate::model::ToolKind::Press { .. } => 0.0,
-    }
-}
-
-/// The tool's boxes in the flange frame with the fingers `opening` apart.
+/// The tool's solids in the flange frame with the fingers `opening` apart.
 fn attached_tool(tool: &crate::model::Tool, opening: f64) -> Attached {
-    crate::geometry::tool_boxes(&tool.kind, opening)
+    crate::geometry::tool_solids(tool, opening)
         .into_iter()
-        .map(|(centre, half)| {
-            (
-                tool.flange_t_tcp * Isometry3::translation(centre.x, centre.y, centre.z),
-                SharedShape::cuboid(half.x, half.y, half.z),
-            )
-        })
+        .map(|(pose, shape)| (tool.flange_t_tcp * pose, shape))
         .collect()
 }
 
@@ -248,6 +233,7 @@ fn collect(context: &Context, depth: usize, id: AssemblyId, cell_t_assembly: Pos
     // Subassemblies of this assembly are built one level deeper.
     let fixture = (context.fixtures)(depth + 1);
     let mut placed: Vec<Body> = context.cell_bodies.to_vec();
+    let part_names: std::sync::Arc<[String]> = assembly.instances.iter().map(|i| i.name.clone()).collect();
     for action in &plan.actions {
         let instance = &assembly.instances[action.instance];
         if let InstanceKind::Subassembly(sub) = instance.kind {
@@ -296,6 +282,7 @@ fn collect(context: &Context, depth: usize, id: AssemblyId, cell_t_assembly: Pos
             joined: geo.parts[action.instance].connected.clone(),
             span: instance.span,
             name: instance.name.clone(),
+            part_names: part_names.clone(),
         });
     }
 }
@@ -392,7 +379,7 @@ pub fn plan(
         .map(|(k, (task, key))| {
             // An edge checked at the planner's resolution can graze what the verifier's
             // finer check sees: then plan that action again at a finer resolution.
-            let mut result = Err(None);
+            let mut result: Result<ActionMotion, Result<Diagnostic, String>> = Err(Err(String::new()));
             for attempt in 0..4 {
                 let fine = resolution / f64::from(1u32 << (2 * attempt));
                 let planned = plan_action(
@@ -410,31 +397,29 @@ pub fn plan(
                     checks[k],
                 );
                 match planned {
-                    Ok(motion)
-                        if crate::verify::motion::collision_free(
-                            arm,
-                            task,
-                            &motion,
-                            resolution / crate::verify::motion::FINER,
-                        ) =>
-                    {
-                        result = Ok(motion);
-                        break;
+                    Ok(motion) => {
+                        let finer = resolution / crate::verify::motion::FINER;
+                        match crate::verify::motion::first_collision(arm, task, &motion, finer) {
+                            None => {
+                                result = Ok(motion);
+                                break;
+                            }
+                            Some(contact) => result = Err(Err(contact)),
+                        }
                     }
-                    Ok(_) => result = Err(None),
                     Err(d) => {
-                        result = Err(Some(d));
+                        result = Err(Ok(d));
                         break;
                     }
                 }
             }
             progress();
             result.map_err(|d| {
-                d.unwrap_or_else(|| {
+                d.unwrap_or_else(|contact| {
                     Diagnostic::new(
                         Code::NoMotion,
                         task.span,
-                        format!("no motion for `{}` stays clear at the verifier's resolution", task.name),
+                        format!("no motion for `{}` stays clear at the verifier's resolution: {contact}", task.name),
                     )
                     .label("while planning this part's action")
                     .help(

@@ -154,13 +154,19 @@ impl<'a> Scene<'a> {
     /// Whether the arm at `q`, carrying `tool` and `held` at the flange, is free of the
     /// cell, the placed parts and itself.
     pub fn valid(&self, q: &[f64], tool: &Attached, held: &Attached) -> bool {
+        self.collision(q, tool, held).is_none()
+    }
+
+    /// What the arm at `q` hits first, if anything (see [`Scene::valid`]).
+    pub fn collision(&self, q: &[f64], tool: &Attached, held: &Attached) -> Option<Contact> {
         self.checks.set(self.checks.get() + 1);
         let n = self.robot.links.len();
-        if q.iter()
+        if let Some(k) = q
+            .iter()
             .zip(&self.robot.variables)
-            .any(|(v, var)| !var.continuous && (*v < var.lower - 1e-9 || *v > var.upper + 1e-9))
+            .position(|(v, var)| !var.continuous && (*v < var.lower - 1e-9 || *v > var.upper + 1e-9))
         {
-            return false;
+            return Some(Contact::Limit(k));
         }
         let mut work = self.work.borrow_mut();
         let Work { poses, placed } = &mut *work;
@@ -196,15 +202,17 @@ impl<'a> Scene<'a> {
             }
             let carried = owner == n + 1;
             let shape = shape_of(owner, k);
+            let mut obstacle = 0;
             let hit = self.index.any(&model_aabb(&aabb), &mut |i| {
                 let o = &self.obstacles[i];
                 let exempt = carried && o.instance.is_some_and(|p| self.joined.contains(&p));
+                obstacle = i;
                 !exempt
                     && o.aabb.intersects(&aabb)
                     && intersection_test(&pose, &**shape, &o.pose, &*o.shape).unwrap_or(true)
             });
             if hit {
-                return false;
+                return Some(Contact::Obstacle { owner: self.owner(owner), obstacle });
             }
         }
         // The arm against itself, and the tool and the held part against the arm; the held
@@ -218,10 +226,62 @@ impl<'a> Scene<'a> {
                 }
                 let (sa, sb) = (shape_of(placed[a].0, placed[a].1), shape_of(placed[b].0, placed[b].1));
                 if intersection_test(&placed[a].2, &**sa, &placed[b].2, &**sb).unwrap_or(true) {
-                    return false;
+                    return Some(Contact::Itself(self.owner(placed[a].0), self.owner(placed[b].0)));
                 }
             }
         }
-        true
+        None
     }
+
+    fn owner(&self, index: usize) -> Owner {
+        let n = self.robot.links.len();
+        if index < n {
+            Owner::Link(index)
+        } else if index == n {
+            Owner::Tool
+        } else {
+            Owner::Held
+        }
+    }
+
+    /// `contact` in words, naming links and obstacles (`names`: a placed part's name by
+    /// instance).
+    pub fn describe(&self, contact: &Contact, names: &dyn Fn(usize) -> String) -> String {
+        let owner = |o: &Owner| match o {
+            Owner::Link(l) => format!("link `{}`", self.robot.links[*l].name),
+            Owner::Tool => "the tool".to_string(),
+            Owner::Held => "the part it holds".to_string(),
+        };
+        match contact {
+            Contact::Limit(k) => format!("joint `{}` is beyond its limits", self.robot.variables[*k].name),
+            Contact::Obstacle { owner: o, obstacle } => {
+                let what = match self.obstacles[*obstacle].instance {
+                    Some(instance) => format!("part `{}`", names(instance)),
+                    None => "the cell (its table or a fixture)".to_string(),
+                };
+                format!("{} hits {what}", owner(o))
+            }
+            Contact::Itself(a, b) => format!("{} hits {}", owner(a), owner(b)),
+        }
+    }
+}
+
+/// Who touches what when a configuration is not valid.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub enum Contact {
+    /// The variable is outside its limits.
+    Limit(usize),
+    /// `obstacle` indexes [`Scene::obstacles`].
+    Obstacle {
+        owner: Owner,
+        obstacle: usize,
+    },
+    Itself(Owner, Owner),
+}
+
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub enum Owner {
+    Link(usize),
+    Tool,
+    Held,
 }

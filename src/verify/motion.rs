@@ -57,16 +57,16 @@ pub fn verify(arm: &Arm, tasks: &[Task], motions: &Motions, resolution: f64) -> 
         if !reached {
             out.push(fail(format!("the trajectory of `{}` does not bring the tool to its place", task.name)));
         }
-        if !collision_free(arm, task, motion, resolution / FINER) {
-            out.push(fail(format!("the arm collides during the action of `{}`", task.name)));
+        if let Some(contact) = first_collision(arm, task, motion, resolution / FINER) {
+            out.push(fail(format!("the arm collides during the action of `{}`: {contact}", task.name)));
         }
     }
     out
 }
 
-/// Whether the trajectory, checked every `step` of joint-space distance between its
-/// points, keeps the arm clear of the world of its phase.
-pub fn collision_free(arm: &Arm, task: &Task, motion: &ActionMotion, step: f64) -> bool {
+/// The first collision of the trajectory, checked every `step` of joint-space distance
+/// between its points against the world of its phase, in words.
+pub fn first_collision(arm: &Arm, task: &Task, motion: &ActionMotion, step: f64) -> Option<String> {
     let before = task.scene(arm, false);
     let after = task.scene(arm, true);
     let no_held = Vec::new();
@@ -82,10 +82,11 @@ pub fn collision_free(arm: &Arm, task: &Task, motion: &ActionMotion, step: f64) 
         for s in 0..=n {
             let t = s as f64 / n as f64;
             let q: Vec<f64> = a.iter().zip(b).map(|(x, y)| x + (y - x) * t).collect();
-            if !scene.valid(&q, &task.tool, held) {
-                return false;
+            if let Some(contact) = scene.collision(&q, &task.tool, held) {
+                let names = |i: usize| task.part_names.get(i).cloned().unwrap_or_default();
+                return Some(scene.describe(&contact, &names));
             }
         }
     }
-    true
+    None
 }

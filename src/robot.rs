@@ -80,13 +80,8 @@ const CONTINUOUS_RANGE: f64 = std::f64::consts::PI;
 impl Robot {
     /// Loads `urdf`. Diagnostics name the file, the link and point at `span` (the `.asm`
     /// line that declared the robot).
-    pub fn load(
-        world: &dyn World,
-        urdf: &Path,
-        flange: &str,
-        package_paths: &[PathBuf],
-        span: Span,
-    ) -> Result<Robot, Vec<Diagnostic>> {
+    pub fn load(world: &dyn World, urdf: &Path, flange: &str, span: Span) -> Result<Robot, Vec<Diagnostic>> {
+        let package_paths = world.package_paths();
         let fail = |message: String, help: &str| {
             vec![Diagnostic::new(Code::BadUrdf, span, message).label("this robot").help(help.to_string())]
         };
@@ -98,7 +93,8 @@ impl Robot {
         })?;
         let index: HashMap<&str, usize> = parsed.links.iter().enumerate().map(|(i, l)| (l.name.as_str(), i)).collect();
         let mut diagnostics = Vec::new();
-        let mut meshes: HashMap<PathBuf, Option<SharedShape>> = HashMap::new();
+        // Keyed by file and scale: each file is read once per scale it is used at.
+        let mut meshes: HashMap<(PathBuf, [u64; 3]), Option<Vec<SharedShape>>> = HashMap::new();
         let mut links = Vec::with_capacity(parsed.links.len());
         for link in &parsed.links {
             let mut shapes = Vec::new();
@@ -130,8 +126,9 @@ impl Robot {
                                 None
                             }
                             Some(path) => {
-                                let hull = meshes.entry(path.clone()).or_insert_with(|| mesh_hull(world, &path, scale));
-                                if hull.is_none() {
+                                let key = (path.clone(), scale.map(f64::to_bits));
+                                let pieces = meshes.entry(key).or_insert_with(|| mesh_pieces(world, &path, scale));
+                                if pieces.is_none() {
                                     diagnostics.push(
                                         Diagnostic::new(
                                             Code::BadUrdf,
@@ -147,7 +144,10 @@ impl Robot {
                                         .help("collision meshes are binary or ASCII STL files"),
                                     );
                                 }
-                                hull.clone()
+                                for piece in pieces.iter().flatten() {
+                                    shapes.push((origin, piece.clone()));
+                                }
+                                None
                             }
                         }
                     }
@@ -293,6 +293,36 @@ impl Robot {
     }
 }
 
+/// The corners of a convex shape (a cylinder or ball as a fine polyhedron), in its frame.
+pub fn shape_points(shape: &SharedShape) -> Vec<Point3<f64>> {
+    if let Some(c) = shape.as_cuboid() {
+        let h = c.half_extents;
+        return (0..8)
+            .map(|i| {
+                let sign = |bit: usize| if i & bit == 0 { -1.0 } else { 1.0 };
+                Point3::new(sign(1) * h.x, sign(2) * h.y, sign(4) * h.z)
+            })
+            .collect();
+    }
+    if let Some(hull) = shape.as_convex_polyhedron() {
+        return hull.points().to_vec();
+    }
+    if let Some(c) = shape.as_cylinder() {
+        return c.to_trimesh(24).0;
+    }
+    if let Some(b) = shape.as_ball() {
+        return b.to_trimesh(12, 6).0;
+    }
+    let aabb = shape.compute_local_aabb();
+    let (lo, hi) = (aabb.mins, aabb.maxs);
+    (0..8)
+        .map(|i| {
+            let pick = |bit: usize, a: f64, b: f64| if i & bit == 0 { a } else { b };
+            Point3::new(pick(1, lo.x, hi.x), pick(2, lo.y, hi.y), pick(4, lo.z, hi.z))
+        })
+        .collect()
+}
+
 fn pose_of(p: &urdf_rs::Pose) -> Pose {
     Isometry3::from_parts(
         Translation3::new(p.xyz[0], p.xyz[1], p.xyz[2]),
@@ -300,12 +330,15 @@ fn pose_of(p: &urdf_rs::Pose) -> Pose {
     )
 }
 
-fn mesh_hull(world: &dyn World, path: &Path, scale: [f64; 3]) -> Option<SharedShape> {
+/// A mesh file as convex shapes covering it (see [`crate::mesh::convex_pieces`]).
+fn mesh_pieces(world: &dyn World, path: &Path, scale: [f64; 3]) -> Option<Vec<SharedShape>> {
     let bytes = world.read_bytes(path).ok()?;
     let points = crate::mesh::stl_points(&bytes).ok()?;
     let points: Vec<Point3<f64>> =
         points.iter().map(|p| Point3::new(p.x * scale[0], p.y * scale[1], p.z * scale[2])).collect();
-    SharedShape::convex_hull(&points)
+    let pieces: Vec<SharedShape> =
+        crate::mesh::convex_pieces(&points).iter().filter_map(|piece| SharedShape::convex_hull(piece)).collect();
+    (!pieces.is_empty()).then_some(pieces)
 }
 
 /// Where a URDF file reference points: `package://NAME/REST`, `file://PATH` or a path
@@ -348,7 +381,7 @@ mod tests {
 
     fn stdlib_arm() -> Robot {
         let path = crate::stdlib::module_path("robots").expect("std::robots").with_file_name("urdf/kr5_sixx.urdf");
-        Robot::load(&FsWorld, &path, "flange", &[], Span::new(crate::source::FileId(0), 0, 0))
+        Robot::load(&FsWorld, &path, "flange", Span::new(crate::source::FileId(0), 0, 0))
             .map_err(|d| format!("{d:?}"))
             .expect("loads")
     }
