@@ -33,6 +33,10 @@ struct Cli {
     /// ROS_PACKAGE_PATH, then the URDF's ancestor folders); may be given several times.
     #[arg(long, global = true, value_name = "DIR")]
     package_path: Vec<PathBuf>,
+    /// Neither read nor write the cache of slow results (robots' allowed-collision
+    /// matrices), kept in ASMC_CACHE_DIR, else XDG_CACHE_HOME/asmc or ~/.cache/asmc.
+    #[arg(long, global = true)]
+    no_cache: bool,
 }
 
 #[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
@@ -168,9 +172,14 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let hulls = cli.ldraw_shape == LdrawShape::Hull;
-    if cli.ldraw_library.is_some() || hulls || !cli.package_path.is_empty() {
-        let configured =
-            Configured { inner: FsWorld, library: cli.ldraw_library, hulls, package_paths: cli.package_path };
+    if cli.ldraw_library.is_some() || hulls || !cli.package_path.is_empty() || cli.no_cache {
+        let configured = Configured {
+            inner: FsWorld,
+            library: cli.ldraw_library,
+            hulls,
+            package_paths: cli.package_path,
+            no_cache: cli.no_cache,
+        };
         let _ = WORLD.set(Box::new(configured));
     }
     let code = match cli.command {
@@ -373,6 +382,7 @@ fn compile(file: &Path, output: Option<&Path>, options: &CompileOptions, format:
             } else {
                 None
             };
+            let robot_at = started.elapsed().as_secs_f64();
             let planned = driver::plan_for_arm(world, &mut checked, sequencer, relax, arm.as_ref());
             let Some(planned) = planned else {
                 report(&checked, &extra, format);
@@ -413,7 +423,12 @@ fn compile(file: &Path, output: Option<&Path>, options: &CompileOptions, format:
                 total
             );
             if let Some(path) = &options.timings {
-                let timings = serde_json::json!({ "check": checked_at, "sequence": sequenced_at, "total": total });
+                let timings = serde_json::json!({
+                    "check": checked_at,
+                    "robot": robot_at,
+                    "sequence": sequenced_at,
+                    "total": total,
+                });
                 if let Err(error) = std::fs::write(path, format!("{timings}\n")) {
                     eprintln!("error[{}]: cannot write {}: {error}", Code::Io.as_str(), path.display());
                     return EXIT_USAGE;

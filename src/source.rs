@@ -63,6 +63,31 @@ pub trait World {
     fn package_paths(&self) -> &[PathBuf] {
         &[]
     }
+
+    /// What an earlier run stored under `key` (a file name made of letters, digits and
+    /// `-`), if anything: results that are slow to compute and depend only on what the
+    /// key hashes, such as a robot's allowed-collision matrix. By default there is no cache.
+    fn cache_get(&self, _key: &str) -> Option<Vec<u8>> {
+        None
+    }
+
+    /// Stores `bytes` under `key` for later runs; failures are ignored (the result is
+    /// computed again next time).
+    fn cache_put(&self, _key: &str, _bytes: &[u8]) {}
+}
+
+/// The folder [`FsWorld`] caches in: `ASMC_CACHE_DIR` (empty: no cache), else
+/// `XDG_CACHE_HOME/asmc`, else `HOME/.cache/asmc`.
+pub fn cache_dir() -> Option<PathBuf> {
+    let var = |name: &str| std::env::var_os(name).map(PathBuf::from);
+    match var("ASMC_CACHE_DIR") {
+        Some(dir) if dir.as_os_str().is_empty() => None,
+        Some(dir) => Some(dir),
+        None => var("XDG_CACHE_HOME")
+            .filter(|d| d.is_absolute())
+            .map(|d| d.join("asmc"))
+            .or_else(|| var("HOME").filter(|d| d.is_absolute()).map(|d| d.join(".cache").join("asmc"))),
+    }
 }
 
 /// Another world with the command line's settings (`--ldraw-library`, `--ldraw-shape`,
@@ -73,11 +98,13 @@ pub struct Configured<W: World> {
     pub library: Option<PathBuf>,
     pub hulls: bool,
     pub package_paths: Vec<PathBuf>,
+    /// `--no-cache`: compute everything afresh and store nothing.
+    pub no_cache: bool,
 }
 
 impl<W: World> Configured<W> {
     pub fn new(inner: W) -> Configured<W> {
-        Configured { inner, library: None, hulls: false, package_paths: Vec::new() }
+        Configured { inner, library: None, hulls: false, package_paths: Vec::new(), no_cache: false }
     }
 }
 
@@ -96,6 +123,14 @@ impl<W: World> World for Configured<W> {
     }
     fn package_paths(&self) -> &[PathBuf] {
         &self.package_paths
+    }
+    fn cache_get(&self, key: &str) -> Option<Vec<u8>> {
+        if self.no_cache { None } else { self.inner.cache_get(key) }
+    }
+    fn cache_put(&self, key: &str, bytes: &[u8]) {
+        if !self.no_cache {
+            self.inner.cache_put(key, bytes);
+        }
     }
 }
 
@@ -116,6 +151,22 @@ impl World for FsWorld {
             return Ok(text.as_bytes().to_vec());
         }
         std::fs::read(path)
+    }
+
+    fn cache_get(&self, key: &str) -> Option<Vec<u8>> {
+        std::fs::read(cache_dir()?.join(key)).ok()
+    }
+
+    fn cache_put(&self, key: &str, bytes: &[u8]) {
+        let Some(dir) = cache_dir() else { return };
+        // Written aside and renamed, so a reader never sees half a file.
+        let aside = dir.join(format!("{key}.{}.tmp", std::process::id()));
+        let stored = std::fs::create_dir_all(&dir)
+            .and_then(|()| std::fs::write(&aside, bytes))
+            .and_then(|()| std::fs::rename(&aside, dir.join(key)));
+        if stored.is_err() {
+            let _ = std::fs::remove_file(&aside);
+        }
     }
 }
 

@@ -203,6 +203,59 @@ fn a_urdf_gripper_opens_its_jaw_to_each_opening() {
     assert!((opens[0].1 + 0.01).abs() < 1e-9, "{opens:?}");
 }
 
+/// The file system, with a cache in memory that counts what is stored.
+#[derive(Default)]
+struct MemoryCache {
+    store: std::sync::Mutex<std::collections::BTreeMap<String, Vec<u8>>>,
+    puts: std::sync::atomic::AtomicUsize,
+}
+
+impl asmc::source::World for MemoryCache {
+    fn read(&self, path: &Path) -> std::io::Result<String> {
+        FsWorld.read(path)
+    }
+    fn read_bytes(&self, path: &Path) -> std::io::Result<Vec<u8>> {
+        FsWorld.read_bytes(path)
+    }
+    fn cache_get(&self, key: &str) -> Option<Vec<u8>> {
+        self.store.lock().expect("lock").get(key).cloned()
+    }
+    fn cache_put(&self, key: &str, bytes: &[u8]) {
+        self.puts.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+        self.store.lock().expect("lock").insert(key.to_string(), bytes.to_vec());
+    }
+}
+
+#[test]
+fn the_allowed_collision_matrix_is_computed_once_and_cached() {
+    use std::sync::atomic::Ordering;
+    let world = MemoryCache::default();
+    let text = std::fs::read_to_string("examples/tower.asm").expect("example");
+    let load = |text: &str| {
+        let mut checked = driver::check_text(&world, Path::new("examples/tower.asm"), text.to_string());
+        assert!(driver::select_root(&mut checked, None).is_none());
+        driver::load_arm(&world, &mut checked).expect("the arm loads")
+    };
+    let first = load(&text);
+    assert_eq!(world.puts.load(Ordering::SeqCst), 1, "computed and stored");
+    let second = load(&text);
+    assert_eq!(world.puts.load(Ordering::SeqCst), 1, "read back, not computed again");
+    assert_eq!(first.allowed, second.allowed);
+    // A damaged entry is not trusted: the matrix is computed and stored again.
+    for bytes in world.store.lock().expect("lock").values_mut() {
+        bytes.truncate(bytes.len() / 2);
+        bytes.extend_from_slice(b"99 x\n");
+    }
+    let third = load(&text);
+    assert_eq!(world.puts.load(Ordering::SeqCst), 2);
+    assert_eq!(first.allowed, third.allowed);
+    // Another seed samples other configurations: another entry.
+    let reseeded = text.replace("seed: 7", "seed: 8");
+    assert_ne!(reseeded, text);
+    load(&reseeded);
+    assert_eq!(world.store.lock().expect("lock").len(), 2);
+}
+
 #[test]
 fn same_seed_same_trajectories() {
     let text = std::fs::read_to_string("examples/tower.asm").expect("example");

@@ -127,7 +127,7 @@ impl Arm {
             .map(|g| model.tool(model.grasp(*g).tool))
             .map(|t| attached_tool(t, t.kind.opening_max()))
             .unwrap_or_default();
-        let mut allowed = scene::allowed_collisions(&robot, &tool, ACM_SAMPLES, model.plan.motion.seed);
+        let mut allowed = scene::cached_allowed_collisions(world, &robot, &tool, ACM_SAMPLES, model.plan.motion.seed);
         let link = |name: &str| robot.links.iter().position(|l| l.name == name);
         for (a, b, allow) in &declared.collisions {
             if let (Some(a), Some(b)) = (link(a), link(b)) {

@@ -38,6 +38,102 @@ impl Body {
 /// Shapes carried at the flange (the tool, and the part it holds): `flange_T_shape`.
 pub type Attached = Vec<(Pose, SharedShape)>;
 
+/// [`allowed_collisions`], kept in the world's cache under a hash of everything it
+/// depends on (the robot's joints, limits and shapes, the tool's shapes, the samples and
+/// the seed): computing it is most of the time it takes to load a robot.
+pub fn cached_allowed_collisions(
+    world: &dyn crate::source::World,
+    robot: &Robot,
+    tool: &Attached,
+    samples: usize,
+    seed: u64,
+) -> HashSet<(usize, usize)> {
+    let key = acm_key(robot, tool, samples, seed);
+    if let Some(pairs) = world.cache_get(&key).and_then(|bytes| parse_acm(&bytes, &key, robot.links.len())) {
+        return pairs;
+    }
+    let allowed = allowed_collisions(robot, tool, samples, seed);
+    let mut sorted: Vec<&(usize, usize)> = allowed.iter().collect();
+    sorted.sort();
+    let mut text = format!("{ACM_HEADER}\n{key}\n");
+    for (a, b) in sorted {
+        text.push_str(&format!("{a} {b}\n"));
+    }
+    world.cache_put(&key, text.as_bytes());
+    allowed
+}
+
+const ACM_HEADER: &str = "asmc allowed-collision matrix 1";
+
+/// The cache key of a robot's allowed-collision matrix: FNV-1a over the bits of every
+/// number it depends on (a hash that is the same on every machine and Rust version).
+fn acm_key(robot: &Robot, tool: &Attached, samples: usize, seed: u64) -> String {
+    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut eat = |word: u64| {
+        for byte in word.to_le_bytes() {
+            hash ^= u64::from(byte);
+            hash = hash.wrapping_mul(0x0100_0000_01b3);
+        }
+    };
+    let eat_pose = |eat: &mut dyn FnMut(u64), pose: &Pose| {
+        for v in pose.translation.vector.iter().chain(pose.rotation.coords.iter()) {
+            eat(v.to_bits());
+        }
+    };
+    eat(samples as u64);
+    eat(seed);
+    eat(robot.flange as u64);
+    for v in &robot.variables {
+        eat(v.lower.to_bits());
+        eat(v.upper.to_bits());
+    }
+    for j in &robot.joints {
+        eat(j.parent as u64);
+        eat(j.child as u64);
+        eat(j.kind as u64);
+        eat_pose(&mut eat, &j.origin);
+        for v in j.axis.iter() {
+            eat(v.to_bits());
+        }
+        match j.drive {
+            super::robot::Drive::None => eat(0),
+            super::robot::Drive::Variable(v) => eat(1 + v as u64),
+            super::robot::Drive::Mimic { variable, multiplier, offset } => {
+                eat(1_000_000 + variable as u64);
+                eat(multiplier.to_bits());
+                eat(offset.to_bits());
+            }
+        }
+    }
+    let shapes = robot.links.iter().enumerate().flat_map(|(l, link)| link.shapes.iter().map(move |s| (l, s)));
+    for (owner, (pose, shape)) in shapes.chain(tool.iter().map(|s| (usize::MAX, s))) {
+        eat(owner as u64);
+        eat_pose(&mut eat, pose);
+        for p in super::robot::shape_points(shape) {
+            for v in p.iter() {
+                eat(v.to_bits());
+            }
+        }
+    }
+    format!("acm-{hash:016x}")
+}
+
+/// A cached matrix, if it is one for `key` over `links` links (and the tool).
+fn parse_acm(bytes: &[u8], key: &str, links: usize) -> Option<HashSet<(usize, usize)>> {
+    let text = std::str::from_utf8(bytes).ok()?;
+    let mut lines = text.lines();
+    if lines.next()? != ACM_HEADER || lines.next()? != key {
+        return None;
+    }
+    lines
+        .map(|line| {
+            let (a, b) = line.split_once(' ')?;
+            let (a, b): (usize, usize) = (a.parse().ok()?, b.parse().ok()?);
+            (a < b && b <= links).then_some((a, b))
+        })
+        .collect()
+}
+
 /// Link pairs never checked against each other: joined by a joint, or found always (or
 /// never) in collision over random configurations, as MoveIt's setup assistant does. The
 /// pseudo-link `links.len()` is the tool.
