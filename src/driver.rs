@@ -257,15 +257,15 @@ fn dropped_grasps(model: &crate::model::Model, geometry: &crate::geometry::Geome
                 }
                 let why = match reason {
                     crate::geometry::Dropped::TooWide { opening, .. } => {
-                        format!("they are too wide for its {:.1} mm opening", opening * 1e3)
+                        format!("{{they}} {{are}} too wide for its {:.1} mm opening", opening * 1e3)
                     }
-                    crate::geometry::Dropped::AbovePart { .. } => "its contact height is above them".to_string(),
+                    crate::geometry::Dropped::AbovePart { .. } => "its contact height is above {them}".to_string(),
                     crate::geometry::Dropped::HitsObstacle { name } => format!("the tool hits {name}"),
                     crate::geometry::Dropped::Unreachable { beyond } if *beyond > 0.0 => {
-                        format!("they lie up to {:.0} mm beyond the arm's reach", beyond * 1e3)
+                        format!("{{they}} {{lie}} up to {:.0} mm beyond the arm's reach", beyond * 1e3)
                     }
                     crate::geometry::Dropped::Unreachable { .. } => {
-                        "the arm reaches them only through a collision".to_string()
+                        "the arm reaches {them} only through a collision".to_string()
                     }
                 };
                 let key = (geo.assembly, *grasp, why);
@@ -282,6 +282,11 @@ fn dropped_grasps(model: &crate::model::Model, geometry: &crate::geometry::Geome
             let asm = model.assembly(assembly);
             let count = parts.len();
             let noun = if count == 1 { "part" } else { "parts" };
+            let words: [(&str, &str, &str); 4] =
+                [("{they}", "it", "they"), ("{them}", "it", "them"), ("{are}", "is", "are"), ("{lie}", "lies", "lie")];
+            let why = words
+                .iter()
+                .fold(why, |why, (token, one, many)| why.replace(token, if count == 1 { one } else { many }));
             let mut d = Diagnostic::new(
                 Code::GraspDropped,
                 asm.instances[parts[0]].span,

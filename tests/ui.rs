@@ -105,12 +105,8 @@ fn ui_snapshots() {
         failures.join("\n")
     );
     assert!(inputs.len() >= 25, "only {} UI inputs", inputs.len());
-    // Every code the checker can produce has a UI test; E0601 is the CLI's own, and
-    // E0804 (no motion within the timeout) depends on time: src/motion/rrt.rs tests it.
-    let missing: Vec<&str> = Code::ALL
-        .iter()
-        .filter(|c| **c != Code::Io && **c != Code::NoMotion && !seen.contains(c))
-        .map(|c| c.as_str())
-        .collect();
+    // Every code the checker can produce has a UI test; E0601 is the CLI's own (tests/cli.rs).
+    let missing: Vec<&str> =
+        Code::ALL.iter().filter(|c| **c != Code::Io && !seen.contains(c)).map(|c| c.as_str()).collect();
     assert!(missing.is_empty(), "no UI test produces {missing:?}");
 }

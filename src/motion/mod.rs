@@ -528,17 +528,23 @@ fn plan_action(
     let to_pick = free(&key.start, &key.pick_above, &Vec::new(), &mut rng, &mut counts);
     let transfer =
         free(key.descend_pick.first().unwrap_or(&key.pick_above), &key.place_above, &task.held, &mut rng, &mut counts);
-    let (Some(to_pick), Some(transfer)) = (to_pick, transfer) else {
+    let (Some(to_pick), Some(transfer)) = (&to_pick, &transfer) else {
+        let leg = if to_pick.is_none() {
+            "from where the arm was to above the part"
+        } else {
+            "from where the part is picked up to above its place"
+        };
         return Err(Diagnostic::new(
             Code::NoMotion,
             task.span,
-            format!("no collision-free motion found for `{}` within {:.1} s", task.name, timeout.as_secs_f64()),
+            format!("no collision-free motion found for `{}` {leg} within {:.1} s", task.name, timeout.as_secs_f64()),
         )
         .label("while planning this part's action")
         .help(
             "raise the `timeout` of `motion rrt_connect(...)` in the plan, or give the arm more room around this part",
         ));
     };
+    let (to_pick, transfer) = (to_pick.clone(), transfer.clone());
     let mut points = Vec::new();
     let mut phases = Vec::new();
     let mut t = 0.0;
