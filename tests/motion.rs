@@ -256,6 +256,65 @@ fn the_allowed_collision_matrix_is_computed_once_and_cached() {
     assert_eq!(world.store.lock().expect("lock").len(), 2);
 }
 
+/// The motion verifier on the tower's trajectories, each damaged in one way.
+#[test]
+fn the_motion_verifier_rejects_damaged_trajectories() {
+    use asmc::motion::Phase;
+    let text = std::fs::read_to_string("examples/tower.asm").expect("example");
+    let mut checked = driver::check_text(&FsWorld, Path::new("examples/tower.asm"), text);
+    assert!(driver::select_root(&mut checked, None).is_none());
+    let arm = driver::load_arm(&FsWorld, &mut checked).expect("the arm loads");
+    let planned = driver::plan_for_arm(&FsWorld, &mut checked, None, false, Some(&arm)).expect("sequenced");
+    let motions = driver::plan_motion(&mut checked, &planned, &arm, &|| {}).expect("motion");
+    let model = &checked.model;
+    let tasks = asmc::motion::tasks(model, &planned.analyzed.geometry, &planned.sequence);
+    let resolution = asmc::motion::resolution(&arm.robot, &model.plan.motion);
+    let verify = |m: &asmc::motion::Motions| -> Vec<String> {
+        asmc::verify::motion::verify(&arm, &tasks, m, resolution).into_iter().map(|d| d.message).collect()
+    };
+    assert!(verify(&motions).is_empty(), "the planned motions pass");
+    let damaged = |change: &dyn Fn(&mut asmc::motion::ActionMotion)| {
+        let mut copy = asmc::motion::Motions {
+            joint_names: motions.joint_names.clone(),
+            actions: motions
+                .actions
+                .iter()
+                .map(|a| asmc::motion::ActionMotion {
+                    points: a.points.clone(),
+                    phases: a.phases.clone(),
+                    place_index: a.place_index,
+                    iterations: a.iterations,
+                    collision_checks: a.collision_checks,
+                })
+                .collect(),
+        };
+        change(&mut copy.actions[1]);
+        verify(&copy)
+    };
+    let says = |messages: Vec<String>, what: &str| {
+        assert!(messages.iter().any(|m| m.contains(what)), "expected \"{what}\" in {messages:?}");
+    };
+    says(damaged(&|a| a.points[3].time = a.points[2].time), "goes back in time");
+    says(damaged(&|a| a.points[2].velocities[0] = 100.0), "exceeds the limits of joint");
+    says(damaged(&|a| a.points[0].positions[1] += 0.1), "does not start where the last one ended");
+    // Down through the table: the shoulder pitched far forward halfway through the transfer.
+    says(
+        damaged(&|a| {
+            let i = a.place_index - 3;
+            a.points[i].positions[1] = 1.5;
+        }),
+        "collides",
+    );
+    says(
+        damaged(&|a| {
+            let close = a.phases.iter_mut().find(|(_, p)| *p == Phase::Holding).expect("holding");
+            close.0 += 1;
+        }),
+        "does not close at rest at the pick",
+    );
+    says(damaged(&|a| a.place_index -= 1), "does not bring the tool to its place");
+}
+
 #[test]
 fn same_seed_same_trajectories() {
     let text = std::fs::read_to_string("examples/tower.asm").expect("example");

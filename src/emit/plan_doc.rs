@@ -74,6 +74,18 @@ pub struct ActionDoc {
 pub struct TrajectoryDoc {
     pub joint_names: Vec<String>,
     pub points: Vec<TrajectoryPointDoc>,
+    /// When the gripper closes on the part and opens again, at points of `points`.
+    #[serde(default)]
+    pub gripper: Vec<GripperEventDoc>,
+}
+
+#[derive(Serialize, Deserialize)]
+pub struct GripperEventDoc {
+    /// Index into `points`: the arm is at rest there.
+    pub point: usize,
+    pub time_from_start: f64,
+    /// `"close"` (grasp the part) or `"open"` (release it).
+    pub command: String,
 }
 
 #[derive(Serialize, Deserialize)]
@@ -104,6 +116,19 @@ pub fn add_motions(doc: &mut PlanDoc, motions: &crate::motion::Motions) {
                     positions: p.positions.iter().map(|v| round(*v)).collect(),
                     velocities: p.velocities.iter().map(|v| round(*v)).collect(),
                     time_from_start: round(p.time),
+                })
+                .collect(),
+            gripper: motion
+                .phases
+                .iter()
+                .filter_map(|(at, phase)| {
+                    let command = match phase {
+                        crate::motion::Phase::Empty => return None,
+                        crate::motion::Phase::Holding => "close",
+                        crate::motion::Phase::Released => "open",
+                    };
+                    let time_from_start = round(motion.points.get(*at).map_or(0.0, |p| p.time));
+                    Some(GripperEventDoc { point: *at, time_from_start, command: command.to_string() })
                 })
                 .collect(),
         });

@@ -57,6 +57,21 @@ pub fn verify(arm: &Arm, tasks: &[Task], motions: &Motions, resolution: f64) -> 
         if !reached {
             out.push(fail(format!("the trajectory of `{}` does not bring the tool to its place", task.name)));
         }
+        // The gripper closes at rest at the pick, and opens at rest at the place.
+        let starts = |phase: Phase| motion.phases.iter().find(|(_, p)| *p == phase).map(|(at, _)| *at);
+        let at_rest_at = |index: Option<usize>, target: &crate::model::Pose| {
+            index.and_then(|i| motion.points.get(i)).is_some_and(|p| {
+                let tcp = arm.base * robot.flange_pose(&p.positions) * task.flange_t_tcp;
+                p.velocities.iter().all(|v| v.abs() <= SLACK)
+                    && (tcp.translation.vector - target.translation.vector).norm() < PLACE_TOLERANCE
+            })
+        };
+        if !at_rest_at(starts(Phase::Holding), &task.pick) {
+            out.push(fail(format!("the gripper of `{}` does not close at rest at the pick", task.name)));
+        }
+        if starts(Phase::Released) != Some(motion.place_index) || !at_rest_at(starts(Phase::Released), &task.place) {
+            out.push(fail(format!("the gripper of `{}` does not open at rest at the place", task.name)));
+        }
         if let Some(contact) = first_collision(arm, task, motion, resolution / FINER) {
             out.push(fail(format!("the arm collides during the action of `{}`: {contact}", task.name)));
         }
