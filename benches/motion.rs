@@ -11,11 +11,46 @@ use asmc::driver;
 use asmc::motion::{self, ik, rng::Rng, rrt};
 use asmc::source::FsWorld;
 
+#[path = "../tests/support/real_cell.rs"]
+mod real_cell;
+
 fn tower() -> driver::Checked {
     let path = Path::new("examples/tower.asm");
-    let mut checked = driver::check_text(&FsWorld, path, std::fs::read_to_string(path).expect("the example"));
+    checked(path, std::fs::read_to_string(path).expect("the example"))
+}
+
+fn checked(path: &Path, text: String) -> driver::Checked {
+    let mut checked = driver::check_text(&FsWorld, path, text);
     assert!(driver::select_root(&mut checked, None).is_none());
     checked
+}
+
+/// The real KR5 with the real PG70 (meshes as convex pieces): one collision check with
+/// the tower in place, and the whole compile with motion. Skipped without ../shared.
+fn real_arm_bench(c: &mut Criterion) {
+    let Some(dir) = real_cell::shared_urdf() else { return };
+    let text = real_cell::real_tower(&dir);
+    let path = Path::new("real_tower.asm");
+    let mut model = checked(path, text.clone());
+    let arm = driver::load_arm(&FsWorld, &mut model).expect("the arm");
+    let planned = driver::plan_for_arm(&FsWorld, &mut model, None, false, Some(&arm)).expect("sequenced");
+    let motions = driver::plan_motion(&mut model, &planned, &arm, &|| {}).expect("motion");
+    let tasks = motion::tasks(&model.model, &planned.analyzed.geometry, &planned.sequence);
+    let (task, last) = (tasks.last().expect("tasks"), motions.actions.last().expect("actions"));
+    let scene = task.scene(&arm, false);
+    let at_place = &last.points[last.place_index].positions;
+    let mut group = c.benchmark_group("motion (real KR5 and PG70)");
+    group.bench_function("collision check", |b| b.iter(|| scene.valid(at_place, &task.tool, &task.held)));
+    group.sample_size(10);
+    group.bench_function("compile tower with motion", |b| {
+        b.iter(|| {
+            let mut model = checked(path, text.clone());
+            let arm = driver::load_arm(&FsWorld, &mut model).expect("the arm");
+            let planned = driver::plan_for_arm(&FsWorld, &mut model, None, false, Some(&arm)).expect("sequenced");
+            driver::plan_motion(&mut model, &planned, &arm, &|| {}).expect("motion")
+        })
+    });
+    group.finish();
 }
 
 fn motion_bench(c: &mut Criterion) {
@@ -63,5 +98,5 @@ fn motion_bench(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, motion_bench);
+criterion_group!(benches, motion_bench, real_arm_bench);
 criterion_main!(benches);

@@ -3,7 +3,7 @@
 //! folder is absent — a user's own clone; CI always has it), the tower planned with the
 //! real arm, verified trajectories, and the same output for the same seed.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use proptest::prelude::*;
 
@@ -11,20 +11,14 @@ use asmc::driver::{self, Checked};
 use asmc::motion::robot::Robot;
 use asmc::source::{FileId, FsWorld, Span};
 
+#[path = "support/real_cell.rs"]
+mod real_cell;
+use real_cell::{real_tower, shared_urdf};
+
 fn stdlib_arm() -> Robot {
     let path = asmc::stdlib::module_path("robots").expect("std::robots").with_file_name("urdf/kr5_sixx.urdf");
     Robot::load(&FsWorld, &path, "flange", Span::new(FileId(0), 0, 0))
         .unwrap_or_else(|d| panic!("the stdlib arm loads: {d:?}"))
-}
-
-fn shared_urdf() -> Option<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/urdf");
-    if dir.is_dir() {
-        Some(dir)
-    } else {
-        eprintln!("skipped: ../shared/data/urdf is absent");
-        None
-    }
 }
 
 #[test]
@@ -101,28 +95,6 @@ fn a_missing_mesh_names_the_link_and_the_file() {
     assert_eq!(errors.len(), 1);
     assert!(errors[0].message.contains("link `tip`") && errors[0].message.contains("tip.stl"), "{}", errors[0].message);
     assert_eq!(errors[0].code.as_str(), "E0512");
-}
-
-/// The tower example, in a cell with the real KR5 and the real PG70 from ../shared: the
-/// gripper's URDF (approach +x, fingers closing along y) turned onto the tool frame
-/// (approach +z, closing along x), mounted on the arm's `palm` link (whose +x points out
-/// of the flange, 28 mm beyond the link's origin).
-fn real_tower(dir: &Path) -> String {
-    let tower = std::fs::read_to_string("examples/tower.asm").expect("example");
-    let body = &tower[tower.find("assembly tower").expect("assembly")..];
-    let urdf = dir.join("kr5sixx_r650wp/kr5sixx_r650wp_description/robots/kr5sixx_r650wp_description.URDF");
-    let gripper = dir.join("schunk_pg70/schunk_pg70_description/robots/schunk_pg70_description.URDF");
-    format!(
-        "use std::lego::{{plate_6x6, brick_2x2, brick_2x4, brick_1x2}}\n\n\
-         robot kr5_real {{\n    urdf \"{}\"\n    flange \"palm\"\n    home [0 deg, 0 deg, 0 deg, 0 deg, 90 deg, 0 deg]\n}}\n\n\
-         tool pg70_on_palm: parallel_gripper {{\n    urdf \"{}\" rot (-90 deg, -90 deg, 0)\n    jaw \"gripper_a\", closes\n    opening 0 mm .. 58.2 mm\n    length 186 mm\n    mount at (28 mm, 0, 0) rot (0, 90 deg, 0)\n}}\n\n\
-         grasp pinch_x: pinch(x) {{\n    tool pg70_on_palm\n    contact 50 %\n    approach -z\n    distance 20 mm\n    clearance 1 mm\n    cost 1\n}}\n\n\
-         grasp pinch_y: pinch(y) {{\n    tool pg70_on_palm\n    contact 50 %\n    approach -z\n    distance 20 mm\n    clearance 1 mm\n    cost 1\n}}\n\n\
-         grasp top: top {{\n    tool pg70_on_palm\n    contact 100 %\n    approach -z\n    distance 20 mm\n    cost 10\n    fallback\n}}\n\n\
-         cell bench {{\n    robot kr5_real at (0, 0, 0)\n    grasps pinch_x, pinch_y, top\n    table box(800 mm, 800 mm, 20 mm) at (300 mm, 0, -10 mm)\n    feeder at (250 mm, -300 mm, 0)\n}}\n\n{body}",
-        urdf.display(),
-        gripper.display()
-    )
 }
 
 fn compile_with_motion(path: &Path, text: String) -> (Checked, Option<asmc::motion::Motions>) {
