@@ -261,11 +261,14 @@ fn dropped_grasps(model: &crate::model::Model, geometry: &crate::geometry::Geome
                     }
                     crate::geometry::Dropped::AbovePart { .. } => "its contact height is above {them}".to_string(),
                     crate::geometry::Dropped::HitsObstacle { name } => format!("the tool hits {name}"),
-                    crate::geometry::Dropped::Unreachable { beyond } if *beyond > 0.0 => {
+                    crate::geometry::Dropped::Unreachable { beyond, .. } if *beyond > 0.0 => {
                         format!("{{they}} {{lie}} up to {:.0} mm beyond the arm's reach", beyond * 1e3)
                     }
-                    crate::geometry::Dropped::Unreachable { .. } => {
-                        "the arm reaches {them} only through a collision".to_string()
+                    crate::geometry::Dropped::Unreachable { hit: Some(hit), .. } => {
+                        format!("the arm reaches {{them}} only through a collision ({hit})")
+                    }
+                    crate::geometry::Dropped::Unreachable { hit: None, .. } => {
+                        "inverse kinematics finds no arm pose that reaches {them}".to_string()
                     }
                 };
                 let key = (geo.assembly, *grasp, why);

@@ -72,10 +72,11 @@ pub fn describe_dropped(reason: &Dropped) -> String {
             format!("holds parts {:.1} mm up; the part is {:.1} mm high", contact * 1e3, height * 1e3)
         }
         Dropped::HitsObstacle { name } => format!("the tool hits {name}"),
-        Dropped::Unreachable { beyond } if *beyond > 0.0 => {
+        Dropped::Unreachable { beyond, .. } if *beyond > 0.0 => {
             format!("is {:.0} mm beyond the arm's reach", beyond * 1e3)
         }
-        Dropped::Unreachable { .. } => "no collision-free arm pose reaches it".to_string(),
+        Dropped::Unreachable { hit: Some(hit), .. } => format!("no collision-free arm pose reaches it ({hit})"),
+        Dropped::Unreachable { hit: None, .. } => "inverse kinematics finds no arm pose that reaches it".to_string(),
     }
 }
 

@@ -91,8 +91,9 @@ pub enum Dropped {
     /// The tool's volume hits a fixture of the cell or the build surface.
     HitsObstacle { name: String },
     /// No collision-free arm configuration puts the tool there; `beyond` is how far the
-    /// place lies outside the arm's reach (0 when within it).
-    Unreachable { beyond: f64 },
+    /// place lies outside the arm's reach (0 when within it), `hit` what the arm hits in a
+    /// pose that reaches it (if one does).
+    Unreachable { beyond: f64, hit: Option<String> },
 }
 
 /// One way to hold a part, with the space the tool sweeps.

@@ -175,8 +175,13 @@ fn cell_obstacles(geometry: &Geometry, root: AssemblyId, cell_t_root: &Pose) -> 
         .map(|g| g.obstacles.iter())
         .into_iter()
         .flatten()
-        .flat_map(|(_, volume)| volume.primitives.iter())
-        .map(|p| Body::new(cell_t_root * p.pose, p.shape.clone()))
+        .flat_map(|(name, volume)| {
+            let name: std::sync::Arc<str> = name.as_str().into();
+            volume
+                .primitives
+                .iter()
+                .map(move |p| Body::new(cell_t_root * p.pose, p.shape.clone()).of_obstacle(name.clone()))
+        })
         .collect()
 }
 
@@ -326,29 +331,38 @@ pub fn plan(
         let solve = |tcp: &Pose, seed: &[f64], scene: &Scene, held: &Attached, rng: &mut Rng| {
             ik::solve_near(robot, &target(tcp), seed, &[&arm.home], 24, rng, &mut |q| scene.valid(q, &task.tool, held))
         };
-        let result = (|| -> Result<Keys, String> {
+        let names = |i: usize| task.part_names.get(i).cloned().unwrap_or_default();
+        // What the arm hits at `q` in `scene`, in words (for the diagnostic).
+        let hit = |q: &[f64], scene: &Scene, held: &Attached| {
+            scene.collision(q, &task.tool, held).map(|c| scene.describe(&c, &names))
+        };
+        // Why no collision-free pose puts the tool at `tcp`: what a pose that ignores
+        // collisions hits.
+        let blocked = |tcp: &Pose, seed: &[f64], scene: &Scene, held: &Attached, rng: &mut Rng| {
+            ik::solve_near(robot, &target(tcp), seed, &[&arm.home], 24, rng, &mut |_| true)
+                .and_then(|q| hit(&q, scene, held))
+        };
+        let result = (|| -> Result<Keys, (&'static str, Option<String>)> {
             let pick_above =
-                solve(&task.pick_above, &previous, &scene_before, &no_held, &mut rng).ok_or("above the feeder")?;
+                solve(&task.pick_above, &previous, &scene_before, &no_held, &mut rng).ok_or_else(|| {
+                    ("above the feeder", blocked(&task.pick_above, &previous, &scene_before, &no_held, &mut rng))
+                })?;
             let descend_pick = cartesian(robot, &task.pick_above, &task.pick, &pick_above, &target, &mut |q| {
                 scene_before.valid(q, &task.tool, &no_held)
             })
-            .ok_or("down to the part at the feeder")?;
-            let place_above = solve(
-                &task.place_above,
-                descend_pick.first().unwrap_or(&pick_above),
-                &scene_before,
-                &task.held,
-                &mut rng,
-            )
-            .ok_or("above its place")?;
+            .map_err(|q| ("down to the part at the feeder", q.and_then(|q| hit(&q, &scene_before, &no_held))))?;
+            let from = descend_pick.first().unwrap_or(&pick_above).clone();
+            let place_above =
+                solve(&task.place_above, &from, &scene_before, &task.held, &mut rng).ok_or_else(|| {
+                    ("above its place", blocked(&task.place_above, &from, &scene_before, &task.held, &mut rng))
+                })?;
             let descend_place = cartesian(robot, &task.place_above, &task.place, &place_above, &target, &mut |q| {
                 scene_before.valid(q, &task.tool, &task.held)
             })
-            .ok_or("straight down into its place")?;
+            .map_err(|q| ("straight down into its place", q.and_then(|q| hit(&q, &scene_before, &task.held))))?;
             // Back up along the approach with the fingers open: the part is now placed.
-            let clear = descend_place.iter().rev().skip(1).all(|q| scene_after.valid(q, &task.tool, &no_held));
-            if !clear {
-                return Err("back up from its place".to_string());
+            if let Some(q) = descend_place.iter().rev().skip(1).find(|q| !scene_after.valid(q, &task.tool, &no_held)) {
+                return Err(("back up from its place", hit(q, &scene_after, &no_held)));
             }
             Ok(Keys { start: previous.clone(), pick_above, descend_pick, descend_place, place_above })
         })();
@@ -358,8 +372,8 @@ pub fn plan(
                 previous = found.place_above.clone();
                 keys.push(found);
             }
-            Err(what) => {
-                errors.push(unreachable(arm, task, &what));
+            Err((what, contact)) => {
+                errors.push(unreachable(arm, task, what, contact));
                 break;
             }
         }
@@ -452,41 +466,55 @@ fn cartesian(
     start: &[f64],
     target: &dyn Fn(&Pose) -> Pose,
     valid: &mut dyn FnMut(&[f64]) -> bool,
-) -> Option<Vec<Vec<f64>>> {
+) -> Result<Vec<Vec<f64>>, Option<Vec<f64>>> {
     let length = (to.translation.vector - from.translation.vector).norm();
     let steps = (length / CARTESIAN_STEP).ceil().max(1.0) as usize;
     let mut path = vec![start.to_vec()];
     for s in 1..=steps {
         let pose = from.lerp_slerp(to, s as f64 / steps as f64);
         let last = path.last().expect("a start");
-        let q = ik::solve_from(robot, &target(&pose), last)?;
+        let q = ik::solve_from(robot, &target(&pose), last).ok_or(None)?;
         // A step of a few millimetres moves no joint far; a big change is a flip.
-        if ik::distance(&q, last) > 0.5 || !valid(&q) {
-            return None;
+        if ik::distance(&q, last) > 0.5 {
+            return Err(None);
+        }
+        if !valid(&q) {
+            return Err(Some(q));
         }
         path.push(q);
     }
-    Some(path)
+    Ok(path)
 }
 
-fn unreachable(arm: &Arm, task: &Task, what: &str) -> Diagnostic {
+fn unreachable(arm: &Arm, task: &Task, what: &str, contact: Option<String>) -> Diagnostic {
     let base = arm.base.translation.vector;
     let reach = reach_of(&arm.robot) + arm.tool_length;
     let at_feeder = what.contains("feeder");
     let target = if at_feeder { task.pick } else { task.place }.translation.vector;
     let distance = (target - base).norm() - reach;
-    let how = if distance > 0.0 {
-        format!("it is {:.0} mm beyond the arm's reach", distance * 1e3)
-    } else {
-        "no collision-free arm pose reaches it".to_string()
+    let blocked = distance <= 0.0 && contact.is_some();
+    let how = match contact {
+        _ if distance > 0.0 => format!("it is {:.0} mm beyond the arm's reach", distance * 1e3),
+        Some(contact) => format!("no collision-free arm pose reaches it ({contact})"),
+        None => "inverse kinematics finds no arm pose that reaches it".to_string(),
+    };
+    let help = match (blocked, at_feeder) {
+        (true, true) => {
+            "clear the space above the cell's `feeder` (or the build fixture, halfway between the feeder and the assembly), or move the feeder"
+        }
+        (true, false) => {
+            "clear the space above the part's place, or move the assembly (`assembly ... in CELL at (...)`)"
+        }
+        (false, true) => {
+            "move the cell's `feeder` (or the build fixture, halfway between the feeder and the assembly) within the arm's reach"
+        }
+        (false, false) => {
+            "move the assembly closer to the robot, or the robot closer to it (`robot ... at (...)` in the cell)"
+        }
     };
     Diagnostic::new(Code::Unreachable, task.span, format!("the arm cannot reach `{}` {what}: {how}", task.name))
         .label("this part")
-        .help(if at_feeder {
-            "move the cell's `feeder` (or the build fixture, halfway between the feeder and the assembly) within the arm's reach"
-        } else {
-            "move the assembly closer to the robot, or the robot closer to it (`robot ... at (...)` in the cell)"
-        })
+        .help(help)
 }
 
 /// The farthest the flange gets from the base over sampled configurations.
@@ -599,18 +627,23 @@ pub fn drop_unreachable(arm: &Arm, model: &Model, geometry: &mut Geometry) {
             let dir = cell_t_root.rotation * option.approach;
             let d = grasp.distance.max(0.01);
             let above = Isometry3::translation(-dir.x * d, -dir.y * d, -dir.z * d) * place;
-            let reaches = |tcp: &Pose, rng: &mut Rng| {
+            let solve = |tcp: &Pose, rng: &mut Rng, valid: &mut dyn FnMut(&[f64]) -> bool| {
                 let target = to_base * tcp * tool.flange_t_tcp.inverse();
-                ik::solve_near(&arm.robot, &target, &arm.home, &[], 12, rng, &mut |q| {
-                    scene.valid(q, &attached, &Vec::new())
-                })
-                .is_some()
+                ik::solve_near(&arm.robot, &target, &arm.home, &[], 12, rng, valid)
             };
-            if reaches(&place, &mut rng) && reaches(&above, &mut rng) {
-                kept.push(option);
-            } else {
-                let beyond = ((place.translation.vector - arm.base.translation.vector).norm() - reach).max(0.0);
-                part.dropped.push((option.grasp, crate::geometry::Dropped::Unreachable { beyond }));
+            let mut valid = |q: &[f64]| scene.valid(q, &attached, &Vec::new());
+            let missed = [place, above].into_iter().find(|tcp| solve(tcp, &mut rng, &mut valid).is_none());
+            match missed {
+                None => kept.push(option),
+                Some(tcp) => {
+                    let beyond = ((place.translation.vector - arm.base.translation.vector).norm() - reach).max(0.0);
+                    // What the arm hits where it would hold the tool ignoring collisions.
+                    let hit = solve(&tcp, &mut rng, &mut |_| true).and_then(|q| {
+                        let contact = scene.collision(&q, &attached, &Vec::new())?;
+                        Some(scene.describe(&contact, &|_| String::new()))
+                    });
+                    part.dropped.push((option.grasp, crate::geometry::Dropped::Unreachable { beyond, hit }));
+                }
             }
         }
         part.grasps = kept;

@@ -21,12 +21,19 @@ pub struct Body {
     pub aabb: Aabb,
     /// The part instance it belongs to, if any.
     pub instance: Option<usize>,
+    /// The cell obstacle it belongs to (`table`, a fixture's name), if any.
+    pub obstacle: Option<std::sync::Arc<str>>,
 }
 
 impl Body {
     pub fn new(pose: Pose, shape: SharedShape) -> Body {
         let aabb = shape.compute_aabb(&pose);
-        Body { pose, shape, aabb, instance: None }
+        Body { pose, shape, aabb, instance: None, obstacle: None }
+    }
+
+    pub fn of_obstacle(mut self, name: std::sync::Arc<str>) -> Body {
+        self.obstacle = Some(name);
+        self
     }
 
     pub fn of_instance(mut self, instance: usize) -> Body {
@@ -351,9 +358,11 @@ impl<'a> Scene<'a> {
         match contact {
             Contact::Limit(k) => format!("joint `{}` is beyond its limits", self.robot.variables[*k].name),
             Contact::Obstacle { owner: o, obstacle } => {
-                let what = match self.obstacles[*obstacle].instance {
-                    Some(instance) => format!("part `{}`", names(instance)),
-                    None => "the cell (its table or a fixture)".to_string(),
+                let body = &self.obstacles[*obstacle];
+                let what = match (body.instance, &body.obstacle) {
+                    (Some(instance), _) => format!("part `{}`", names(instance)),
+                    (None, Some(name)) => format!("`{name}` of the cell"),
+                    (None, None) => "the cell".to_string(),
                 };
                 format!("{} hits {what}", owner(o))
             }
