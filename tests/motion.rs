@@ -287,6 +287,21 @@ fn the_motion_verifier_rejects_damaged_trajectories() {
     says(damaged(&|a| a.place_index -= 1), "does not bring the tool to its place");
 }
 
+/// A query with no solution ends in its diagnostic at the time limit, not in a hang: the
+/// UI test `motion_no_path` walls the feeder off from the assembly, with a 0.3 s limit.
+#[test]
+fn an_impossible_query_ends_at_its_time_limit() {
+    let path = Path::new("tests/ui/motion_no_path.asm");
+    let text = std::fs::read_to_string(path).expect("the UI input");
+    let started = std::time::Instant::now();
+    let (checked, motions) = compile_with_motion(path, text);
+    let elapsed = started.elapsed().as_secs_f64();
+    assert!(motions.is_none());
+    assert!(checked.diagnostics.iter().any(|d| d.code.as_str() == "E0804"), "{:?}", checked.diagnostics);
+    // Both actions' queries run in parallel, each until its 0.3 s deadline.
+    assert!(elapsed < 5.0, "took {elapsed:.1} s");
+}
+
 #[test]
 fn same_seed_same_trajectories() {
     let text = std::fs::read_to_string("examples/tower.asm").expect("example");
