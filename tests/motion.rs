@@ -13,7 +13,7 @@ use asmc::source::{FileId, FsWorld, Span};
 
 #[path = "support/real_cell.rs"]
 mod real_cell;
-use real_cell::{real_tower, shared_urdf};
+use real_cell::{real_cell, real_tower, shared_urdf};
 
 fn stdlib_arm() -> Robot {
     let path = asmc::stdlib::module_path("robots").expect("std::robots").with_file_name("urdf/kr5_sixx.urdf");
@@ -300,6 +300,43 @@ fn an_impossible_query_ends_at_its_time_limit() {
     assert!(checked.diagnostics.iter().any(|d| d.code.as_str() == "E0804"), "{:?}", checked.diagnostics);
     // Both actions' queries run in parallel, each until its 0.3 s deadline.
     assert!(elapsed < 5.0, "took {elapsed:.1} s");
+}
+
+/// The shared LDraw models the sequencer can build, built by the real KR5 with the real
+/// PG70 (`use ldraw` in the real cell): every action gets a verified trajectory.
+#[test]
+fn the_real_arm_builds_the_shared_ldraw_models() {
+    let Some(dir) = shared_urdf() else { return };
+    let shared = dir.join("../..");
+    let world = asmc::source::Configured {
+        library: Some(shared.join("data/ldraw-parts")),
+        ..asmc::source::Configured::new(FsWorld)
+    };
+    for (model, parts) in [
+        ("ldraw_sample_pyramid.ldr", 13),
+        ("omr_4017-1_sea_helicopter.ldr", 13),
+        ("omr_4096_micro_wheels_qb_formula1.mpd", 22),
+        ("cbots_tractor.mpd", 20),
+    ] {
+        let file = shared.join("data/ldraw").join(model);
+        let text = format!(
+            "{}use ldraw \"{}\" as model\n\nassembly build: model in bench at (400 mm, 0, 0)\n",
+            real_cell(&dir),
+            file.display()
+        );
+        let mut checked = driver::check_text(&world, Path::new("real_ldraw.asm"), text);
+        assert!(driver::select_root(&mut checked, Some("build")).is_none());
+        assert!(!checked.has_errors(), "{model}: {:?}", checked.diagnostics);
+        let arm = driver::load_arm(&world, &mut checked).expect("the arm loads");
+        let planned = driver::plan_for_arm(&world, &mut checked, None, false, Some(&arm))
+            .unwrap_or_else(|| panic!("{model} sequences: {:?}", checked.diagnostics));
+        let motions = driver::plan_motion(&mut checked, &planned, &arm, &|| {})
+            .unwrap_or_else(|| panic!("{model} gets motion: {:?}", checked.diagnostics));
+        let tasks = asmc::motion::tasks(&checked.model, &planned.analyzed.geometry, &planned.sequence);
+        let placed_parts = tasks.iter().filter(|t| t.held.len() == 1).count();
+        assert_eq!(motions.actions.len(), tasks.len(), "{model}");
+        assert!(placed_parts >= parts, "{model}: {placed_parts} single parts placed, expected at least {parts}");
+    }
 }
 
 #[test]
