@@ -35,8 +35,6 @@ use trajectory::Point;
 const RESOLUTION: f64 = 0.0025;
 /// Straight moves are solved every 5 mm of tool travel.
 const CARTESIAN_STEP: f64 = 0.005;
-/// Acceleration limits, per joint, as a multiple of the velocity limit (URDF has none).
-const ACCELERATION_PER_VELOCITY: f64 = 2.0;
 /// Random configurations sampled for the allowed-collision matrix.
 const ACM_SAMPLES: usize = 400;
 
@@ -382,7 +380,7 @@ pub fn plan(
     }
     let bounds: Vec<(f64, f64)> = robot.variables.iter().map(|v| (v.lower, v.upper)).collect();
     let velocity: Vec<f64> = robot.variables.iter().map(|v| v.velocity).collect();
-    let acceleration: Vec<f64> = velocity.iter().map(|v| v * ACCELERATION_PER_VELOCITY).collect();
+    let acceleration: Vec<f64> = robot.variables.iter().map(|v| v.acceleration()).collect();
     let timeout = Duration::from_secs_f64(settings.timeout.max(1e-3));
     // Free-space queries in parallel: each action has its own world and its own seed.
     let planned: Vec<Result<ActionMotion, Diagnostic>> = tasks

@@ -58,6 +58,17 @@ pub struct Variable {
     pub continuous: bool,
 }
 
+/// URDF gives no acceleration limits: each joint's is this multiple of its velocity
+/// limit, per second.
+pub const ACCELERATION_PER_VELOCITY: f64 = 2.0;
+
+impl Variable {
+    /// rad/s² or m/s²; the planner and the verifier both take it from here.
+    pub fn acceleration(&self) -> f64 {
+        ACCELERATION_PER_VELOCITY * self.velocity
+    }
+}
+
 pub struct Link {
     pub name: String,
     /// `link_T_shape`, convex.
