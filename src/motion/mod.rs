@@ -2,8 +2,8 @@
 //! cell's robot: from where the last action ended to above the part at the feeder (or
 //! the subassembly on its build fixture), down, close, up, across to above the target,
 //! a straight descent along the approach, open, and back up. Free-space moves are
-//! planned with RRT-Connect, shortcut and timed; straight moves follow the tool in
-//! Cartesian steps through IK. Key configurations are chained action by action; the
+//! planned with RRT-Connect, shortcut, smoothed and timed; straight moves follow the tool
+//! in Cartesian steps through IK. Key configurations are chained action by action; the
 //! free-space queries, each in the world of its own action, are then planned in parallel.
 
 pub mod ik;
@@ -35,6 +35,12 @@ use trajectory::Point;
 const RESOLUTION: f64 = 0.0025;
 /// Straight moves are solved every 5 mm of tool travel.
 const CARTESIAN_STEP: f64 = 0.005;
+/// Smoothing passes over each free-space path; each doubles its waypoints before the
+/// nearly straight ones are dropped again.
+const SMOOTHING_PASSES: usize = 4;
+/// How far, as a share of the resolution, smoothing's straightened edges may cut across
+/// the smoothed curve.
+const DEVIATION: f64 = 0.125;
 /// Random configurations sampled for the allowed-collision matrix.
 const ACM_SAMPLES: usize = 400;
 
@@ -536,6 +542,7 @@ fn plan_action(
         let mut valid = |q: &[f64]| scene.valid(q, &task.tool, held);
         let mut path = rrt::plan(from, to, bounds, &rrt_settings, rng, &mut valid, counts)?;
         trajectory::shortcut(&mut path, 60, resolution, rng, &mut valid);
+        trajectory::smooth(&mut path, SMOOTHING_PASSES, resolution * DEVIATION, resolution, &mut valid);
         Some(path)
     };
     let to_pick = free(&key.start, &key.pick_above, &Vec::new(), &mut rng, &mut counts);

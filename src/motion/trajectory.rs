@@ -1,6 +1,6 @@
-//! From a path to a trajectory: random shortcutting, then timing. A path is timed as one
-//! trapezoidal profile along its length in joint space, so every joint stays within its
-//! velocity and acceleration limits and the arm stops only at the path's ends.
+//! From a path to a trajectory: random shortcutting, smoothing, then timing. A path is
+//! timed as one trapezoidal profile along its length in joint space, so every joint stays
+//! within its velocity and acceleration limits and the arm stops only at the path's ends.
 
 use super::ik::distance;
 use super::rng::Rng;
@@ -31,6 +31,96 @@ pub fn shortcut(
             path.drain(i + 1..j);
         }
     }
+}
+
+/// Rounds the corners of `path` as OMPL's `smoothBSpline` does: each pass splits every
+/// edge at its midpoint and moves each older waypoint halfway towards the midpoint of its
+/// two new neighbours (cubic B-spline subdivision), a move kept only if both of its new
+/// edges are valid at `resolution`. Afterwards waypoints that lie within `tolerance` of
+/// a straight edge joining their neighbours are dropped, where that edge is valid too.
+/// The ends never move, and no random choice is made.
+pub fn smooth(
+    path: &mut Vec<Vec<f64>>,
+    passes: usize,
+    tolerance: f64,
+    resolution: f64,
+    valid: &mut dyn FnMut(&[f64]) -> bool,
+) {
+    if path.len() < 3 {
+        return;
+    }
+    // Moves shorter than this change nothing the collision checker or the timing sees.
+    let negligible = resolution * 1e-3;
+    let mut current = path.clone();
+    let mut changed = false;
+    for _ in 0..passes {
+        let mut next = Vec::with_capacity(2 * current.len() - 1);
+        for pair in current.windows(2) {
+            next.push(pair[0].clone());
+            next.push(pair[0].iter().zip(&pair[1]).map(|(a, b)| 0.5 * (a + b)).collect());
+        }
+        next.extend(current.last().cloned());
+        let mut moved = false;
+        // The older waypoints are at even indices; their neighbours are new midpoints,
+        // which lie on edges already known to be valid.
+        for i in (2..next.len() - 1).step_by(2) {
+            let target: Vec<f64> =
+                (0..next[i].len()).map(|k| 0.5 * next[i][k] + 0.25 * (next[i - 1][k] + next[i + 1][k])).collect();
+            if distance(&target, &next[i]) <= negligible {
+                continue;
+            }
+            if edge_valid(&next[i - 1], &target, resolution, valid)
+                && edge_valid(&target, &next[i + 1], resolution, valid)
+            {
+                next[i] = target;
+                moved = true;
+            }
+        }
+        if !moved {
+            break;
+        }
+        current = next;
+        changed = true;
+    }
+    if changed {
+        *path = simplify(&current, tolerance, resolution, valid);
+    }
+}
+
+/// `path` with the waypoints dropped that lie within `tolerance` of a valid straight
+/// edge between the waypoints kept on either side of them.
+fn simplify(
+    path: &[Vec<f64>],
+    tolerance: f64,
+    resolution: f64,
+    valid: &mut dyn FnMut(&[f64]) -> bool,
+) -> Vec<Vec<f64>> {
+    let mut out = vec![path[0].clone()];
+    let mut anchor = 0;
+    while anchor + 1 < path.len() {
+        let mut end = anchor + 1;
+        while end + 1 < path.len()
+            && (anchor + 1..=end).all(|m| off_chord(&path[m], &path[anchor], &path[end + 1]) <= tolerance)
+        {
+            end += 1;
+        }
+        // An existing edge needs no check; a new one might graze what the path avoided.
+        while end > anchor + 1 && !edge_valid(&path[anchor], &path[end], resolution, valid) {
+            end -= 1;
+        }
+        out.push(path[end].clone());
+        anchor = end;
+    }
+    out
+}
+
+/// The distance from `p` to the segment from `a` to `b`.
+fn off_chord(p: &[f64], a: &[f64], b: &[f64]) -> f64 {
+    let ab: Vec<f64> = a.iter().zip(b).map(|(x, y)| y - x).collect();
+    let length2: f64 = ab.iter().map(|x| x * x).sum();
+    let along: f64 = p.iter().zip(a).zip(&ab).map(|((p, a), d)| (p - a) * d).sum();
+    let t = if length2 > 0.0 { (along / length2).clamp(0.0, 1.0) } else { 0.0 };
+    p.iter().zip(a).zip(&ab).map(|((p, a), d)| (p - (a + d * t)).powi(2)).sum::<f64>().sqrt()
 }
 
 /// Timing of `path` starting at `start_time`: one trapezoid along its joint-space length,
@@ -116,6 +206,10 @@ pub fn time_path(path: &[Vec<f64>], max_velocity: &[f64], max_acceleration: &[f6
 mod tests {
     use super::*;
 
+    fn length(path: &[Vec<f64>]) -> f64 {
+        path.windows(2).map(|p| distance(&p[0], &p[1])).sum()
+    }
+
     #[test]
     fn timing_respects_the_limits_and_ends_at_rest() {
         let path = vec![vec![0.0, 0.0], vec![1.0, 0.5], vec![2.0, 0.0]];
@@ -133,6 +227,52 @@ mod tests {
             // The average speed between points stays within the limits too.
             let dt = pair[1].time - pair[0].time;
             assert!((pair[1].positions[1] - pair[0].positions[1]).abs() / dt <= 0.2 + 1e-6);
+        }
+    }
+
+    /// Two discs the zig-zag below passes over, 0.3 below its peaks.
+    fn clear(q: &[f64]) -> bool {
+        [(1.0, 0.3), (3.0, 0.3)].iter().all(|(x, y)| ((q[0] - x).powi(2) + (q[1] - y).powi(2)).sqrt() > 0.4)
+    }
+
+    fn zig_zag() -> Vec<Vec<f64>> {
+        vec![vec![0.0, 0.0], vec![1.0, 1.0], vec![2.0, 0.0], vec![3.0, 1.0], vec![4.0, 0.0]]
+    }
+
+    #[test]
+    fn smoothing_rounds_the_corners_without_entering_obstacles() {
+        let path = zig_zag();
+        let resolution = 0.01;
+        let mut valid = |q: &[f64]| clear(q);
+        for pair in path.windows(2) {
+            assert!(edge_valid(&pair[0], &pair[1], resolution, &mut valid));
+        }
+        let mut smoothed = path.clone();
+        smooth(&mut smoothed, 4, 1e-3, resolution, &mut valid);
+        assert_eq!(smoothed.first(), path.first());
+        assert_eq!(smoothed.last(), path.last());
+        for pair in smoothed.windows(2) {
+            assert!(edge_valid(&pair[0], &pair[1], resolution, &mut valid), "{pair:?}");
+        }
+        assert!(length(&smoothed) < length(&path) - 0.1, "{} rad", length(&smoothed));
+        // The discs hold the path up: the unchecked curve would cut into them.
+        let mut anything = |_: &[f64]| true;
+        let mut free = path.clone();
+        smooth(&mut free, 4, 1e-3, resolution, &mut anything);
+        assert!(free.iter().any(|q| !clear(q)));
+        assert!(smoothed.iter().all(|q| clear(q)));
+        let mut again = path.clone();
+        smooth(&mut again, 4, 1e-3, resolution, &mut valid);
+        assert_eq!(again, smoothed, "no randomness");
+    }
+
+    #[test]
+    fn smoothing_leaves_a_straight_path_alone() {
+        let mut valid = |_: &[f64]| true;
+        for path in [vec![vec![0.0, 0.0], vec![1.0, 1.0]], vec![vec![0.0, 0.0], vec![0.5, 0.5], vec![1.0, 1.0]]] {
+            let mut smoothed = path.clone();
+            smooth(&mut smoothed, 4, 1e-3, 0.01, &mut valid);
+            assert_eq!(smoothed, path);
         }
     }
 }
