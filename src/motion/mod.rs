@@ -39,7 +39,8 @@ const CARTESIAN_STEP: f64 = 0.005;
 /// nearly straight ones are dropped again.
 const SMOOTHING_PASSES: usize = 4;
 /// How far, as a share of the resolution, smoothing's straightened edges may cut across
-/// the smoothed curve.
+/// the smoothed curve, and the timing's corners may take the arm off the path: an eighth,
+/// well within the step the verifier checks at.
 const DEVIATION: f64 = 0.125;
 /// Random configurations sampled for the allowed-collision matrix.
 const ACM_SAMPLES: usize = 400;
@@ -564,7 +565,7 @@ fn plan_action(
     let mut t = 0.0;
     let push =
         |path: &[Vec<f64>], phase: Phase, points: &mut Vec<Point>, phases: &mut Vec<(usize, Phase)>, t: &mut f64| {
-            let timed = trajectory::time_path(path, velocity, acceleration, *t);
+            let timed = trajectory::time_path(path, velocity, acceleration, resolution * DEVIATION, *t);
             *t = timed.last().map_or(*t, |p| p.time);
             // Consecutive pieces share their end point.
             let skip = usize::from(!points.is_empty());

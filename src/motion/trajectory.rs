@@ -1,6 +1,12 @@
-//! From a path to a trajectory: random shortcutting, smoothing, then timing. A path is
-//! timed as one trapezoidal profile along its length in joint space, so every joint stays
-//! within its velocity and acceleration limits and the arm stops only at the path's ends.
+//! From a path to a trajectory: random shortcutting, smoothing, then timing.
+//!
+//! A polyline cannot be followed with bounded acceleration unless the arm stops at every
+//! corner: the velocity's direction would jump there. The timing therefore turns each
+//! interior waypoint within a short window on either side of it, at a speed low enough
+//! that the velocity's change across the window stays within every joint's acceleration
+//! limit, and the window is short enough that the turn keeps the arm within `tolerance`
+//! of the path. The emitted points all lie on the path, and between windows the arm
+//! speeds up and slows down along straight segments as fast as its limits allow.
 
 use super::ik::distance;
 use super::rng::Rng;
@@ -123,83 +129,270 @@ fn off_chord(p: &[f64], a: &[f64], b: &[f64]) -> f64 {
     p.iter().zip(a).zip(&ab).map(|((p, a), d)| (p - (a + d * t)).powi(2)).sum::<f64>().sqrt()
 }
 
-/// Timing of `path` starting at `start_time`: one trapezoid along its joint-space length,
-/// its speed limited by the joint whose limits bind first on any segment.
-pub fn time_path(path: &[Vec<f64>], max_velocity: &[f64], max_acceleration: &[f64], start_time: f64) -> Vec<Point> {
-    let n = path.first().map_or(0, Vec::len);
-    let mut lengths = vec![0.0];
-    let mut speed = f64::INFINITY;
-    let mut accel = f64::INFINITY;
-    for pair in path.windows(2) {
-        let d = distance(&pair[0], &pair[1]);
-        lengths.push(lengths.last().copied().unwrap_or(0.0) + d);
-        if d <= 0.0 {
-            continue;
+/// Waypoints closer than this are one: a segment needs a direction.
+const SAME: f64 = 1e-12;
+/// The corner windows take at most this share of either edge at the corner, so that
+/// between two windows the arm has room to change speed.
+const WINDOW_SHARE: f64 = 1.0 / 3.0;
+
+/// The timing of `path` from `start_time`, at rest at both ends, within every joint's
+/// velocity and acceleration limits.
+///
+/// Along a straight segment the fastest profile is exact: accelerate at the segment's
+/// limit, cruise at its top speed, decelerate. Around an interior waypoint, over a window
+/// of length `δ` on each side, the arm's velocity turns from the incoming direction,
+/// through the mean of the two directions at the waypoint, to the outgoing one: the turn,
+/// `σ·|d_out − d_in|/2` per window at speed `σ`, takes `δ/σ`, which bounds `σ` there;
+/// what the turn leaves of each joint's acceleration may still change the speed. The
+/// points all lie on the path, but velocities that change linearly between them carry
+/// the arm up to `δ·|d_out − d_in|/2` off it, so a window that long must be within
+/// `tolerance`. At a sharper corner, the arm instead holds its speed across the window,
+/// which halves that distance. The speeds at the knots (the ends of the windows and the
+/// waypoints) are found twice, first as if the windows were straight, which bounds what
+/// any timing reaches at each corner, then with each turn's share of the acceleration at
+/// that bound.
+pub fn time_path(
+    path: &[Vec<f64>],
+    max_velocity: &[f64],
+    max_acceleration: &[f64],
+    tolerance: f64,
+    start_time: f64,
+) -> Vec<Point> {
+    let mut vertices: Vec<&[f64]> = Vec::with_capacity(path.len());
+    for q in path {
+        if vertices.last().is_none_or(|last| distance(last, q) > SAME) {
+            vertices.push(q);
         }
-        for k in 0..n {
-            let rate = (pair[1][k] - pair[0][k]).abs() / d;
-            if rate > 0.0 {
-                speed = speed.min(max_velocity[k] / rate);
-                accel = accel.min(max_acceleration[k] / rate);
+    }
+    let Some(&first) = vertices.first() else { return Vec::new() };
+    if vertices.len() < 2 {
+        return vec![Point { positions: first.to_vec(), velocities: vec![0.0; first.len()], time: start_time }];
+    }
+    // The path ends exactly where it was asked to, repeats or not.
+    if let (Some(last), Some(end)) = (vertices.last_mut(), path.last()) {
+        *last = end;
+    }
+    let n = first.len();
+    let segments: Vec<Segment> = vertices
+        .windows(2)
+        .map(|pair| {
+            let length = distance(pair[0], pair[1]);
+            let direction: Vec<f64> = (0..n).map(|k| (pair[1][k] - pair[0][k]) / length).collect();
+            let (mut speed, mut accel) = (f64::INFINITY, f64::INFINITY);
+            for (k, d) in direction.iter().enumerate() {
+                if *d != 0.0 {
+                    speed = speed.min(max_velocity[k] / d.abs());
+                    accel = accel.min(max_acceleration[k] / d.abs());
+                }
+            }
+            Segment { length, direction, speed, accel }
+        })
+        .collect();
+
+    let mut corners: Vec<Corner> = (1..segments.len())
+        .map(|v| {
+            let (a, b) = (&segments[v - 1], &segments[v]);
+            let turn: Vec<f64> = (0..n).map(|k| b.direction[k] - a.direction[k]).collect();
+            let turn_norm = turn.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let share = WINDOW_SHARE * a.length.min(b.length);
+            let (window, holds) = if share * turn_norm <= 2.0 * tolerance {
+                (share, false)
+            } else {
+                ((4.0 * tolerance / turn_norm).min(share), true)
+            };
+            let mut speed = a.speed.min(b.speed);
+            for (k, t) in turn.iter().enumerate() {
+                if *t != 0.0 {
+                    speed = speed.min((2.0 * window * max_acceleration[k] / t.abs()).sqrt());
+                }
+            }
+            let tangent = (0..n).map(|k| 0.5 * (a.direction[k] + b.direction[k])).collect();
+            Corner { window, holds, speed, turn, tangent, knot: 0 }
+        })
+        .collect();
+
+    // Knots: the ends, each interior waypoint and the two ends of its window. Between
+    // two knots the arm moves along one segment.
+    let mut knots = vec![Knot { segment: 0, at: 0.0, speed: 0.0, tangent: segments[0].direction.clone() }];
+    let mut links = Vec::new();
+    for (j, segment) in segments.iter().enumerate() {
+        if j > 0 {
+            let corner = &corners[j - 1];
+            links.push(Link::Window { corner: j - 1, segment: j });
+            let speed = segment.speed.min(corner.speed);
+            knots.push(Knot { segment: j, at: corner.window, speed, tangent: segment.direction.clone() });
+        }
+        links.push(Link::Free { segment: j });
+        if let Some(corner) = corners.get_mut(j) {
+            let speed = segment.speed.min(corner.speed);
+            let at = segment.length - corner.window;
+            knots.push(Knot { segment: j, at, speed, tangent: segment.direction.clone() });
+            links.push(Link::Window { corner: j, segment: j });
+            corner.knot = knots.len();
+            knots.push(Knot { segment: j, at: segment.length, speed: corner.speed, tangent: corner.tangent.clone() });
+        } else {
+            knots.push(Knot { segment: j, at: segment.length, speed: 0.0, tangent: segment.direction.clone() });
+        }
+    }
+    let lengths: Vec<f64> = (0..links.len())
+        .map(|i| match links[i] {
+            Link::Window { corner, .. } => corners[corner].window,
+            Link::Free { .. } => knots[i + 1].at - knots[i].at,
+        })
+        .collect();
+    // First as if every window were straight, which no timing can beat...
+    let straight: Vec<f64> = links
+        .iter()
+        .map(|link| match *link {
+            Link::Window { segment, .. } | Link::Free { segment } => segments[segment].accel,
+        })
+        .collect();
+    let relaxed = fastest(knots.iter().map(|k| k.speed).collect(), &lengths, &straight);
+    // ...then no corner faster than that: the lower a corner's top speed, the more of
+    // the joints' acceleration its turn leaves to change speed within its window.
+    let mut limits: Vec<f64> = knots.iter().map(|k| k.speed).collect();
+    for corner in &mut corners {
+        let v = corner.knot;
+        corner.speed = corner.speed.min(relaxed[v - 1].max(relaxed[v]).max(relaxed[v + 1]));
+        for limit in &mut limits[v - 1..=v + 1] {
+            *limit = limit.min(corner.speed);
+        }
+    }
+    let accels: Vec<f64> = links
+        .iter()
+        .map(|link| match *link {
+            Link::Free { segment } => segments[segment].accel,
+            Link::Window { corner, .. } if corners[corner].holds => 0.0,
+            Link::Window { corner, segment } => {
+                let c = &corners[corner];
+                let mut accel = f64::INFINITY;
+                for (k, d) in segments[segment].direction.iter().enumerate() {
+                    if *d != 0.0 {
+                        // At or below its top speed, the turn takes this much of joint k's
+                        // acceleration.
+                        let turning = c.speed * c.speed * c.turn[k].abs() / (2.0 * c.window);
+                        accel = accel.min((max_acceleration[k] - turning).max(0.0) / d.abs());
+                    }
+                }
+                accel
+            }
+        })
+        .collect();
+    let speeds = fastest(limits, &lengths, &accels);
+    let free = |i: usize| match links[i] {
+        Link::Window { .. } => None,
+        Link::Free { segment } => Some((segment, lengths[i])),
+    };
+
+    // Every knot, and within each free stretch where the arm stops accelerating or starts
+    // to decelerate: (segment, distance along it, speed, unit velocity).
+    let mut samples: Vec<(usize, f64, f64, &[f64])> = vec![(0, 0.0, 0.0, &segments[0].direction)];
+    for i in 0..links.len() {
+        if let Some((segment, length)) = free(i) {
+            let s = &segments[segment];
+            let (from, to, offset) = (speeds[i], speeds[i + 1], knots[i].at);
+            let peak2 = 0.5 * (from * from + to * to) + s.accel * length;
+            let breaks = if peak2 <= s.speed * s.speed {
+                [Some(((peak2 - from * from) / (2.0 * s.accel), peak2.sqrt())), None]
+            } else {
+                let top = s.speed * s.speed;
+                [
+                    Some(((top - from * from) / (2.0 * s.accel), s.speed)),
+                    Some((length - (top - to * to) / (2.0 * s.accel), s.speed)),
+                ]
+            };
+            let mut done = 0.0;
+            for (along, speed) in breaks.into_iter().flatten() {
+                if along - done > SAME && length - along > SAME {
+                    samples.push((segment, offset + along, speed, &s.direction));
+                    done = along;
+                }
             }
         }
+        let knot = &knots[i + 1];
+        samples.push((knot.segment, knot.at, speeds[i + 1], &knot.tangent));
     }
-    let total = lengths.last().copied().unwrap_or(0.0);
-    if total <= 0.0 || !speed.is_finite() {
-        let q = path.first().cloned().unwrap_or_default();
-        return vec![Point { velocities: vec![0.0; q.len()], positions: q, time: start_time }];
+
+    let mut points = Vec::with_capacity(samples.len());
+    let mut time = start_time;
+    for (i, &(segment, at, speed, tangent)) in samples.iter().enumerate() {
+        if i > 0 {
+            let (from_segment, from_at, from_speed, _) = samples[i - 1];
+            // A window's first half starts at the end of the segment before.
+            let length = if from_segment == segment { at - from_at } else { at };
+            // Each step changes the speed at a constant rate.
+            time += 2.0 * length / (from_speed + speed);
+        }
+        let (a, b) = (vertices[segment], vertices[segment + 1]);
+        let positions = if at >= segments[segment].length {
+            b.to_vec()
+        } else {
+            let f = at / segments[segment].length;
+            (0..n).map(|k| a[k] + (b[k] - a[k]) * f).collect()
+        };
+        let velocities = tangent.iter().map(|d| if speed > 0.0 { speed * d } else { 0.0 }).collect();
+        points.push(Point { positions, velocities, time });
     }
-    // Accelerate for `ta`, cruise at `v`, decelerate for `ta`.
-    let (v, ta) = if speed * speed / accel >= total {
-        ((total * accel).sqrt(), (total / accel).sqrt())
-    } else {
-        (speed, speed / accel)
-    };
-    let cruise = (total - v * ta) / v;
-    let duration = 2.0 * ta + cruise.max(0.0);
-    // Arc length at time t, and speed along the path.
-    let at = |t: f64| -> (f64, f64) {
-        if t < ta {
-            (0.5 * accel * t * t, accel * t)
-        } else if t < ta + cruise {
-            (0.5 * v * ta + v * (t - ta), v)
-        } else {
-            let r = (duration - t).max(0.0);
-            (total - 0.5 * accel * r * r, accel * r)
-        }
-    };
-    // Time at arc length s (the inverse of `at`).
-    let time_of = |s: f64| -> f64 {
-        let s1 = 0.5 * v * ta;
-        if s <= s1 {
-            (2.0 * s / accel).sqrt()
-        } else if s <= total - s1 {
-            ta + (s - s1) / v
-        } else {
-            duration - (2.0 * (total - s).max(0.0) / accel).sqrt()
-        }
-    };
-    let sample = |s: f64, speed: f64| -> (Vec<f64>, Vec<f64>) {
-        let k = lengths.partition_point(|&l| l < s).clamp(1, path.len() - 1);
-        let (a, b) = (&path[k - 1], &path[k]);
-        let seg = lengths[k] - lengths[k - 1];
-        let f = if seg > 0.0 { ((s - lengths[k - 1]) / seg).clamp(0.0, 1.0) } else { 1.0 };
-        let positions = (0..n).map(|j| a[j] + (b[j] - a[j]) * f).collect();
-        let velocities = (0..n).map(|j| if seg > 0.0 { (b[j] - a[j]) / seg * speed } else { 0.0 }).collect();
-        (positions, velocities)
-    };
-    let mut times: Vec<f64> = lengths.iter().map(|&s| time_of(s)).collect();
-    times.extend([ta, ta + cruise.max(0.0)]);
-    times.sort_by(f64::total_cmp);
-    times.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
-    times
-        .into_iter()
-        .map(|t| {
-            let (s, speed) = at(t);
-            let (positions, velocities) = sample(s, speed);
-            Point { positions, velocities, time: start_time + t }
-        })
-        .collect()
+    points
+}
+
+struct Segment {
+    length: f64,
+    /// Unit vector in joint space.
+    direction: Vec<f64>,
+    /// The fastest path speed and path acceleration the joints allow along it.
+    speed: f64,
+    accel: f64,
+}
+
+/// A point of the path the timing decides the speed at.
+struct Knot {
+    /// Where: this far along this segment.
+    segment: usize,
+    at: f64,
+    /// Its speed limit.
+    speed: f64,
+    /// The velocity at unit speed.
+    tangent: Vec<f64>,
+}
+
+/// An interior waypoint's window.
+struct Corner {
+    /// Its length on either side.
+    window: f64,
+    /// Whether the arm holds its speed across it.
+    holds: bool,
+    /// The fastest speed through it.
+    speed: f64,
+    /// The outgoing direction less the incoming one.
+    turn: Vec<f64>,
+    /// The velocity at the waypoint at unit speed.
+    tangent: Vec<f64>,
+    /// The waypoint's knot.
+    knot: usize,
+}
+
+/// How the arm moves between two consecutive knots.
+enum Link {
+    /// Turning through this corner, on this segment's side of it.
+    Window { corner: usize, segment: usize },
+    /// Along a segment, as fast as its limits allow.
+    Free { segment: usize },
+}
+
+/// The fastest speeds at the knots within `limits`, at rest at both ends, where the
+/// speed `σ` changes between knots `i` and `i + 1` by `|σ²_{i+1} − σ²_i| ≤ 2·accels[i]·lengths[i]`:
+/// forwards, as fast as the arm can speed up; then backwards, as slow as it must be to
+/// slow down in time.
+fn fastest(mut speeds: Vec<f64>, lengths: &[f64], accels: &[f64]) -> Vec<f64> {
+    let reach = |from: f64, i: usize| (from * from + 2.0 * accels[i] * lengths[i]).sqrt();
+    for i in 0..lengths.len() {
+        speeds[i + 1] = speeds[i + 1].min(reach(speeds[i], i));
+    }
+    for i in (0..lengths.len()).rev() {
+        speeds[i] = speeds[i].min(reach(speeds[i + 1], i));
+    }
+    speeds
 }
 
 #[cfg(test)]
@@ -210,24 +403,102 @@ mod tests {
         path.windows(2).map(|p| distance(&p[0], &p[1])).sum()
     }
 
+    fn on_path(q: &[f64], path: &[Vec<f64>]) -> bool {
+        path.windows(2).any(|p| off_chord(q, &p[0], &p[1]) < 1e-9)
+    }
+
+    fn duration(points: &[Point]) -> f64 {
+        points.last().map_or(0.0, |p| p.time) - points.first().map_or(0.0, |p| p.time)
+    }
+
+    /// Everything a timed path must satisfy, checked from the points alone.
+    fn check(points: &[Point], path: &[Vec<f64>], vmax: &[f64], amax: &[f64], tolerance: f64) {
+        let (first, last) = (points.first().expect("points"), points.last().expect("points"));
+        assert_eq!(first.positions, path[0]);
+        assert_eq!(&last.positions, path.last().expect("a path"));
+        assert!(first.velocities.iter().chain(&last.velocities).all(|v| *v == 0.0), "at rest at both ends");
+        for p in points {
+            assert!(on_path(&p.positions, path), "{p:?} is off the path");
+            for (v, limit) in p.velocities.iter().zip(vmax) {
+                assert!(v.abs() <= limit * (1.0 + 1e-9), "{p:?}");
+            }
+        }
+        for pair in points.windows(2) {
+            let (a, b) = (&pair[0], &pair[1]);
+            let dt = b.time - a.time;
+            assert!(dt > 0.0, "time runs forward");
+            let middle: Vec<f64> = a.positions.iter().zip(&b.positions).map(|(x, y)| 0.5 * (x + y)).collect();
+            assert!(on_path(&middle, path), "the straight move between {a:?} and {b:?} leaves the path");
+            for (k, limit) in amax.iter().enumerate() {
+                let accel = (b.velocities[k] - a.velocities[k]).abs() / dt;
+                assert!(accel <= limit * (1.0 + 1e-9), "joint {k} accelerates at {accel} between {a:?} and {b:?}");
+            }
+            // Velocities changing linearly between the points carry the arm where the
+            // points say, within the tolerance.
+            let drift: f64 = (0..vmax.len())
+                .map(|k| (b.positions[k] - a.positions[k] - 0.5 * (a.velocities[k] + b.velocities[k]) * dt).powi(2))
+                .sum::<f64>()
+                .sqrt();
+            assert!(drift <= tolerance * (1.0 + 1e-9), "drift {drift} between {a:?} and {b:?}");
+        }
+    }
+
     #[test]
     fn timing_respects_the_limits_and_ends_at_rest() {
         let path = vec![vec![0.0, 0.0], vec![1.0, 0.5], vec![2.0, 0.0]];
-        let points = time_path(&path, &[1.0, 0.2], &[2.0, 2.0], 3.0);
-        assert_eq!(points.first().map(|p| p.time), Some(3.0));
-        assert_eq!(points.first().map(|p| p.positions.clone()), Some(vec![0.0, 0.0]));
-        let last = points.last().expect("points");
-        assert!((last.positions[0] - 2.0).abs() < 1e-9 && last.positions[1].abs() < 1e-9);
-        assert!(last.velocities.iter().all(|v| v.abs() < 1e-9));
-        for p in &points {
-            assert!(p.velocities[0].abs() <= 1.0 + 1e-9 && p.velocities[1].abs() <= 0.2 + 1e-9, "{p:?}");
+        let points = time_path(&path, &[1.0, 0.2], &[2.0, 2.0], 1e-3, 3.0);
+        assert_eq!(points[0].time, 3.0);
+        check(&points, &path, &[1.0, 0.2], &[2.0, 2.0], 1e-3);
+    }
+
+    #[test]
+    fn sharp_corners_slow_the_arm_within_its_acceleration() {
+        // One trapezoid over the whole length would turn each of these corners at speed,
+        // its velocity jumping from one joint to the other between two points.
+        let zig = vec![vec![0.0, 0.0], vec![1.0, 0.0], vec![1.0, 0.1], vec![2.0, 0.1]];
+        let back = vec![vec![0.0, 0.0], vec![1.0, 0.0], vec![0.0, 0.0]];
+        for path in [zig, back] {
+            let points = time_path(&path, &[1.0, 1.0], &[2.0, 2.0], 1e-3, 0.0);
+            check(&points, &path, &[1.0, 1.0], &[2.0, 2.0], 1e-3);
+            // Slower than the straight path of the same length, faster than stopping at
+            // every waypoint (each edge from rest to rest).
+            let straight = duration(&time_path(&[vec![0.0], vec![length(&path)]], &[1.0], &[2.0], 1e-3, 0.0));
+            let stopping: f64 =
+                path.windows(2).map(|p| duration(&time_path(p, &[1.0, 1.0], &[2.0, 2.0], 1e-3, 0.0))).sum();
+            let total = duration(&points);
+            assert!(straight < total && total < stopping, "{straight} s < {total} s < {stopping} s");
         }
-        for pair in points.windows(2) {
-            assert!(pair[1].time > pair[0].time);
-            // The average speed between points stays within the limits too.
-            let dt = pair[1].time - pair[0].time;
-            assert!((pair[1].positions[1] - pair[0].positions[1]).abs() / dt <= 0.2 + 1e-6);
+    }
+
+    #[test]
+    fn gentle_corners_cost_little() {
+        // A 2 rad arc as 40 chords: barely slower than the straight line of its length.
+        let path: Vec<Vec<f64>> =
+            (0..=40).map(|i| vec![(i as f64 * 0.05).sin(), 1.0 - (i as f64 * 0.05).cos()]).collect();
+        let points = time_path(&path, &[1.0, 1.0], &[2.0, 2.0], 1e-3, 0.0);
+        check(&points, &path, &[1.0, 1.0], &[2.0, 2.0], 1e-3);
+        let straight = duration(&time_path(&[vec![0.0], vec![length(&path)]], &[1.0], &[2.0], 1e-3, 0.0));
+        assert!(duration(&points) < 1.25 * straight, "{} s against {straight} s", duration(&points));
+    }
+
+    #[test]
+    fn a_straight_path_takes_the_trapezoid_time() {
+        // 1 rad/s, 2 rad/s²: half a second up to speed over 0.25 rad, 1.5 s cruising, and
+        // half a second to stop; a waypoint on the line changes nothing.
+        for path in [vec![vec![0.0, 0.0], vec![2.0, 0.0]], vec![vec![0.0, 0.0], vec![1.0, 0.0], vec![2.0, 0.0]]] {
+            let points = time_path(&path, &[1.0, 1.0], &[2.0, 2.0], 1e-3, 0.0);
+            check(&points, &path, &[1.0, 1.0], &[2.0, 2.0], 1e-3);
+            assert!((duration(&points) - 2.5).abs() < 1e-9, "{} s", duration(&points));
         }
+        // Too short to reach the top speed: up for 0.05 rad and down again.
+        let points = time_path(&[vec![0.0], vec![0.1]], &[1.0], &[2.0], 1e-3, 0.0);
+        assert!((duration(&points) - 2.0 * 0.05f64.sqrt()).abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_path_that_stays_put_is_one_point_at_rest() {
+        let points = time_path(&[vec![1.0, 2.0], vec![1.0, 2.0]], &[1.0, 1.0], &[2.0, 2.0], 1e-3, 4.0);
+        assert_eq!(points, vec![Point { positions: vec![1.0, 2.0], velocities: vec![0.0, 0.0], time: 4.0 }]);
     }
 
     /// Two discs the zig-zag below passes over, 0.3 below its peaks.
@@ -264,6 +535,9 @@ mod tests {
         let mut again = path.clone();
         smooth(&mut again, 4, 1e-3, resolution, &mut valid);
         assert_eq!(again, smoothed, "no randomness");
+        // Rounder corners are faster to follow.
+        let time = |p: &[Vec<f64>]| duration(&time_path(p, &[1.0, 1.0], &[2.0, 2.0], 1e-3, 0.0));
+        assert!(time(&smoothed) < time(&path), "{} s against {} s", time(&smoothed), time(&path));
     }
 
     #[test]
