@@ -1,10 +1,13 @@
 //! Trajectories re-checked before they are written: each starts where the last ended
-//! (the first at home), time runs forward, joints stay within their position and
-//! velocity limits, the tool reaches the part's place, and the arm is collision-free
-//! between points at four times the planner's resolution, with what it carries and
-//! what stands in the cell at that moment.
+//! (the first at home), time runs forward, joints stay within their position, velocity
+//! and acceleration limits, the points' velocities lead from each point to the next, the
+//! tool reaches the part's place, and the arm is collision-free between points at four
+//! times the planner's resolution, with what it carries and what stands in the cell at
+//! that moment.
 
 use crate::diag::{Code, Diagnostic};
+use crate::motion::robot::Variable;
+use crate::motion::trajectory::Point;
 use crate::motion::{ActionMotion, Arm, Motions, Phase, Task};
 
 /// How much finer than planning the verifier checks, and the slack on limits.
@@ -48,6 +51,17 @@ pub fn verify(arm: &Arm, tasks: &[Task], motions: &Motions, resolution: f64) -> 
                 }
             }
         }
+        for problem in dynamics(&motion.points, &robot.variables, resolution / FINER) {
+            out.push(fail(match problem {
+                Dynamics::Acceleration(k) => format!(
+                    "the trajectory of `{}` exceeds the acceleration limit of joint `{}`",
+                    task.name, robot.variables[k].name
+                ),
+                Dynamics::Drift => {
+                    format!("the velocities of `{}`'s trajectory do not lead from one point to the next", task.name)
+                }
+            }));
+        }
         let at_place = motion
             .points
             .get(motion.place_index)
@@ -59,6 +73,48 @@ pub fn verify(arm: &Arm, tasks: &[Task], motions: &Motions, resolution: f64) -> 
         }
         if !collision_free(arm, task, motion, resolution / FINER) {
             out.push(fail(format!("the arm collides during the action of `{}`", task.name)));
+        }
+    }
+    out
+}
+
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Dynamics {
+    /// This joint's velocity changes faster than its limit between two points.
+    Acceleration(usize),
+    /// The velocities, changing at a constant rate between two points, would carry the
+    /// arm elsewhere than the second point.
+    Drift,
+}
+
+/// How the trajectory fails to move as a robot can, each kind of failure once: between
+/// consecutive points, the change of each joint's velocity over the time between them
+/// must stay within its acceleration limit, and the velocities, changing at a constant
+/// rate, must carry the arm to the next point within `tolerance` (joint-space distance).
+/// The second rule is what gives the first its meaning: without it, points could claim
+/// any velocities at all.
+pub fn dynamics(points: &[Point], variables: &[Variable], tolerance: f64) -> Vec<Dynamics> {
+    let mut out = Vec::new();
+    for pair in points.windows(2) {
+        let (a, b) = (&pair[0], &pair[1]);
+        let dt = b.time - a.time;
+        if dt <= 0.0 {
+            // Reported as time going backwards.
+            continue;
+        }
+        for (k, v) in variables.iter().enumerate() {
+            let accel = (b.velocities[k] - a.velocities[k]).abs() / dt;
+            let problem = Dynamics::Acceleration(k);
+            if accel > v.acceleration() * (1.0 + SLACK) + SLACK && !out.contains(&problem) {
+                out.push(problem);
+            }
+        }
+        let drift = (0..variables.len())
+            .map(|k| (b.positions[k] - a.positions[k] - 0.5 * (a.velocities[k] + b.velocities[k]) * dt).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        if drift > tolerance + SLACK && !out.contains(&Dynamics::Drift) {
+            out.push(Dynamics::Drift);
         }
     }
     out
@@ -88,4 +144,44 @@ pub fn collision_free(arm: &Arm, task: &Task, motion: &ActionMotion, step: f64) 
         }
     }
     true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn joints() -> Vec<Variable> {
+        ["a", "b"]
+            .iter()
+            .map(|name| Variable { name: name.to_string(), lower: -3.0, upper: 3.0, velocity: 1.0, continuous: false })
+            .collect()
+    }
+
+    fn point(positions: [f64; 2], velocities: [f64; 2], time: f64) -> Point {
+        Point { positions: positions.to_vec(), velocities: velocities.to_vec(), time }
+    }
+
+    #[test]
+    fn constant_acceleration_within_the_limits_passes() {
+        // 2 rad/s² (twice the velocity limit) up to 1 rad/s and down again.
+        let points = [
+            point([0.0, 0.0], [0.0, 0.0], 0.0),
+            point([0.25, 0.0], [1.0, 0.0], 0.5),
+            point([0.5, 0.0], [0.0, 0.0], 1.0),
+        ];
+        assert_eq!(dynamics(&points, &joints(), 1e-6), vec![]);
+    }
+
+    #[test]
+    fn a_turn_at_speed_is_an_acceleration_and_velocities_that_lie_drift() {
+        // At speed along `a` at the corner, at speed along `b` 0.1 s later.
+        let turn = [point([1.0, 0.0], [1.0, 0.0], 0.0), point([1.0, 0.1], [0.0, 1.0], 0.1)];
+        assert_eq!(
+            dynamics(&turn, &joints(), 1e-3),
+            vec![Dynamics::Acceleration(0), Dynamics::Acceleration(1), Dynamics::Drift]
+        );
+        // Moving, while every point claims to be at rest.
+        let still = [point([0.0, 0.0], [0.0, 0.0], 0.0), point([0.5, 0.0], [0.0, 0.0], 1.0)];
+        assert_eq!(dynamics(&still, &joints(), 1e-3), vec![Dynamics::Drift]);
+    }
 }
