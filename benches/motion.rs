@@ -1,6 +1,7 @@
 //! The motion stage on the tower example: forward kinematics, inverse kinematics, one
 //! collision check of the whole arm (with tool and held part) against the tower, an
-//! RRT-Connect query in the tower cell, and the whole compile with motion.
+//! RRT-Connect query in the tower cell, smoothing and timing a path with a corner, and
+//! the whole compile with motion.
 
 use std::path::Path;
 use std::time::{Duration, Instant};
@@ -8,7 +9,7 @@ use std::time::{Duration, Instant};
 use criterion::{Criterion, criterion_group, criterion_main};
 
 use asmc::driver;
-use asmc::motion::{self, ik, rng::Rng, rrt};
+use asmc::motion::{self, ik, rng::Rng, rrt, trajectory};
 use asmc::source::FsWorld;
 
 fn tower() -> driver::Checked {
@@ -50,6 +51,30 @@ fn motion_bench(c: &mut Criterion) {
             let mut valid = |q: &[f64]| scene.valid(q, &task.tool, &task.held);
             rrt::plan(&arm.home, &goal, &bounds, &settings, &mut Rng::new(3), &mut valid, &mut counts).expect("a path")
         })
+    });
+    // The tower's free moves are straight; a detour out to the side and back, as a planner
+    // might return among obstacles, gives smoothing and timing a corner to work on.
+    let mut aside: Vec<f64> = arm.home.iter().zip(&goal).map(|(a, b)| 0.5 * (a + b)).collect();
+    aside[0] += 0.8;
+    aside[1] -= 0.4;
+    aside[2] += 0.3;
+    let detour = vec![arm.home.clone(), aside, goal.clone()];
+    let resolution = 0.01;
+    let mut valid = |q: &[f64]| scene.valid(q, &task.tool, &task.held);
+    assert!(detour.windows(2).all(|p| rrt::edge_valid(&p[0], &p[1], resolution, &mut valid)));
+    group.bench_function("smooth a detour", |b| {
+        b.iter(|| {
+            let mut path = detour.clone();
+            trajectory::smooth(&mut path, 4, resolution / 8.0, resolution, &mut valid);
+            path
+        })
+    });
+    let mut smoothed = detour.clone();
+    trajectory::smooth(&mut smoothed, 4, resolution / 8.0, resolution, &mut valid);
+    let velocity: Vec<f64> = arm.robot.variables.iter().map(|v| v.velocity).collect();
+    let acceleration: Vec<f64> = arm.robot.variables.iter().map(|v| v.acceleration()).collect();
+    group.bench_function("time the smoothed detour", |b| {
+        b.iter(|| trajectory::time_path(&smoothed, &velocity, &acceleration, resolution / 8.0, 0.0))
     });
     group.sample_size(10);
     group.bench_function("compile tower with motion", |b| {
