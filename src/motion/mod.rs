@@ -2,8 +2,8 @@
 //! cell's robot: from where the last action ended to above the part at the feeder (or
 //! the subassembly on its build fixture), down, close, up, across to above the target,
 //! a straight descent along the approach, open, and back up. Free-space moves are
-//! planned with RRT-Connect, shortcut and timed; straight moves follow the tool in
-//! Cartesian steps through IK. Key configurations are chained action by action; the
+//! planned with RRT-Connect, shortcut, smoothed and timed; straight moves follow the tool
+//! in Cartesian steps through IK. Key configurations are chained action by action; the
 //! free-space queries, each in the world of its own action, are then planned in parallel.
 
 pub mod ik;
@@ -34,8 +34,13 @@ use trajectory::Point;
 const RESOLUTION: f64 = 0.0025;
 /// Straight moves are solved every 5 mm of tool travel.
 const CARTESIAN_STEP: f64 = 0.005;
-/// Acceleration limits, per joint, as a multiple of the velocity limit (URDF has none).
-const ACCELERATION_PER_VELOCITY: f64 = 2.0;
+/// Smoothing passes over each free-space path; each doubles its waypoints before the
+/// nearly straight ones are dropped again.
+const SMOOTHING_PASSES: usize = 4;
+/// How far, as a share of the resolution, smoothing's straightened edges may cut across
+/// the smoothed curve, and the timing's corners may take the arm off the path: an eighth,
+/// well within the step the verifier checks at.
+const DEVIATION: f64 = 0.125;
 /// Random configurations sampled for the allowed-collision matrix.
 const ACM_SAMPLES: usize = 400;
 
@@ -383,7 +388,7 @@ pub fn plan(
     }
     let bounds: Vec<(f64, f64)> = robot.variables.iter().map(|v| (v.lower, v.upper)).collect();
     let velocity: Vec<f64> = robot.variables.iter().map(|v| v.velocity).collect();
-    let acceleration: Vec<f64> = velocity.iter().map(|v| v * ACCELERATION_PER_VELOCITY).collect();
+    let acceleration: Vec<f64> = robot.variables.iter().map(|v| v.acceleration()).collect();
     let timeout = Duration::from_secs_f64(settings.timeout.max(1e-3));
     // Free-space queries in parallel: each action has its own world and its own seed.
     let planned: Vec<Result<ActionMotion, Diagnostic>> = tasks
@@ -551,6 +556,7 @@ fn plan_action(
         let mut valid = |q: &[f64]| scene.valid(q, &task.tool, held);
         let mut path = rrt::plan(from, to, bounds, &rrt_settings, rng, &mut valid, counts)?;
         trajectory::shortcut(&mut path, 60, resolution, rng, &mut valid);
+        trajectory::smooth(&mut path, SMOOTHING_PASSES, resolution * DEVIATION, resolution, &mut valid);
         Some(path)
     };
     let to_pick = free(&key.start, &key.pick_above, &Vec::new(), &mut rng, &mut counts);
@@ -578,7 +584,7 @@ fn plan_action(
     let mut t = 0.0;
     let push =
         |path: &[Vec<f64>], phase: Phase, points: &mut Vec<Point>, phases: &mut Vec<(usize, Phase)>, t: &mut f64| {
-            let timed = trajectory::time_path(path, velocity, acceleration, *t);
+            let timed = trajectory::time_path(path, velocity, acceleration, resolution * DEVIATION, *t);
             *t = timed.last().map_or(*t, |p| p.time);
             // Consecutive pieces share their end point.
             let skip = usize::from(!points.is_empty());
