@@ -518,6 +518,46 @@ proptest! {
     }
 }
 
+/// The plan JSON of `text` compiled with motion, or the codes of its errors.
+fn compile_with_motion(text: &str) -> Result<String, Vec<String>> {
+    let mut checked = driver::check_text(&FsWorld, Path::new("stack.asm"), text.to_string());
+    if driver::select_root(&mut checked, None).is_some() || checked.has_errors() {
+        return Err(errors(&checked).iter().map(|d| d.code.as_str().to_string()).collect());
+    }
+    let failed = |checked: &Checked| errors(checked).iter().map(|d| d.code.as_str().to_string()).collect();
+    let Some(arm) = driver::load_arm(&FsWorld, &mut checked) else { return Err(failed(&checked)) };
+    let Some(planned) = driver::plan_for_arm(&FsWorld, &mut checked, None, false, Some(&arm)) else {
+        return Err(failed(&checked));
+    };
+    let Some(motions) = driver::plan_motion(&mut checked, &planned, &arm, &|| {}) else {
+        return Err(failed(&checked));
+    };
+    let (geometry, sequence) = (&planned.analyzed.geometry, &planned.sequence);
+    let mut doc =
+        asmc::emit::plan_doc::plan_doc(&checked.model, geometry, sequence, &checked.program.sources, "stack.asm");
+    asmc::emit::plan_doc::add_motions(&mut doc, &motions);
+    Ok(serde_json::to_string(&doc).expect("JSON"))
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 16, failure_persistence: None, ..ProptestConfig::default() })]
+
+    /// Random stacks on the workbench get motion for every action that the verifier accepts
+    /// (a planner the verifier disagrees with would give E0802), the same on every run.
+    #[test]
+    fn random_stacks_get_verified_motion_deterministically(steps in candidates()) {
+        let (text, _) = lego_stack(&steps);
+        let first = compile_with_motion(&text);
+        if let Err(codes) = &first {
+            prop_assert!(!codes.iter().any(|c| c == "E0802"), "the verifier rejected a planned motion:\n{}", text);
+            // Within the workbench every stack is in reach: nothing else may fail either.
+            prop_assert!(codes.is_empty(), "{:?} for\n{}", codes, text);
+        }
+        let second = compile_with_motion(&text);
+        prop_assert!(first == second, "the plan differs between runs:\n{}", text);
+    }
+}
+
 #[test]
 fn lego_stack_generator_stacks_bricks() {
     // The generator itself: a 2x4 on the plate, a 2x2 on it, one that would overhang
