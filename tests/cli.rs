@@ -33,6 +33,15 @@ fn every_example_checks_cleanly() {
     }
 }
 
+/// A name two `*` imports define is E0307 (`tests/ui/ambiguous_glob.asm`); a named import
+/// of one of them settles it.
+#[test]
+fn a_named_import_settles_an_ambiguous_glob_name() {
+    let out = asmc(&["check", "tests/ui/aux/ambiguity_settled.asm"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(out.stderr.is_empty(), "{}", stderr(&out));
+}
+
 #[test]
 fn examples_and_stdlib_are_formatted() {
     let files: Vec<String> =

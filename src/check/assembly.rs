@@ -624,7 +624,7 @@ impl<'p> Checker<'p> {
             };
             return self.assembly(nested, Some(ty.span)).map(InstanceKind::Subassembly);
         }
-        match self.program.lookup(source.module, ty) {
+        match self.lookup(source.module, ty) {
             Lookup::Found(item) => match self.program.item_kind(item) {
                 ItemKind::Decl(DeclKind::Part) => self.part_type_at(item, ty).map(InstanceKind::Part),
                 ItemKind::Decl(DeclKind::Assembly) => {
@@ -656,7 +656,7 @@ impl<'p> Checker<'p> {
                     None
                 }
             },
-            Lookup::Poisoned => None,
+            Lookup::Poisoned | Lookup::Ambiguous(_) => None,
             Lookup::Module(_) => {
                 self.report(
                     Diagnostic::new(

@@ -133,7 +133,7 @@ impl Checker<'_> {
         {
             return Some(*q);
         }
-        match self.program.lookup(env.module, path) {
+        match self.lookup(env.module, path) {
             Lookup::Found(item) => match self.program.item_kind(item) {
                 ItemKind::Const => self.const_value(item, path.span),
                 other => {
@@ -149,7 +149,7 @@ impl Checker<'_> {
                     None
                 }
             },
-            Lookup::Poisoned => None,
+            Lookup::Poisoned | Lookup::Ambiguous(_) => None,
             Lookup::Module(_) => {
                 self.report(
                     Diagnostic::new(

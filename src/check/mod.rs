@@ -160,10 +160,43 @@ impl<'p> Checker<'p> {
         }
     }
 
+    /// What `path` means in `module`, as [`Program::lookup`]; an ambiguous name is
+    /// reported here and then counts as poisoned.
+    pub fn lookup(&mut self, module: ModuleId, path: &ast::Path) -> Lookup {
+        match self.program.lookup(module, path) {
+            Lookup::Ambiguous(items) => {
+                let name = path.to_text();
+                // How the module is written in a `use`: a file's path is quoted.
+                let written = |item: &ItemRef| {
+                    let module = &self.program.module(item.module).name;
+                    if module.ends_with(".asm") { format!("\"{module}\"") } else { module.clone() }
+                };
+                let modules: Vec<String> = items.iter().map(|i| format!("`{}::*`", written(i))).collect();
+                let all = if modules.len() == 2 { "both" } else { "all" };
+                let mut d = Diagnostic::new(
+                    Code::AmbiguousName,
+                    path.span,
+                    format!("`{name}` is ambiguous: {} {all} define it", modules.join(" and ")),
+                )
+                .label("which one?");
+                for item in &items {
+                    let span = self.item_name_span(*item);
+                    d = d.with_secondary(span, format!("defined in `{}`", self.program.module(item.module).name));
+                }
+                let first = written(&items[0]);
+                self.report(d.help(format!(
+                    "import the one you mean by name, e.g. `use {first}::{name}`: a named import wins over `*`"
+                )));
+                Lookup::Poisoned
+            }
+            other => other,
+        }
+    }
+
     /// Resolves `path` in `module` to an item that must be of `kind`.
     pub fn resolve_decl(&mut self, module: ModuleId, path: &ast::Path, kind: DeclKind) -> Option<ItemRef> {
         let expected = ItemKind::Decl(kind);
-        match self.program.lookup(module, path) {
+        match self.lookup(module, path) {
             Lookup::Found(item) if self.program.item_kind(item) == expected => Some(item),
             Lookup::Found(item) => {
                 let found = self.program.item_kind(item);
@@ -185,7 +218,7 @@ impl<'p> Checker<'p> {
                 );
                 None
             }
-            Lookup::Poisoned => None,
+            Lookup::Poisoned | Lookup::Ambiguous(_) => None,
             Lookup::Module(_) => {
                 self.report(
                     Diagnostic::new(

@@ -88,6 +88,11 @@ codes! {
     UnknownImport = "E0306", Error, "unknown item in import",
         "A `use module::{a, b}` names an item the module does not define.";
 
+    AmbiguousName = "E0307", Error, "ambiguous name",
+        "A name is defined by more than one module imported with `*`, and neither this module \
+         nor a named import defines it. Import the one you mean by name (`use a::name`): a \
+         named import wins over `*`.";
+
     UnitMismatch = "E0401", Error, "unit mismatch",
         "A quantity has the wrong dimension for its place: a length where an angle belongs, a \
          time where a length belongs, or an arithmetic expression that adds a length to an \

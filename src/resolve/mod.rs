@@ -97,6 +97,9 @@ pub enum Lookup {
     NotFound {
         suggestion: Option<String>,
     },
+    /// Two or more glob imports (`use a::*`, `use b::*`) define the name, and nothing
+    /// nearer does: the items, in import order.
+    Ambiguous(Vec<ItemRef>),
 }
 
 impl Program {
@@ -139,10 +142,19 @@ impl Program {
                     Binding::Poisoned => Lookup::Poisoned,
                 };
             }
+            let mut found: Vec<ItemRef> = Vec::new();
             for &glob in &scope.globs {
                 if let Some(&index) = self.module(glob).locals.get(first) {
-                    return Lookup::Found(ItemRef { module: glob, index });
+                    let item = ItemRef { module: glob, index };
+                    if !found.contains(&item) {
+                        found.push(item);
+                    }
                 }
+            }
+            match found.len() {
+                0 => {}
+                1 => return Lookup::Found(found[0]),
+                _ => return Lookup::Ambiguous(found),
             }
             if scope.poisoned_glob {
                 return Lookup::Poisoned;
