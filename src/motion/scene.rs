@@ -204,7 +204,9 @@ pub struct Scene<'a> {
     pub obstacles: Vec<Body>,
     /// The obstacles' bounds, for the broad phase.
     index: crate::geometry::GridIndex,
-    pub allowed: &'a HashSet<(usize, usize)>,
+    /// Pairs never checked, as a dense `(links + 1)²` table: a lookup per pair of shapes
+    /// in the hot path costs no hashing.
+    allowed: Vec<bool>,
     /// Links whose pose does not depend on the configuration (the base, bolted to the
     /// cell): they stand on the table by design and are not checked against the cell.
     pub fixed_links: Vec<bool>,
@@ -230,7 +232,7 @@ fn model_aabb(b: &Aabb) -> crate::model::Aabb {
 }
 
 impl<'a> Scene<'a> {
-    pub fn new(robot: &'a Robot, base: Pose, obstacles: Vec<Body>, allowed: &'a HashSet<(usize, usize)>) -> Scene<'a> {
+    pub fn new(robot: &'a Robot, base: Pose, obstacles: Vec<Body>, allowed: &HashSet<(usize, usize)>) -> Scene<'a> {
         let mut fixed_links = vec![false; robot.links.len()];
         let mut moving = vec![false; robot.links.len()];
         for j in &robot.joints {
@@ -246,7 +248,17 @@ impl<'a> Scene<'a> {
             base,
             obstacles,
             index,
-            allowed,
+            allowed: {
+                let side = robot.links.len() + 1;
+                let mut table = vec![false; side * side];
+                for &(a, b) in allowed {
+                    if a < side && b < side {
+                        table[a * side + b] = true;
+                        table[b * side + a] = true;
+                    }
+                }
+                table
+            },
             fixed_links,
             joined: Vec::new(),
             checks: Cell::new(0),
@@ -323,8 +335,7 @@ impl<'a> Scene<'a> {
         for a in 0..placed.len() {
             for b in a + 1..placed.len() {
                 let (la, lb) = (placed[a].0.min(n), placed[b].0.min(n));
-                if la == lb || self.allowed.contains(&(la.min(lb), la.max(lb))) || !placed[a].3.intersects(&placed[b].3)
-                {
+                if la == lb || self.allowed[la * (n + 1) + lb] || !placed[a].3.intersects(&placed[b].3) {
                     continue;
                 }
                 let (sa, sb) = (shape_of(placed[a].0, placed[a].1), shape_of(placed[b].0, placed[b].1));
