@@ -216,6 +216,8 @@ pub struct Scene<'a> {
     pub checks: Cell<u64>,
     /// Buffers reused by every check, so that a check allocates nothing.
     work: RefCell<Work>,
+    /// Each link shape's bounds in its own frame.
+    link_bounds: Vec<Vec<Aabb>>,
 }
 
 #[derive(Default)]
@@ -224,6 +226,21 @@ struct Work {
     /// Each shape placed at the configuration: owner (a link, `links.len()` for the tool,
     /// `links.len() + 1` for the held part), which shape, where, and its bounds.
     placed: Vec<(usize, usize, Pose, Aabb)>,
+    /// Local bounds of the carried hulls seen lately. Each entry holds its shape, so the
+    /// shape cannot be freed and another take its place while the entry lives.
+    carried_bounds: Vec<(SharedShape, Aabb)>,
+}
+
+/// Carried hulls whose bounds are remembered, at most (a scene sees a few tools and parts).
+const CARRIED_BOUNDS: usize = 64;
+
+/// The bounds of `shape` at `pose`. A hull's exact bounds cost a pass over its vertices,
+/// so hulls use their local bounds (`local`), turned with the pose: looser, never smaller.
+fn placed_bounds(shape: &SharedShape, pose: &Pose, local: Option<&Aabb>) -> Aabb {
+    match local {
+        Some(local) if shape.as_convex_polyhedron().is_some() => local.transform_by(pose),
+        _ => shape.compute_aabb(pose),
+    }
 }
 
 /// A parry bounding box as the model's, for the grid index.
@@ -263,6 +280,11 @@ impl<'a> Scene<'a> {
             joined: Vec::new(),
             checks: Cell::new(0),
             work: RefCell::new(Work::default()),
+            link_bounds: robot
+                .links
+                .iter()
+                .map(|l| l.shapes.iter().map(|(_, s)| s.compute_local_aabb()).collect())
+                .collect(),
         }
     }
 
@@ -284,21 +306,38 @@ impl<'a> Scene<'a> {
             return Some(Contact::Limit(k));
         }
         let mut work = self.work.borrow_mut();
-        let Work { poses, placed } = &mut *work;
+        let Work { poses, placed, carried_bounds } = &mut *work;
         self.robot.link_poses_into(q, poses);
         placed.clear();
         for (l, link) in self.robot.links.iter().enumerate() {
             let at = self.base * poses[l];
             for (k, (pose, shape)) in link.shapes.iter().enumerate() {
                 let p = at * pose;
-                placed.push((l, k, p, shape.compute_aabb(&p)));
+                placed.push((l, k, p, placed_bounds(shape, &p, Some(&self.link_bounds[l][k]))));
             }
         }
         let flange = self.base * poses[self.robot.flange];
         for (owner, carried) in [(n, tool), (n + 1, held)] {
             for (k, (pose, shape)) in carried.iter().enumerate() {
                 let p = flange * pose;
-                placed.push((owner, k, p, shape.compute_aabb(&p)));
+                let bounds = if shape.as_convex_polyhedron().is_some() {
+                    let seen = carried_bounds.iter().find(|(s, _)| std::sync::Arc::ptr_eq(&s.0, &shape.0));
+                    let local = match seen {
+                        Some((_, local)) => *local,
+                        None => {
+                            if carried_bounds.len() >= CARRIED_BOUNDS {
+                                carried_bounds.clear();
+                            }
+                            let local = shape.compute_local_aabb();
+                            carried_bounds.push((shape.clone(), local));
+                            local
+                        }
+                    };
+                    placed_bounds(shape, &p, Some(&local))
+                } else {
+                    shape.compute_aabb(&p)
+                };
+                placed.push((owner, k, p, bounds));
             }
         }
         let shape_of = |owner: usize, k: usize| -> &SharedShape {
