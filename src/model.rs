@@ -199,6 +199,19 @@ pub struct Jaw {
 }
 
 impl ToolUrdf {
+    /// The links' collision shapes with the fingers `opening` apart: `tcp_T_shape` each.
+    pub fn posed_shapes(&self, opening: f64, opening_max: f64) -> Vec<(Pose, parry3d_f64::shape::SharedShape)> {
+        let poses = self.robot.link_poses(&self.configuration(opening, opening_max));
+        self.robot
+            .links
+            .iter()
+            .zip(&poses)
+            .flat_map(|(link, at)| {
+                link.shapes.iter().map(move |(pose, shape)| (self.tcp_t_root * at * pose, shape.clone()))
+            })
+            .collect()
+    }
+
     /// The URDF's configuration that opens the fingers `opening` apart.
     pub fn configuration(&self, opening: f64, opening_max: f64) -> Vec<f64> {
         let mut q = vec![0.0; self.robot.variables.len()];

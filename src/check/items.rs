@@ -1317,14 +1317,9 @@ impl Checker<'_> {
 /// A URDF tool's solids, fully open, as hulls in the TCP frame (for the plan's model
 /// section and the editor).
 fn urdf_solids(urdf: &ToolUrdf, kind: &ToolKind) -> Vec<Solid> {
-    let q = urdf.configuration(kind.opening_max(), kind.opening_max());
-    let poses = urdf.robot.link_poses(&q);
-    urdf.robot
-        .links
-        .iter()
-        .zip(&poses)
-        .flat_map(|(link, at)| link.shapes.iter().map(move |(pose, shape)| (urdf.tcp_t_root * at * pose, shape)))
-        .map(|(pose, shape)| Solid { shape: Shape::Hull { points: crate::robot::shape_points(shape) }, pose })
+    urdf.posed_shapes(kind.opening_max(), kind.opening_max())
+        .into_iter()
+        .map(|(pose, shape)| Solid { shape: Shape::Hull { points: crate::robot::shape_points(&shape) }, pose })
         .collect()
 }
 

@@ -578,18 +578,7 @@ pub fn tool_solids(tool: &Tool, opening: f64) -> Vec<ToolSolid> {
                 Vector3::new(*body_radius, *body_radius, body_height / 2.0),
             ),
         ],
-        ToolBody::Urdf(urdf) => {
-            let q = urdf.configuration(opening, tool.kind.opening_max());
-            let poses = urdf.robot.link_poses(&q);
-            urdf.robot
-                .links
-                .iter()
-                .zip(&poses)
-                .flat_map(|(link, at)| {
-                    link.shapes.iter().map(move |(pose, shape)| (urdf.tcp_t_root * at * pose, shape.clone()))
-                })
-                .collect()
-        }
+        ToolBody::Urdf(urdf) => urdf.posed_shapes(opening, tool.kind.opening_max()),
     }
 }
 
