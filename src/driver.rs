@@ -248,7 +248,9 @@ fn infeasible_diagnostic(model: &crate::model::Model, inf: &crate::sequence::Inf
 /// `reach`: only the grasps dropped because the arm cannot reach them (found after the
 /// others, once the robot is loaded).
 fn dropped_grasps(model: &crate::model::Model, geometry: &crate::geometry::Geometry, reach: bool) -> Vec<Diagnostic> {
-    let mut groups: Vec<((crate::model::AssemblyId, crate::model::GraspId, String), Vec<usize>)> = Vec::new();
+    // Keyed by assembly, grasp and reason; with the parts and the farthest beyond reach.
+    type Key = (crate::model::AssemblyId, crate::model::GraspId, String);
+    let mut groups: Vec<(Key, Vec<usize>, f64)> = Vec::new();
     for geo in &geometry.assemblies {
         for (i, part) in geo.parts.iter().enumerate() {
             for (grasp, reason) in &part.dropped {
@@ -262,7 +264,7 @@ fn dropped_grasps(model: &crate::model::Model, geometry: &crate::geometry::Geome
                     crate::geometry::Dropped::AbovePart { .. } => "its contact height is above {them}".to_string(),
                     crate::geometry::Dropped::HitsObstacle { name } => format!("the tool hits {name}"),
                     crate::geometry::Dropped::Unreachable { beyond, .. } if *beyond > 0.0 => {
-                        format!("{{they}} {{lie}} up to {:.0} mm beyond the arm's reach", beyond * 1e3)
+                        "{they} {lie} {up to }{beyond} mm beyond the arm's reach".to_string()
                     }
                     crate::geometry::Dropped::Unreachable { hit: Some(hit), .. } => {
                         format!("the arm reaches {{them}} only through a collision ({hit})")
@@ -271,25 +273,38 @@ fn dropped_grasps(model: &crate::model::Model, geometry: &crate::geometry::Geome
                         "inverse kinematics finds no arm pose that reaches {them}".to_string()
                     }
                 };
+                let beyond = match reason {
+                    crate::geometry::Dropped::Unreachable { beyond, .. } => *beyond,
+                    _ => 0.0,
+                };
                 let key = (geo.assembly, *grasp, why);
-                match groups.iter_mut().find(|(k, _)| *k == key) {
-                    Some((_, parts)) => parts.push(i),
-                    None => groups.push((key, vec![i])),
+                match groups.iter_mut().find(|(k, _, _)| *k == key) {
+                    Some((_, parts, farthest)) => {
+                        parts.push(i);
+                        *farthest = farthest.max(beyond);
+                    }
+                    None => groups.push((key, vec![i], beyond)),
                 }
             }
         }
     }
     groups
         .into_iter()
-        .map(|((assembly, grasp, why), parts)| {
+        .map(|((assembly, grasp, why), parts, farthest)| {
             let asm = model.assembly(assembly);
             let count = parts.len();
             let noun = if count == 1 { "part" } else { "parts" };
-            let words: [(&str, &str, &str); 4] =
-                [("{they}", "it", "they"), ("{them}", "it", "them"), ("{are}", "is", "are"), ("{lie}", "lies", "lie")];
+            let words: [(&str, &str, &str); 5] = [
+                ("{they}", "it", "they"),
+                ("{them}", "it", "them"),
+                ("{are}", "is", "are"),
+                ("{lie}", "lies", "lie"),
+                ("{up to }", "", "up to "),
+            ];
             let why = words
                 .iter()
-                .fold(why, |why, (token, one, many)| why.replace(token, if count == 1 { one } else { many }));
+                .fold(why, |why, (token, one, many)| why.replace(token, if count == 1 { one } else { many }))
+                .replace("{beyond}", &format!("{:.0}", farthest * 1e3));
             let mut d = Diagnostic::new(
                 Code::GraspDropped,
                 asm.instances[parts[0]].span,

@@ -1,6 +1,7 @@
 // mode: motion
-// The assembly sits on the far end of a long table, beyond the arm's reach.
-use std::lego::{plate_4x4, brick_2x2}
+// The assembly sits on the far end of a long table, beyond the arm's reach; one warning
+// per grasp says how far the farthest of its parts is.
+use std::lego::{plate_8x8, brick_2x2}
 use std::robots::kr5_sixx
 use std::grasps::{pinch_x, pinch_y, top}
 
@@ -14,9 +15,9 @@ cell long_bench {
 assembly far in long_bench at (1.2 m, 0, 0) {
     grid (1 stud, 1 stud, 1 plate)
     step {
-        base: plate_4x4 at (0, 0) level 0
+        base: plate_8x8 at (0, 0) level 0
     }
     step {
-        top_brick: brick_2x2 at (0, 0) level 1
+        top_brick: brick_2x2 at (3, 0) level 1
     }
 }
