@@ -407,21 +407,6 @@ fn compile(file: &Path, output: Option<&Path>, options: &CompileOptions, format:
             };
             report(&checked, &extra, format);
             let total = started.elapsed().as_secs_f64();
-            let stats = &planned.sequence;
-            eprintln!(
-                "planned {} actions, {} fallback grasps ({}, {}) in {:.3} s",
-                stats.assemblies.iter().map(|a| a.actions.len()).sum::<usize>(),
-                stats.fallbacks(),
-                stats.sequencer,
-                if stats.optimal {
-                    "proved optimal"
-                } else if stats.budget_exhausted {
-                    "budget exhausted, best found"
-                } else {
-                    "not proved optimal"
-                },
-                total
-            );
             if let Some(path) = &options.timings {
                 let timings = serde_json::json!({
                     "check": checked_at,
@@ -440,6 +425,22 @@ fn compile(file: &Path, output: Option<&Path>, options: &CompileOptions, format:
                 &planned.sequence,
                 &checked.program.sources,
                 &source,
+            );
+            // Counted as the plan lists them: a subassembly placed twice is built twice.
+            let stats = &planned.sequence;
+            let fallbacks = doc.actions.iter().filter(|a| a.fallback).count();
+            eprintln!(
+                "planned {} actions, {fallbacks} fallback grasps ({}, {}) in {:.3} s",
+                doc.actions.len(),
+                stats.sequencer,
+                if stats.optimal {
+                    "proved optimal"
+                } else if stats.budget_exhausted {
+                    "budget exhausted, best found"
+                } else {
+                    "not proved optimal"
+                },
+                total
             );
             if let Some(motions) = &motions {
                 plan_doc::add_motions(&mut doc, motions);
