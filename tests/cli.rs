@@ -33,6 +33,36 @@ fn every_example_checks_cleanly() {
     }
 }
 
+/// The allowed-collision matrix is kept in ASMC_CACHE_DIR between runs, unless
+/// `--no-cache`; the plan is the same either way.
+#[test]
+fn the_robot_cache_is_written_unless_no_cache() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let run = |no_cache: bool, plan: &str| {
+        let mut command = Command::new(env!("CARGO_BIN_EXE_asmc"));
+        if no_cache {
+            command.arg("--no-cache");
+        }
+        let out = command
+            .args(["compile", "examples/tower.asm", "-o"])
+            .arg(dir.path().join(plan))
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .env("ASMC_CACHE_DIR", dir.path().join("cache"))
+            .output()
+            .expect("asmc runs");
+        assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+        std::fs::read(dir.path().join(plan)).expect("the plan")
+    };
+    let entries = || std::fs::read_dir(dir.path().join("cache")).map_or(0, |d| d.count());
+    let uncached = run(true, "a.json");
+    assert_eq!(entries(), 0, "--no-cache writes nothing");
+    let first = run(false, "b.json");
+    assert_eq!(entries(), 1, "one matrix, stored");
+    let second = run(false, "c.json");
+    assert_eq!(entries(), 1);
+    assert!(uncached == first && first == second, "the cache never changes the plan");
+}
+
 /// A name two `*` imports define is E0307 (`tests/ui/ambiguous_glob.asm`); a named import
 /// of one of them settles it.
 #[test]
