@@ -97,6 +97,11 @@ pub struct Task {
 }
 
 impl Task {
+    /// The name of instance `i` of the part's assembly (for diagnostics).
+    pub fn part_name(&self, i: usize) -> String {
+        self.part_names.get(i).cloned().unwrap_or_default()
+    }
+
     /// The world before the action (`after`: with the part placed).
     pub fn scene<'a>(&self, arm: &'a Arm, after: bool) -> Scene<'a> {
         let mut scene = Scene::new(
@@ -336,11 +341,9 @@ pub fn plan(
         let solve = |tcp: &Pose, seed: &[f64], scene: &Scene, held: &Attached, rng: &mut Rng| {
             ik::solve_near(robot, &target(tcp), seed, &[&arm.home], 24, rng, &mut |q| scene.valid(q, &task.tool, held))
         };
-        let names = |i: usize| task.part_names.get(i).cloned().unwrap_or_default();
+        let names = |i: usize| task.part_name(i);
         // What the arm hits at `q` in `scene`, in words (for the diagnostic).
-        let hit = |q: &[f64], scene: &Scene, held: &Attached| {
-            scene.collision(q, &task.tool, held).map(|c| scene.describe(&c, &names))
-        };
+        let hit = |q: &[f64], scene: &Scene, held: &Attached| scene.explain(q, &task.tool, held, &names);
         // Why no collision-free pose puts the tool at `tcp`: what a pose that ignores
         // collisions hits.
         let blocked = |tcp: &Pose, seed: &[f64], scene: &Scene, held: &Attached, rng: &mut Rng| {
@@ -644,10 +647,8 @@ pub fn drop_unreachable(arm: &Arm, model: &Model, geometry: &mut Geometry) {
                 Some(tcp) => {
                     let beyond = ((place.translation.vector - arm.base.translation.vector).norm() - reach).max(0.0);
                     // What the arm hits where it would hold the tool ignoring collisions.
-                    let hit = solve(&tcp, &mut rng, &mut |_| true).and_then(|q| {
-                        let contact = scene.collision(&q, &attached, &Vec::new())?;
-                        Some(scene.describe(&contact, &|_| String::new()))
-                    });
+                    let hit = solve(&tcp, &mut rng, &mut |_| true)
+                        .and_then(|q| scene.explain(&q, &attached, &Vec::new(), &|_| String::new()));
                     part.dropped.push((option.grasp, crate::geometry::Dropped::Unreachable { beyond, hit }));
                 }
             }

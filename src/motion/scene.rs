@@ -234,6 +234,20 @@ struct Work {
 /// Carried hulls whose bounds are remembered, at most (a scene sees a few tools and parts).
 const CARRIED_BOUNDS: usize = 64;
 
+/// `shape`'s local bounds, remembered in `seen` (cleared when it grows past
+/// [`CARRIED_BOUNDS`]).
+fn carried_local_bounds(seen: &mut Vec<(SharedShape, Aabb)>, shape: &SharedShape) -> Aabb {
+    if let Some((_, local)) = seen.iter().find(|(s, _)| std::sync::Arc::ptr_eq(&s.0, &shape.0)) {
+        return *local;
+    }
+    if seen.len() >= CARRIED_BOUNDS {
+        seen.clear();
+    }
+    let local = shape.compute_local_aabb();
+    seen.push((shape.clone(), local));
+    local
+}
+
 /// The bounds of `shape` at `pose`. A hull's exact bounds cost a pass over its vertices,
 /// so hulls use their local bounds (`local`), turned with the pose: looser, never smaller.
 fn placed_bounds(shape: &SharedShape, pose: &Pose, local: Option<&Aabb>) -> Aabb {
@@ -320,23 +334,8 @@ impl<'a> Scene<'a> {
         for (owner, carried) in [(n, tool), (n + 1, held)] {
             for (k, (pose, shape)) in carried.iter().enumerate() {
                 let p = flange * pose;
-                let bounds = if shape.as_convex_polyhedron().is_some() {
-                    let seen = carried_bounds.iter().find(|(s, _)| std::sync::Arc::ptr_eq(&s.0, &shape.0));
-                    let local = match seen {
-                        Some((_, local)) => *local,
-                        None => {
-                            if carried_bounds.len() >= CARRIED_BOUNDS {
-                                carried_bounds.clear();
-                            }
-                            let local = shape.compute_local_aabb();
-                            carried_bounds.push((shape.clone(), local));
-                            local
-                        }
-                    };
-                    placed_bounds(shape, &p, Some(&local))
-                } else {
-                    shape.compute_aabb(&p)
-                };
+                let local = shape.as_convex_polyhedron().map(|_| carried_local_bounds(carried_bounds, shape));
+                let bounds = placed_bounds(shape, &p, local.as_ref());
                 placed.push((owner, k, p, bounds));
             }
         }
@@ -395,6 +394,17 @@ impl<'a> Scene<'a> {
         } else {
             Owner::Held
         }
+    }
+
+    /// What the arm at `q` hits, in words (see [`Scene::describe`]), if anything.
+    pub fn explain(
+        &self,
+        q: &[f64],
+        tool: &Attached,
+        held: &Attached,
+        names: &dyn Fn(usize) -> String,
+    ) -> Option<String> {
+        self.collision(q, tool, held).map(|contact| self.describe(&contact, names))
     }
 
     /// `contact` in words, naming links and obstacles (`names`: a placed part's name by

@@ -153,9 +153,8 @@ pub fn first_collision(arm: &Arm, task: &Task, motion: &ActionMotion, step: f64)
         for s in 0..=n {
             let t = s as f64 / n as f64;
             let q: Vec<f64> = a.iter().zip(b).map(|(x, y)| x + (y - x) * t).collect();
-            if let Some(contact) = scene.collision(&q, &task.tool, held) {
-                let names = |i: usize| task.part_names.get(i).cloned().unwrap_or_default();
-                return Some(scene.describe(&contact, &names));
+            if let Some(contact) = scene.explain(&q, &task.tool, held, &|i| task.part_name(i)) {
+                return Some(contact);
             }
         }
     }
