@@ -239,19 +239,24 @@ fn plan_sources_point_at_ldraw_lines_through_submodels() {
 }
 
 #[test]
-fn ferrari_base_and_the_plate_clipped_under_it_are_named() {
+fn ferrari_plates_clipped_under_the_base_are_named() {
     // Its first step clips a 2x4 plate under the car base (10039), its studs up into the
-    // base: upright the plate must go in first, and nothing holds it there; upside down the
-    // base goes first, but the base is measured as its box, hollow underside and all, so
-    // every grasp of the plate, which sits in that hollow, hits it. Both are named.
+    // base, the base's wheels reaching lower: the plate goes on the fixture first, at its
+    // own underside, and the base down onto it. The second step clips a 1x4 plate beside
+    // it: upright it would go in through the base, and upside down the base is measured as
+    // its box, hollow underside and all, so every grasp of the plate, which sits in that
+    // hollow, hits it. It is named, with the base.
     let Some(shared) = shared() else { return };
     let mut checked = check_model(&shared, "omr_40191_ferrari_f12_berlinetta.mpd");
     assert!(driver::plan(&world(&shared), &mut checked, Some(exact())).is_none());
     let first = checked.diagnostics.iter().find(|d| d.code == Code::NoValidOrder).expect("E0801");
-    assert!(first.message.contains("no order places `ldraw_10039_1`, `plate_2x4_1`"), "{}", first.message);
-    assert!(first.primary.message.contains("must come after `plate_2x4_1`"), "{}", first.primary.message);
-    let plate = first.secondary.iter().find(|l| l.message.contains("rests on `ldraw_10039_1`")).expect("the plate");
-    assert!(plate.message.contains("grasp `top` hits `ldraw_10039_1` if placed first"), "{}", plate.message);
+    assert!(first.message.starts_with("step 2 of"), "step 1 builds: {}", first.message);
+    assert!(first.message.contains("no order places `plate_1x4_1`"), "{}", first.message);
+    assert!(
+        first.primary.message.contains("cannot be lowered into place once `ldraw_10039_1` is there"),
+        "{}",
+        first.primary.message
+    );
 }
 
 #[test]
@@ -401,4 +406,31 @@ fn convex_hulls_on_request() {
         assert!((h.min - b.min).min() >= -1e-9 && (b.max - h.max).min() >= -1e-9, "{}: {h:?} outside {b:?}", part.name);
     }
     assert!(driver::plan(&world, &mut checked, Some(exact())).is_some(), "{}", rendered(&checked));
+}
+
+/// A packed MPD carries its parts flattened: `54200.dat` (a 1 x 1 cheese slope) without the
+/// subpart the shadow library gives its socket. Its joints come from the library's copy,
+/// so the slope on a bracket's side stud is held (built on the bracket's side), not E0702.
+#[test]
+fn a_packed_part_gets_its_joints_from_the_library_copy() {
+    let Some(shared) = shared() else { return };
+    let text = "0 FILE main.ldr\n0 main\n1 0 0 0 0 1 0 0 0 1 0 0 0 1 parts/3020.dat\n0 STEP\n\
+                1 14 0 -8 0 -1 0 0 0 1 0 0 0 -1 parts/2436a.dat\n0 STEP\n\
+                1 36 -30 2 14 0 0 1 -1 0 0 0 -1 0 parts/54200.dat\n0 STEP\n\
+                0 FILE parts/54200.dat\n0 Slope Brick 31 1 x 1 x 0.667\n0 Name: 54200.dat\n\
+                0 !LDRAW_ORG Part UPDATE 2004-01\n\
+                4 16 -10 0 -10 10 0 -10 10 0 10 -10 0 10\n4 16 -10 -16 10 10 -16 10 10 0 10 -10 0 10\n\
+                4 16 -10 -16 10 10 -16 10 10 0 -10 -10 0 -10\n";
+    let path = Path::new("packed.mpd");
+    let checked = check(&shared, path, text.to_string());
+    let model = &checked.model;
+    let slope = model.part_types.iter().find(|p| p.name.contains("54200")).expect("the slope's type");
+    assert!(
+        slope.connectors.iter().any(|c| c.kind == asmc::model::ConnectorKind::Socket),
+        "the library's 54200 has a socket: {:?}",
+        slope.connectors
+    );
+    let mut checked = checked;
+    let planned = driver::plan(&world(&shared), &mut checked, Some(exact()));
+    assert!(planned.is_some(), "{}", rendered(&checked));
 }

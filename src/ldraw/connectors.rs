@@ -565,6 +565,20 @@ fn meta(command: &str, rest: &str, file: &Rc<str>, line: usize) -> Result<Meta, 
 /// The meta lines of shadow file `file`: those that do something, and those skipped.
 /// Comments (`0 //!LDCAD ...` is one), headers and non-snap metas (`MIRROR_INFO`,
 /// `HINTS`) are neither.
+/// The connectors a shadow file's `SNAP_CYL` (and other adding) lines declare, in order,
+/// for tests elsewhere in the module tree.
+#[cfg(test)]
+pub(super) fn declared(text: &str) -> Vec<Connector> {
+    parse_shadow(&Rc::from("test.dat"), text)
+        .metas
+        .into_iter()
+        .flat_map(|m| match m {
+            Meta::Add(connectors) => connectors,
+            _ => Vec::new(),
+        })
+        .collect()
+}
+
 fn parse_shadow(file: &Rc<str>, text: &str) -> ShadowFile {
     let mut out = ShadowFile::default();
     let mut count = 0usize;
@@ -1003,7 +1017,7 @@ impl Cache {
         if stack.iter().any(|k| k == key) || stack.len() >= MAX_DEPTH {
             return None;
         }
-        let references = library.references(key);
+        let references = library.library_references(key);
         let shadow = self.shadow_file(library.shadow_root(), key);
         if references.is_none() && shadow.is_none() {
             self.files.insert(key.to_string(), None);

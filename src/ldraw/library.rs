@@ -103,6 +103,8 @@ pub struct Library {
     shapes: HashMap<String, Option<Rc<PartShape>>>,
     /// Each file's type-1 lines, kept when the file is read for its shape (or its connectors).
     references: HashMap<String, Option<Rc<[SubFile]>>>,
+    /// Each file's type-1 lines as the library has them (see [`Library::library_references`]).
+    library_references: HashMap<String, Option<Rc<[SubFile]>>>,
     embedded: HashMap<String, LdrawFile>,
     /// The LDCad shadow library (the folder holding its `parts/` and `p/`), if any.
     shadow: Option<PathBuf>,
@@ -118,6 +120,7 @@ impl Library {
             listings: HashMap::new(),
             shapes: HashMap::new(),
             references: HashMap::new(),
+            library_references: HashMap::new(),
             embedded: HashMap::new(),
             shadow: None,
             connectors: Default::default(),
@@ -171,12 +174,32 @@ impl Library {
         refs
     }
 
+    /// The type-1 lines of file `key` as the library has it, else as the document embeds
+    /// it. Connectors are read through these: a packed MPD flattens a part's subparts into
+    /// it (`54200.dat` without `s/54200s01.dat`), and the shadow library's data hangs on
+    /// those subparts.
+    pub fn library_references(&mut self, key: &str) -> Option<Rc<[SubFile]>> {
+        if let Some(known) = self.library_references.get(key) {
+            return known.clone();
+        }
+        let refs = match self.load_from_library(key) {
+            Some(file) => Some(references_of(&file)),
+            None => self.references(key),
+        };
+        self.library_references.insert(key.to_string(), refs.clone());
+        refs
+    }
+
     /// File `key`, embedded or read from the library (which never fails loudly: an
     /// unreadable file is a missing one).
     fn load(&mut self, key: &str) -> Option<LdrawFile> {
         if let Some(file) = self.embedded.get(key) {
             return Some(file.clone());
         }
+        self.load_from_library(key)
+    }
+
+    fn load_from_library(&mut self, key: &str) -> Option<LdrawFile> {
         let path = self.find(key)?;
         let bytes = crate::source::read_regular(&path, MAX_PART_BYTES).ok()?;
         let text = String::from_utf8_lossy(&bytes);

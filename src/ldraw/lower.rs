@@ -58,15 +58,20 @@ pub enum PartDef {
 /// hollow of a brick's underside. Clips, hinges, balls, bars and Duplo are not modelled
 /// yet: they give none, and contact holds such parts.
 fn joints_of(connector: &super::connectors::Connector, to_part: &Matrix3<f64>) -> Vec<PartConnector> {
-    use super::connectors::{Gender, Kind, SectionShape};
+    use super::connectors::{Gender, Kind, Section, SectionShape};
     let Kind::Cylinder { sections, caps } = &connector.kind else { return Vec::new() };
-    let axle = sections.iter().any(|s| s.shape == SectionShape::Axle);
-    let square = sections.iter().any(|s| s.shape == SectionShape::Square);
-    let radius =
-        sections.iter().filter(|s| s.shape != SectionShape::Square).map(|s| s.radius).fold(f64::INFINITY, f64::min);
-    if !(axle || square || (5.5..=6.5).contains(&radius)) {
-        return Vec::new();
-    }
+    // A stud, pin or axle fills a section of a pin's radius, an axle's cross, or an
+    // anti-stud's square; wider sections are a part's body (a round plate's rim, a half
+    // pin's collar), narrower ones a bar's.
+    let joins =
+        |s: &Section| matches!(s.shape, SectionShape::Axle | SectionShape::Square) || (5.5..=6.5).contains(&s.radius);
+    let run = |sections: &mut dyn Iterator<Item = &Section>| {
+        let run: Vec<&Section> = sections.take_while(|s| joins(s)).collect();
+        let length: f64 = run.iter().map(|s| s.length).sum();
+        (run.len(), length, run.iter().any(|s| s.shape == SectionShape::Axle))
+    };
+    let (from_start, start_length, start_axle) = run(&mut sections.iter());
+    let (from_end, end_length, end_axle) = run(&mut sections.iter().rev());
     let (closed_start, closed_end) = caps.closed(connector.gender);
     let axis = connector.axis();
     let (start, end) = (connector.start(), connector.end());
@@ -74,74 +79,61 @@ fn joints_of(connector: &super::connectors::Connector, to_part: &Matrix3<f64>) -
         let way = to_part * way;
         (way.norm() > 1e-9).then(|| PartConnector { kind, origin: to_part * origin * LDU, axis: way.normalize() })
     };
+    let male_kind = |axle: bool, length: f64| {
+        if axle {
+            "axle"
+        } else if length > 8.0 {
+            "pin"
+        } else {
+            "stud"
+        }
+    };
     let mut out = Vec::new();
     match connector.gender {
+        // A pin or axle open at both ends and the same all along joins at its middle, both
+        // ways (it goes halfway into each part).
+        Gender::Male if from_start == sections.len() && !closed_start && !closed_end => {
+            let middle = (start + end) / 2.0;
+            let kind = male_kind(start_axle, connector.length());
+            out.extend(put(kind, middle, axis));
+            out.extend(put(kind, middle, -axis));
+        }
+        // Otherwise each open end that joins is a stud, pin or axle of its own, joining
+        // where it leaves the rest (the part, or a collar).
         Gender::Male => {
-            let kind = if axle {
-                "axle"
-            } else if connector.length() > 8.0 {
-                "pin"
-            } else {
-                "stud"
-            };
-            match (closed_start, closed_end) {
-                (true, false) => out.extend(put(kind, start, axis)),
-                (false, true) => out.extend(put(kind, end, -axis)),
-                (false, false) => match collar(sections) {
-                    // A collar (a half pin's flange) splits it into two ends, each joining
-                    // at the collar's face: a pin's long end, a stud's short one.
-                    Some((from, to)) => {
-                        let kind_of = |len: f64| {
-                            if axle {
-                                "axle"
-                            } else if len > 8.0 {
-                                "pin"
-                            } else {
-                                "stud"
-                            }
-                        };
-                        out.extend(put(kind_of(from), start + axis * from, -axis));
-                        out.extend(put(kind_of(connector.length() - to), start + axis * to, axis));
-                    }
-                    None => {
-                        let middle = (start + end) / 2.0;
-                        out.extend(put(kind, middle, axis));
-                        out.extend(put(kind, middle, -axis));
-                    }
-                },
-                (true, true) => {}
+            if !closed_start && from_start > 0 {
+                out.extend(put(male_kind(start_axle, start_length), start + axis * start_length, -axis));
+            }
+            if !closed_end && from_end > 0 {
+                out.extend(put(male_kind(end_axle, end_length), end - axis * end_length, axis));
             }
         }
         Gender::Female => {
-            let kind = if axle {
-                "axle_hole"
-            } else if !closed_start && !closed_end && !square {
-                "pin_hole"
-            } else {
-                "socket"
+            // A hole takes a stud, pin or axle through an open end where, past any wider
+            // recess (a beam's counterbore), it narrows to a joining section, not a bar's.
+            let opening = |sections: &mut dyn Iterator<Item = &Section>| {
+                let mut past_recess = sections.skip_while(|s| s.shape == SectionShape::Round && s.radius > 6.5);
+                past_recess.next().filter(|s| joins(s)).copied()
             };
-            if !closed_start {
-                out.extend(put(kind, start, -axis));
+            let square = sections.iter().any(|s| s.shape == SectionShape::Square);
+            let kind = |axle: bool| {
+                if axle {
+                    "axle_hole"
+                } else if !closed_start && !closed_end && !square {
+                    "pin_hole"
+                } else {
+                    "socket"
+                }
+            };
+            if let Some(section) = opening(&mut sections.iter()).filter(|_| !closed_start) {
+                out.extend(put(kind(section.shape == SectionShape::Axle), start, -axis));
             }
-            if !closed_end {
-                out.extend(put(kind, end, axis));
+            if let Some(section) = opening(&mut sections.iter().rev()).filter(|_| !closed_end) {
+                out.extend(put(kind(section.shape == SectionShape::Axle), end, axis));
             }
         }
     }
     out
-}
-
-/// Where a double-ended male's collar lies along it, from its start: the first section
-/// (neither the first nor the last) wider than a pin, as the flange of a half pin.
-fn collar(sections: &[super::connectors::Section]) -> Option<(f64, f64)> {
-    let mut at = 0.0;
-    for (k, section) in sections.iter().enumerate() {
-        if k > 0 && k + 1 < sections.len() && section.radius > 6.5 {
-            return Some((at, at + section.length));
-        }
-        at += section.length;
-    }
-    None
 }
 
 /// A connector of a library part, in the part frame (metres, +z up).
@@ -759,6 +751,45 @@ fn slug(text: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The joints of one shadow line, as (kind, origin in LDU, axis) in the part frame.
+    fn joints(line: &str) -> Vec<(&'static str, [i64; 3], [i64; 3])> {
+        let connectors = crate::ldraw::connectors::declared(line);
+        assert_eq!(connectors.len(), 1, "{line}");
+        let to_part = axes();
+        joints_of(&connectors[0], &to_part)
+            .into_iter()
+            .map(|j| {
+                let o = j.origin / LDU;
+                (
+                    j.kind,
+                    [o.x, o.y, o.z].map(|v| v.round() as i64),
+                    [j.axis.x, j.axis.y, j.axis.z].map(|v| v.round() as i64),
+                )
+            })
+            .collect()
+    }
+
+    #[test]
+    fn each_open_end_of_a_cylinder_joins_by_its_own_section() {
+        // A 1 x 1 round plate's top: its rim (wider than a stud) and the stud on it. One
+        // stud, where it leaves the rim, pointing up; the rim's other end joins nothing.
+        let stud = joints("0 !LDCAD SNAP_CYL [gender=M] [caps=none] [secs=R 10 3   R 6 4] [slide=true] [pos=0 3 0]");
+        assert_eq!(stud, [("stud", [0, 0, 0], [0, 0, 1])]);
+        // A round brick's bore: a stud fits from below; the top narrows to a bar's hole.
+        let bore = joints("0 !LDCAD SNAP_CYL [gender=F] [caps=none] [secs=R 6 20   R 4 8] [pos=0 24 0]");
+        assert_eq!(bore, [("pin_hole", [0, 0, -24], [0, 0, -1])]);
+        // A beam's hole with a counterbore at each face takes a pin at both ends.
+        let hole =
+            joints("0 !LDCAD SNAP_CYL [gender=F] [caps=none] [secs=R 8 2   R 6 16   R 8 2] [center=true] [pos=0 0 0]");
+        assert_eq!(hole, [("pin_hole", [0, 0, -10], [0, 0, -1]), ("pin_hole", [0, 0, 10], [0, 0, 1])]);
+        // A half pin: a collar between a pin's end and a stud's, each joining at the collar.
+        let half = joints("0 !LDCAD SNAP_CYL [gender=M] [caps=none] [secs=R 6 16   R 8 2   R 6 6] [pos=0 0 0]");
+        assert_eq!(half, [("pin", [0, 0, 16], [0, 0, -1]), ("stud", [0, 0, 18], [0, 0, 1])]);
+        // A pin the same all along joins at its middle, both ways.
+        let pin = joints("0 !LDCAD SNAP_CYL [gender=M] [caps=none] [secs=R 6 40] [center=true] [pos=0 0 0]");
+        assert_eq!(pin, [("pin", [0, 0, 0], [0, 0, 1]), ("pin", [0, 0, 0], [0, 0, -1])]);
+    }
 
     #[test]
     fn submodels_nest_as_deep_as_subassemblies() {

@@ -103,11 +103,18 @@ const PROBE_NODES: u64 = 50_000;
 
 /// The most step problems the probes for turning one assembly set up: each costs time
 /// linear in the step, so this keeps turning a big model to seconds.
-const MAX_PROBES: usize = 100;
+const MAX_PROBES: usize = 400;
 
 /// The most nodes all the probes for turning one assembly expand (about a second): past
 /// that, each probe counts as a no.
 const PROBE_TOTAL: u64 = 1_000_000;
+
+/// The most parts of a phase that is searched for the largest set that goes in; a bigger
+/// one takes what a greedy order places.
+const SEARCHED_PHASE: usize = 64;
+
+/// The most other undersides the fixture is tried at for an assembly not yet begun.
+const MAX_FLOORS: usize = 4;
 
 /// The most phases (turnovers, plus one) one step is split into.
 const MAX_PHASES: usize = 12;
@@ -274,6 +281,19 @@ impl Views<'_> {
         placed: &[bool],
         can_turn: bool,
     ) -> Option<search::StepProblem> {
+        self.problem_on(orientation, members, placed, can_turn, None)
+    }
+
+    /// [`Views::problem`], with the fixture holding the assembly at `floor` (an underside
+    /// height in the view) where given.
+    fn problem_on(
+        &self,
+        orientation: Orientation,
+        members: &[usize],
+        placed: &[bool],
+        can_turn: bool,
+        floor: Option<f64>,
+    ) -> Option<search::StepProblem> {
         let geo = self.geometry.view(self.assembly, orientation)?;
         let g = self.graph.view(self.assembly, orientation)?;
         let mut deferred = vec![can_turn; placed.len()];
@@ -283,7 +303,8 @@ impl Views<'_> {
         for &m in members {
             deferred[m] = false;
         }
-        Some(search::StepProblem::new(self.model, geo, g, self.reach, members, placed, &deferred))
+        let situation = search::Situation { placed, deferred: &deferred, floor };
+        Some(search::StepProblem::new(self.model, geo, g, self.reach, members, &situation))
     }
 
     /// A budget for one probe, while the probes' total lasts.
@@ -446,7 +467,7 @@ impl Views<'_> {
             order.extend(orientations.iter().copied().filter(|&o| o != current));
             for o in order {
                 if let Some(solution) = self.largest_part(o, &left, &placed, budget, tool_at)
-                    && best.as_ref().is_none_or(|(_, b)| solution.actions.len() > b.actions.len())
+                    && best.as_ref().is_none_or(|(bo, b)| self.held(o, &solution, &placed) > self.held(*bo, b, &placed))
                 {
                     best = Some((o, solution));
                 }
@@ -479,6 +500,75 @@ impl Views<'_> {
         budget: &mut search::Budget,
         tool_at: Option<Vector3<f64>>,
     ) -> Option<search::Solution> {
+        let mut best = self.largest_part_on(orientation, left, placed, budget, tool_at, None);
+        for floor in self.floors(orientation, left, placed) {
+            if best.as_ref().is_some_and(|b| b.actions.len() == left.len()) || budget.cancelled() {
+                break;
+            }
+            let found = self.largest_part_on(orientation, left, placed, budget, tool_at, Some(floor));
+            if found.as_ref().is_some_and(|f| {
+                best.as_ref().is_none_or(|b| self.held(orientation, f, placed) > self.held(orientation, b, placed))
+            }) {
+                best = found;
+            }
+        }
+        best
+    }
+
+    /// How much of the build a phase advances, to compare phases by: the parts it places,
+    /// less those that stand on the fixture alone, joined to or resting on nothing
+    /// placed (two wheels set down apart are no progress towards the car they belong to),
+    /// the first part of an assembly excepted.
+    fn held(&self, orientation: Orientation, solution: &search::Solution, placed: &[bool]) -> (usize, usize) {
+        let Some(geo) = self.geometry.view(self.assembly, orientation) else { return (0, 0) };
+        let mut present = placed.to_vec();
+        solution.actions.iter().for_each(|a| present[a.instance] = true);
+        let first_of_all = !placed.iter().any(|&p| p);
+        let alone = |i: usize| {
+            let part = &geo.parts[i];
+            !part.joins.iter().any(|j| present[j.other]) && !part.supporters.iter().any(|&s| present[s])
+        };
+        let loose = solution.actions.iter().filter(|a| alone(a.instance)).count();
+        let loose = if first_of_all { loose.saturating_sub(1) } else { loose };
+        (solution.actions.len() - loose, solution.actions.len())
+    }
+
+    /// Where else the fixture may hold an interlocking assembly of which nothing is placed
+    /// yet: at the undersides of `members` above the lowest, those of the most parts first
+    /// (at most [`MAX_FLOORS`]). A chassis goes on the fixture first, and the wheels that hang
+    /// below it go on once it is turned over.
+    fn floors(&self, orientation: Orientation, members: &[usize], placed: &[bool]) -> Vec<f64> {
+        let assembly = self.model.assembly(self.assembly);
+        let Some(geo) = self.geometry.view(self.assembly, orientation) else { return Vec::new() };
+        if !assembly.interlocking || placed.iter().any(|&p| p) {
+            return Vec::new();
+        }
+        let mut bottoms: Vec<f64> = members.iter().map(|&m| geo.parts[m].bounds.min.z).collect();
+        bottoms.sort_by(f64::total_cmp);
+        // Each level with the number of parts whose undersides are there.
+        let mut levels: Vec<(f64, usize)> = Vec::new();
+        for b in bottoms {
+            match levels.last_mut() {
+                Some((level, count)) if b - *level <= 2.0 * crate::geometry::TOLERANCE => *count += 1,
+                _ => levels.push((b, 1)),
+            }
+        }
+        // The lowest is where the geometry already put the fixture; of the others, those
+        // most parts stand at first (a chassis's plates, not the wheels' hubs).
+        let mut others = levels.split_off(levels.len().min(1));
+        others.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.total_cmp(&b.0)));
+        others.into_iter().take(MAX_FLOORS).map(|(level, _)| level).collect()
+    }
+
+    fn largest_part_on(
+        &self,
+        orientation: Orientation,
+        left: &[usize],
+        placed: &[bool],
+        budget: &mut search::Budget,
+        tool_at: Option<Vector3<f64>>,
+        floor: Option<f64>,
+    ) -> Option<search::Solution> {
         let mut members: Vec<usize> = left.to_vec();
         while !members.is_empty() {
             // Bounded: a probe that would take longer than the search counts as a no.
@@ -486,13 +576,16 @@ impl Views<'_> {
             if self.probes.get() > MAX_PROBES {
                 return None;
             }
-            let problem = self.problem(orientation, &members, placed, true)?;
-            // Parts that go in in no order this way are left out together; of a set that
-            // cannot all go in, one at a time (the last named), so that the rest may.
+            let problem = self.problem_on(orientation, &members, placed, true, floor)?;
+            // Parts that go in in no order this way are left out together.
             let dead = problem.dead_instances();
             if !dead.is_empty() {
                 members.retain(|i| !dead.contains(i));
-            } else {
+                continue;
+            }
+            if members.len() <= SEARCHED_PHASE {
+                // A small set: search it, and where no order places all, leave out one
+                // part at a time (the last the failure names), so that the rest may go in.
                 let mut probe = self.probe(budget)?;
                 let found = problem.solve(self.which, &mut probe, tool_at);
                 self.spent(budget, &probe);
@@ -510,6 +603,21 @@ impl Views<'_> {
                         }
                     }
                 }
+            } else {
+                // A big one, where each search costs the most: what a greedy order places,
+                // lowest first, before it is stuck goes in for sure. Where nothing at all
+                // is ready (nothing stands on the fixture this way), nothing does.
+                let prefix = problem.greedy_prefix();
+                if prefix.is_empty() {
+                    return None;
+                }
+                if prefix.len() == members.len() {
+                    let mut probe = self.probe(budget)?;
+                    let found = problem.solve(self.which, &mut probe, tool_at);
+                    self.spent(budget, &probe);
+                    return found.ok();
+                }
+                members = prefix;
             }
             if budget.cancelled() {
                 return None;

@@ -187,6 +187,19 @@ impl Score {
     }
 }
 
+/// What is built when a step problem is set up, and how the rest stands.
+#[derive(Copy, Clone)]
+pub struct Situation<'a> {
+    /// Per instance of the assembly: whether it is placed.
+    pub placed: &'a [bool],
+    /// Per instance: not placed, not a member, and left for a later turn of the
+    /// assembly, so what its insertion in this view would hit does not bind the members.
+    pub deferred: &'a [bool],
+    /// Where the fixture holds the assembly (an underside height in the view), where the
+    /// caller chose it; else where the geometry put it.
+    pub floor: Option<f64>,
+}
+
 impl StepProblem {
     pub fn new(
         model: &Model,
@@ -194,9 +207,9 @@ impl StepProblem {
         graph: &AssemblyGraph,
         reach: &Reach,
         members: &[usize],
-        placed: &[bool],
-        deferred: &[bool],
+        situation: &Situation,
     ) -> StepProblem {
+        let Situation { placed, deferred, floor } = *situation;
         let rank = |o: Objective| model.plan.objective.iter().position(|x| *x == o).unwrap_or(usize::MAX);
         let cost_first = rank(Objective::Cost) < rank(Objective::Fallbacks);
         let shorten_travel = model.plan.objective.contains(&Objective::Travel);
@@ -206,8 +219,14 @@ impl StepProblem {
         let mut dead: Vec<(usize, Obstruction)> = Vec::new();
         // Held by nothing but joints the tool cannot make from above (it hangs, or joins
         // sideways): no order builds it in this orientation.
+        // Where the fixture holds the assembly: where the geometry put it, or, for an
+        // assembly of which nothing is placed yet, at the underside the caller chose.
+        let on_base = |part: &crate::geometry::Placed| match floor {
+            Some(floor) => (part.bounds.min.z - floor).abs() <= 2.0 * crate::geometry::TOLERANCE,
+            None => part.on_base,
+        };
         let needs_turning =
-            |part: &crate::geometry::Placed| !part.on_base && part.supporters.is_empty() && !part.joins.is_empty();
+            |part: &crate::geometry::Placed| !on_base(part) && part.supporters.is_empty() && !part.joins.is_empty();
         let mut touching: Vec<&crate::graph::Edge> = Vec::new();
         for &i in members {
             touching.extend(graph.edges_from(i));
@@ -277,7 +296,7 @@ impl StepProblem {
                 let dropped = dropped.map(|(g, why)| (g, why.clone())).collect();
                 dead.push((l, Obstruction::NoGrasp { hits_earlier: killed, dropped }));
             }
-            let supported = placed_part.on_base || placed_part.supporters.iter().any(|&s| placed[s]);
+            let supported = on_base(placed_part) || placed_part.supporters.iter().any(|&s| placed[s]);
             let supporters: Vec<usize> = placed_part.supporters.iter().filter_map(|s| local.get(s).copied()).collect();
             if needs_turning(placed_part) {
                 let joins = placed_part.joins.iter().map(|j| (j.other, j.direction_words())).collect();
@@ -307,6 +326,27 @@ impl StepProblem {
         dead.sort_by_key(|(l, _)| *l);
         dead.dedup_by_key(|(l, _)| *l);
         StepProblem { cost_first, shorten_travel, orientation: geo.orientation, parts, dead }
+    }
+
+    /// The instances a greedy order places before it is stuck (all of them when it is
+    /// not): a set that surely goes in, for splitting a step into turns.
+    pub fn greedy_prefix(&self) -> Vec<usize> {
+        if !self.dead.is_empty() {
+            return Vec::new();
+        }
+        let mut placed = vec![false; self.parts.len()];
+        let mut out = Vec::new();
+        loop {
+            let is_placed = |x: usize| placed[x];
+            // Lowest first: what goes on top of a part covers it, and its grasps with it.
+            let next = (0..self.parts.len())
+                .filter(|&b| !placed[b] && self.ready(b, &is_placed, &|_| true).is_some())
+                .min_by(|&a, &b| self.parts[a].position.z.total_cmp(&self.parts[b].position.z));
+            let Some(b) = next else { break };
+            placed[b] = true;
+            out.push(self.parts[b].instance);
+        }
+        out
     }
 
     /// The instances that go in in no order (in this view), whatever the others do.

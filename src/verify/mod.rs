@@ -119,6 +119,8 @@ fn verify_assembly(
     let mut floors: std::collections::HashMap<(usize, Orientation), f64> = std::collections::HashMap::new();
     let station = model.root_cell().is_some_and(|c| c.turnover.is_some());
     let mut sitting: Option<Orientation> = None;
+    let mut turned = false;
+    let mut first_bottom: Option<f64> = None;
     let connectors: Vec<Vec<PlacedConnector>> = assembly
         .instances
         .iter()
@@ -171,6 +173,7 @@ fn verify_assembly(
                 "declare `turnover at (x, y, z)` in the cell, or build in one orientation",
             ));
         }
+        turned |= sitting.is_some_and(|s| s != orientation);
         sitting = Some(orientation);
         // The way a part moves to make a joint, in the view: it must go down there.
         let turn = geo.turn.rotation;
@@ -207,7 +210,11 @@ fn verify_assembly(
         } else {
             0.0
         };
-        let on_base = (part.bounds.min.z - floor).abs() <= 2.0 * geometry::TOLERANCE;
+        // The first part goes on the fixture wherever its underside is; until the assembly
+        // is turned over, the fixture holds it there too.
+        let first_floor = *first_bottom.get_or_insert(part.bounds.min.z);
+        let at = |level: f64| (part.bounds.min.z - level).abs() <= 2.0 * geometry::TOLERANCE;
+        let on_base = at(floor) || (assembly.interlocking && !turned && at(first_floor));
         let probe = geometry::support_probe(&part.bounds);
         // In an interlocking model, a part the body overlaps is joined to it and holds it.
         let joined = |a: usize| assembly.interlocking && part.body.intersects(&geo.parts[a].body);
