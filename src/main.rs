@@ -10,7 +10,7 @@ use asmc::diag::{self, Code, Diagnostic, Severity};
 use asmc::driver::{self, Checked, Until};
 use asmc::emit::{model_json, plan_doc};
 use asmc::format;
-use asmc::source::{Configured, FsWorld, SourceMap, World};
+use asmc::source::{Configured, FsWorld, LdrawBody, SourceMap, World};
 
 /// Like `eprintln!`, but a closed standard error is not a panic: there is nobody left
 /// to tell.
@@ -58,9 +58,9 @@ struct Cli {
     /// variable.
     #[arg(long, global = true, value_name = "DIR")]
     ldraw_shadow: Option<PathBuf>,
-    /// The collision shape of LDraw library parts: their bounding box, or (slower, closer)
-    /// their convex hull.
-    #[arg(long, global = true, value_enum, default_value = "box")]
+    /// The collision body of LDraw library parts: a few boxes that follow the part's
+    /// notches, arms and arches (solid), its bounding box, or its convex hull.
+    #[arg(long, global = true, value_enum, default_value = "solid")]
     ldraw_shape: LdrawShape,
     /// Where `package://NAME/...` URIs of URDF files are looked up first (then
     /// ROS_PACKAGE_PATH, then the URDF's ancestor folders); may be given several times.
@@ -74,6 +74,7 @@ struct Cli {
 
 #[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
 enum LdrawShape {
+    Solid,
     Box,
     Hull,
 }
@@ -216,10 +217,14 @@ fn main() -> ExitCode {
     #[cfg(unix)]
     survive_file_size_limit();
     let cli = Cli::parse();
-    let hulls = cli.ldraw_shape == LdrawShape::Hull;
+    let body = match cli.ldraw_shape {
+        LdrawShape::Solid => LdrawBody::Solid,
+        LdrawShape::Box => LdrawBody::Box,
+        LdrawShape::Hull => LdrawBody::Hull,
+    };
     if cli.ldraw_library.is_some()
         || cli.ldraw_shadow.is_some()
-        || hulls
+        || body != LdrawBody::default()
         || !cli.package_path.is_empty()
         || cli.no_cache
     {
@@ -227,7 +232,7 @@ fn main() -> ExitCode {
             inner: FsWorld,
             library: cli.ldraw_library,
             shadow: cli.ldraw_shadow,
-            hulls,
+            body,
             package_paths: cli.package_path,
             no_cache: cli.no_cache,
         };

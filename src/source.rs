@@ -68,9 +68,9 @@ pub trait World {
         std::env::var_os("LDRAW_SHADOW").filter(|v| !v.is_empty()).map(PathBuf::from)
     }
 
-    /// Whether LDraw parts get convex hulls instead of bounding boxes.
-    fn ldraw_hulls(&self) -> bool {
-        false
+    /// The collision body LDraw library parts get.
+    fn ldraw_body(&self) -> LdrawBody {
+        LdrawBody::default()
     }
 
     /// Folders searched first for `package://NAME/...` URIs in URDF files (before
@@ -137,6 +137,19 @@ pub fn cache_dir() -> Option<PathBuf> {
     }
 }
 
+/// The collision body of an LDraw library part, made from its geometry without its male
+/// top studs.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
+pub enum LdrawBody {
+    /// Its bounding box.
+    Box,
+    /// Its convex hull.
+    Hull,
+    /// A few boxes that follow its notches, arms and arches (voxelised, merged).
+    #[default]
+    Solid,
+}
+
 /// Another world with the command line's settings (`--ldraw-library`, `--ldraw-shadow`,
 /// `--ldraw-shape`, `--package-path`).
 pub struct Configured<W: World> {
@@ -147,9 +160,8 @@ pub struct Configured<W: World> {
     pub library: Option<PathBuf>,
     /// `None`: the inner world's shadow library.
     pub shadow: Option<PathBuf>,
-    /// `--ldraw-shape hull`: LDraw library parts get their convex hull instead of their
-    /// bounding box.
-    pub hulls: bool,
+    /// `--ldraw-shape`: the collision body LDraw library parts get.
+    pub body: LdrawBody,
     /// `--package-path`: folders searched first for `package://NAME/...` URIs.
     pub package_paths: Vec<PathBuf>,
     /// `--no-cache`: compute everything afresh and store nothing.
@@ -160,7 +172,14 @@ impl<W: World> Configured<W> {
     /// `inner` with no option given: its library, bounding boxes, no package paths, and
     /// the cache in use.
     pub fn new(inner: W) -> Configured<W> {
-        Configured { inner, library: None, shadow: None, hulls: false, package_paths: Vec::new(), no_cache: false }
+        Configured {
+            inner,
+            library: None,
+            shadow: None,
+            body: LdrawBody::default(),
+            package_paths: Vec::new(),
+            no_cache: false,
+        }
     }
 }
 
@@ -177,8 +196,8 @@ impl<W: World> World for Configured<W> {
     fn ldraw_shadow(&self) -> Option<PathBuf> {
         self.shadow.clone().or_else(|| self.inner.ldraw_shadow())
     }
-    fn ldraw_hulls(&self) -> bool {
-        self.hulls
+    fn ldraw_body(&self) -> LdrawBody {
+        self.body
     }
     fn package_paths(&self) -> &[PathBuf] {
         &self.package_paths

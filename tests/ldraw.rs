@@ -38,7 +38,7 @@ const MODELS: &[(&str, usize, usize, Option<Code>)] = &[
     ("ldraw_sample_pyramid.ldr", 13, 4, None),
     ("omr_4017-1_sea_helicopter.ldr", 13, 1, None),
     ("omr_4096_micro_wheels_qb_formula1.mpd", 22, 7, None),
-    ("omr_40191_ferrari_f12_berlinetta.mpd", 44, 19, Some(Code::NoValidOrder)),
+    ("omr_40191_ferrari_f12_berlinetta.mpd", 44, 19, None),
     ("cbots_tractor.mpd", 20, 15, None),
 ];
 
@@ -239,24 +239,25 @@ fn plan_sources_point_at_ldraw_lines_through_submodels() {
 }
 
 #[test]
-fn ferrari_plates_clipped_under_the_base_are_named() {
-    // Its first step clips a 2x4 plate under the car base (10039), its studs up into the
-    // base, the base's wheels reaching lower: the plate goes on the fixture first, at its
-    // own underside, and the base down onto it. The second step clips a 1x4 plate beside
-    // it: upright it would go in through the base, and upside down the base is measured as
-    // its box, hollow underside and all, so every grasp of the plate, which sits in that
-    // hollow, hits it. It is named, with the base.
+fn ferrari_plates_clipped_under_the_base_go_in_upside_down() {
+    // Its second step clips a 1x4 plate under the car base (10039), its studs up into the
+    // base's hollow underside: upright it would go in through the base, so the car is
+    // turned over and the plate lowered into the hollow, which the base's solid body (its
+    // boxes, not its bounding box) leaves free for the plate and the fingers.
     let Some(shared) = shared() else { return };
     let mut checked = check_model(&shared, "omr_40191_ferrari_f12_berlinetta.mpd");
-    assert!(driver::plan(&world(&shared), &mut checked, Some(exact())).is_none());
-    let first = checked.diagnostics.iter().find(|d| d.code == Code::NoValidOrder).expect("E0801");
-    assert!(first.message.starts_with("step 2 of"), "step 1 builds: {}", first.message);
-    assert!(first.message.contains("no order places `plate_1x4_1`"), "{}", first.message);
-    assert!(
-        first.primary.message.contains("cannot be lowered into place once `ldraw_10039_1` is there"),
-        "{}",
-        first.primary.message
-    );
+    let planned = driver::plan(&world(&shared), &mut checked, Some(exact())).expect("plans");
+    let car = checked.model.assemblies.iter().position(|a| a.name == "m40191_ferrari_f12_berlinetta").expect("the car");
+    let car = asmc::model::AssemblyId(car as u32);
+    let assembly = checked.model.assembly(car);
+    let built = planned.sequence.get(car).expect("the car's actions");
+    let ways: Vec<(&str, &str)> =
+        built.actions.iter().map(|a| (assembly.instances[a.instance].name.as_str(), a.orientation.name())).collect();
+    let base = ways.iter().position(|(n, _)| *n == "ldraw_10039_1").expect("the base");
+    let plate = ways.iter().position(|(n, _)| *n == "plate_1x4_1").expect("the plate");
+    assert!(base < plate, "{ways:?}");
+    assert_ne!(ways[plate].1, "+z up", "the plate goes in with the car turned over: {ways:?}");
+    assert!(planned.sequence.turnovers >= 1, "{ways:?}");
 }
 
 #[test]
@@ -386,7 +387,11 @@ mod random {
 #[test]
 fn convex_hulls_on_request() {
     let Some(shared) = shared() else { return };
-    let world = Configured { library: Some(shared.join("ldraw-parts")), hulls: true, ..Configured::new(FsWorld) };
+    let world = Configured {
+        library: Some(shared.join("ldraw-parts")),
+        body: asmc::source::LdrawBody::Hull,
+        ..Configured::new(FsWorld)
+    };
     let path = shared.join("ldraw/omr_4017-1_sea_helicopter.ldr");
     let text = String::from_utf8_lossy(&std::fs::read(&path).expect("model")).into_owned();
     let mut checked = driver::check_text(&world, &path, text);

@@ -13,7 +13,8 @@ use std::rc::Rc;
 use nalgebra::{Matrix3, Vector3};
 
 use super::read::{self, LdrawFile, Line};
-use crate::source::FileId;
+use super::solid::Triangle;
+use crate::source::{FileId, LdrawBody};
 
 /// How deep sub-files may nest; the official library stays far below this.
 pub const MAX_DEPTH: usize = 32;
@@ -97,7 +98,7 @@ pub struct SubFile {
 
 pub struct Library {
     root: Option<PathBuf>,
-    hulls: bool,
+    body: LdrawBody,
     /// Per library folder (relative, lower case): file names in lower case to paths.
     listings: HashMap<String, HashMap<String, PathBuf>>,
     shapes: HashMap<String, Option<Rc<PartShape>>>,
@@ -110,13 +111,18 @@ pub struct Library {
     shadow: Option<PathBuf>,
     /// Connectors read so far (`connectors.rs`).
     connectors: super::connectors::Cache,
+    /// Each file's faces (triangles, quads split in two) with its sub-files', without the
+    /// male top studs, in its frame: the input of [`Library::solid`].
+    faces: HashMap<String, Option<Rc<[Triangle]>>>,
+    /// Each part's body as boxes ([`Library::solid`]).
+    solids: HashMap<String, Option<Rc<[Extent]>>>,
 }
 
 impl Library {
     pub fn new(root: Option<PathBuf>) -> Library {
         Library {
             root,
-            hulls: false,
+            body: LdrawBody::Box,
             listings: HashMap::new(),
             shapes: HashMap::new(),
             references: HashMap::new(),
@@ -124,13 +130,20 @@ impl Library {
             embedded: HashMap::new(),
             shadow: None,
             connectors: Default::default(),
+            faces: HashMap::new(),
+            solids: HashMap::new(),
         }
     }
 
-    /// Also compute each part's convex hull (slower than boxes alone).
-    pub fn with_hulls(mut self) -> Library {
-        self.hulls = true;
+    /// Which body parts get: with [`LdrawBody::Hull`], each part's convex hull is
+    /// computed too (slower than boxes alone).
+    pub fn with_body(mut self, body: LdrawBody) -> Library {
+        self.body = body;
         self
+    }
+
+    pub fn body(&self) -> LdrawBody {
+        self.body
     }
 
     /// Read connectors from this LDCad shadow library too (see [`Library::connectors`]).
@@ -266,13 +279,72 @@ impl Library {
             }
         }
         shape.extreme = hull_vertices(extreme);
-        if self.hulls {
+        if self.body == LdrawBody::Hull {
             shape.hull = shape.extreme.clone();
         }
         in_progress.pop();
         let shape = Rc::new(shape);
         self.shapes.insert(key.to_string(), Some(shape.clone()));
         Some(shape)
+    }
+
+    /// The body of part `key` as a few boxes in its LDraw frame (see `solid.rs`): closer
+    /// than its bounding box or hull where it has notches, arms or arches. `None` if the
+    /// part is missing or has no body.
+    pub fn solid(&mut self, key: &str) -> Option<Rc<[Extent]>> {
+        if let Some(known) = self.solids.get(key) {
+            return known.clone();
+        }
+        let shape = self.shape(key);
+        let faces = self.faces(key, &mut Vec::new());
+        let found = match (shape, faces) {
+            (Some(shape), Some(faces)) if !shape.body.is_empty() => {
+                Some(Rc::from(super::solid::boxes(&faces, &shape.body)))
+            }
+            _ => None,
+        };
+        self.solids.insert(key.to_string(), found.clone());
+        found
+    }
+
+    fn faces(&mut self, key: &str, in_progress: &mut Vec<String>) -> Option<Rc<[Triangle]>> {
+        if let Some(known) = self.faces.get(key) {
+            return known.clone();
+        }
+        if in_progress.iter().any(|k| k == key) || in_progress.len() >= MAX_DEPTH {
+            return None;
+        }
+        let file = self.load(key)?;
+        in_progress.push(key.to_string());
+        let mut faces: Vec<Triangle> = Vec::new();
+        for line in &file.lines {
+            match line {
+                Line::Points(p) if p.len() == 3 => faces.push([p[0], p[1], p[2]]),
+                Line::Points(p) if p.len() == 4 => {
+                    faces.push([p[0], p[1], p[2]]);
+                    faces.push([p[0], p[2], p[3]]);
+                }
+                // A part's top face often has a hole where each stud stands: the stud's
+                // base closes it (a square of the stud's radius on its base plane), or the
+                // part's inside would be outside.
+                Line::Ref(r) if is_top_stud(&r.key) && !is_stud_group(&r.key) => {
+                    let corner = |x: f64, z: f64| r.matrix * Vector3::new(x, 0.0, z) * STUD_RADIUS + r.offset;
+                    let [a, b, c, d] = [corner(-1.0, -1.0), corner(1.0, -1.0), corner(1.0, 1.0), corner(-1.0, 1.0)];
+                    faces.push([a, b, c]);
+                    faces.push([a, c, d]);
+                }
+                Line::Ref(r) => {
+                    if let Some(child) = self.faces(&r.key, in_progress) {
+                        faces.extend(child.iter().map(|t| t.map(|p| r.matrix * p + r.offset)));
+                    }
+                }
+                _ => {}
+            }
+        }
+        in_progress.pop();
+        let faces: Rc<[Triangle]> = Rc::from(faces);
+        self.faces.insert(key.to_string(), Some(faces.clone()));
+        Some(faces)
     }
 
     /// The file for `key` in the parts library.
@@ -390,6 +462,15 @@ fn hull_vertices(mut points: Vec<Vector3<f64>>) -> Vec<Vector3<f64>> {
             points
         }
     }
+}
+
+/// A stud's radius, LDU.
+const STUD_RADIUS: f64 = 6.0;
+
+/// Whether a top stud primitive is a group of studs (`stug-2x2`), which the stud's own
+/// primitive makes up.
+fn is_stud_group(key: &str) -> bool {
+    key.rsplit('/').next().unwrap_or(key).starts_with("stug")
 }
 
 /// Whether a primitive is a male top stud: a connector that sits inside the part above
@@ -574,17 +655,28 @@ mod tests {
         let shape = library.shape("loop.dat").expect("its own geometry");
         assert_eq!(shape.body.max, Vector3::new(1.0, 1.0, 0.0));
     }
-}
-#[cfg(test)]
-mod probe3 {
-    use super::*;
+
     #[test]
-    fn probe_tires() {
-        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/ldraw-parts");
-        let mut library = Library::new(Some(root));
-        for p in ["87697", "87414", "6014", "4624", "4600"] {
-            let s = library.shape(&format!("{p}.dat")).unwrap();
-            println!("{p} {:?}: body {:?} {:?}", s.title, s.body.min.as_slice(), s.body.max.as_slice());
+    fn solid_bodies_leave_room_where_parts_do() {
+        let Some(mut library) = shared_library() else { return };
+        let inside =
+            |boxes: &[Extent], p: [f64; 3]| boxes.iter().any(|b| (0..3).all(|a| b.min[a] <= p[a] && p[a] <= b.max[a]));
+        let fill = |boxes: &[Extent], e: &Extent| {
+            boxes.iter().map(|b| (b.max - b.min).product()).sum::<f64>() / (e.max - e.min).product()
+        };
+        // A brick's hollow underside is body, and a round plate fills its box: one box each.
+        for key in ["3001.dat", "3020.dat", "6141.dat", "3941.dat"] {
+            let body = library.shape(key).unwrap().body;
+            assert_eq!(&*library.solid(key).unwrap(), &[body], "{key}");
         }
+        // The wheel holder's wheels turn beside its arms, under the plate's edge.
+        let holder = library.solid("6157.dat").unwrap();
+        let extent = library.shape("6157.dat").unwrap().body;
+        assert!(holder.len() > 1 && fill(&holder, &extent) < 0.6, "{holder:?}");
+        assert!(!inside(&holder, [38.0, 4.0, 16.0]) && !inside(&holder, [-38.0, 14.0, -16.0]));
+        // Above a slope is room; below it, body (LDraw's y points down).
+        let slope = library.solid("3039.dat").unwrap();
+        assert!(!inside(&slope, [0.0, 2.0, -28.0]) && inside(&slope, [0.0, 22.0, -28.0]));
+        assert!(inside(&slope, [0.0, 2.0, 5.0]));
     }
 }

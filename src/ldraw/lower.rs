@@ -42,6 +42,9 @@ pub enum PartDef {
         max: Vector3<f64>,
         /// The convex hull's vertices (metres, part frame), when hulls were asked for.
         hull: Option<Vec<Vector3<f64>>>,
+        /// The body as boxes (metres, part frame), when solids were asked for and the part
+        /// needs more than its bounding box.
+        boxes: Option<Vec<Extent>>,
         /// Where it joins others: the kind's name in the language (`stud`, `socket`, ...),
         /// the mating point and the way the part moves to join (metres, part frame).
         connectors: Vec<PartConnector>,
@@ -574,6 +577,24 @@ impl Lowering<'_> {
         done
     }
 
+    /// The boxes of part `key`'s solid body mapped by `to_part` into metres, when the
+    /// library makes solids and the part needs more than one box.
+    fn solid_boxes(&mut self, key: &str, to_part: &Matrix3<f64>) -> Option<Vec<Extent>> {
+        if self.library.body() != crate::source::LdrawBody::Solid {
+            return None;
+        }
+        let boxes = self.library.solid(key)?;
+        (boxes.len() > 1).then(|| {
+            boxes
+                .iter()
+                .map(|b| {
+                    let moved = b.transformed(to_part, &Vector3::zeros());
+                    Extent { min: moved.min * LDU, max: moved.max * LDU }
+                })
+                .collect()
+        })
+    }
+
     /// Gives `diagnostic` unless one of its code was given for its line already.
     fn report(&mut self, diagnostic: Diagnostic) {
         if self.reported.insert((diagnostic.code, diagnostic.primary.span)) {
@@ -633,6 +654,7 @@ impl Lowering<'_> {
                     let k = self.part_index.keys().filter(|(n, v)| *n == number && *v != [0; 9]).count();
                     name = format!("{name}_mirrored{}", if k == 0 { String::new() } else { format!("_{}", k + 1) });
                 }
+                let boxes = self.solid_boxes(&r.key, &(c * split.shape));
                 self.out.parts.push(PartDef::Box {
                     name,
                     number,
@@ -645,6 +667,7 @@ impl Lowering<'_> {
                             )
                         },
                     ),
+                    boxes,
                     connectors: self
                         .library
                         .connectors(&r.key)

@@ -8,6 +8,7 @@ pub mod connectors;
 pub mod library;
 pub mod lower;
 pub mod read;
+pub mod solid;
 pub mod write;
 
 use std::path::PathBuf;
@@ -36,15 +37,12 @@ pub fn translate(
     text: &str,
     library: Option<PathBuf>,
     shadow: Option<PathBuf>,
-    hulls: bool,
+    body: crate::source::LdrawBody,
     mode: &write::Mode,
     diagnostics: &mut Vec<Diagnostic>,
 ) -> (lower::Lowered, write::Written) {
     let files = read::read(file, name, text, diagnostics);
-    let mut library = library::Library::new(library).with_shadow(shadow);
-    if hulls {
-        library = library.with_hulls();
-    }
+    let mut library = library::Library::new(library).with_shadow(shadow).with_body(body);
     let lowered = lower::lower(&files, &mut library, diagnostics);
     let written = write::write(&lowered, name, mode);
     (lowered, written)

@@ -40,6 +40,21 @@ fn round6(v: f64) -> f64 {
     if r == 0.0 { 0.0 } else { r }
 }
 
+/// `box(SIZE) at (CENTRE)` for the box from `min` to `max` (metres).
+fn box_at(min: &Vector3<f64>, max: &Vector3<f64>) -> String {
+    let size: Vector3<f64> = max - min;
+    let centre: Vector3<f64> = (min + max) / 2.0;
+    format!(
+        "box({}, {}, {}) at ({}, {}, {})",
+        mm(size.x.max(1e-6)),
+        mm(size.y.max(1e-6)),
+        mm(size.z.max(1e-6)),
+        mm(centre.x),
+        mm(centre.y),
+        mm(centre.z)
+    )
+}
+
 fn mm(v: f64) -> String {
     let text = format!("{:.6}", v * 1000.0);
     let text = text.trim_end_matches('0').trim_end_matches('.');
@@ -95,9 +110,7 @@ pub fn write(lowered: &Lowered, source_name: &str, mode: &Mode) -> Written {
         let _ = writeln!(text, "use {cell_module}::{cell}");
     }
     for part in &lowered.parts {
-        let PartDef::Box { name, number, min, max, hull, connectors, title, span } = part else { continue };
-        let size: Vector3<f64> = max - min;
-        let centre: Vector3<f64> = (min + max) / 2.0;
+        let PartDef::Box { name, number, min, max, hull, boxes, connectors, title, span } = part else { continue };
         text.push('\n');
         if let Some(title) = title {
             let _ = writeln!(text, "// {}", title.replace(['\r', '\n'], " "));
@@ -106,21 +119,16 @@ pub fn write(lowered: &Lowered, source_name: &str, mode: &Mode) -> Written {
         let _ = write!(text, "part {name}");
         origins.push((header..text.len(), *span));
         text.push_str(" {\n");
-        if let Some(points) = hull {
+        if let Some(boxes) = boxes {
+            for b in boxes {
+                let _ = writeln!(text, "    shape {}", box_at(&b.min, &b.max));
+            }
+        } else if let Some(points) = hull {
             let points: Vec<String> =
                 points.iter().map(|p| format!("({}, {}, {})", mm(p.x), mm(p.y), mm(p.z))).collect();
             let _ = writeln!(text, "    shape hull({})", points.join(", "));
         } else {
-            let _ = writeln!(
-                text,
-                "    shape box({}, {}, {}) at ({}, {}, {})",
-                mm(size.x.max(1e-6)),
-                mm(size.y.max(1e-6)),
-                mm(size.z.max(1e-6)),
-                mm(centre.x),
-                mm(centre.y),
-                mm(centre.z)
-            );
+            let _ = writeln!(text, "    shape {}", box_at(min, max));
         }
         for c in connectors {
             let _ = writeln!(text, "    connector {} {}", c.kind, connector_pose(&c.origin, &c.axis));

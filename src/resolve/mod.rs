@@ -278,7 +278,7 @@ impl Loader<'_> {
             text,
             self.world.ldraw_library(),
             self.world.ldraw_shadow(),
-            self.world.ldraw_hulls(),
+            self.world.ldraw_body(),
             mode,
             &mut found,
         );
