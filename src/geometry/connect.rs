@@ -2,8 +2,6 @@
 //! in a female one of another (a socket, a hole), found by position through a spatial
 //! hash of the females, never by comparing all pairs.
 
-use std::collections::HashMap;
-
 use nalgebra::{Point3, Vector3};
 
 use crate::model::{Connector, ConnectorKind, Pose};
@@ -89,48 +87,76 @@ pub fn mates(male: &Placed, female: &Placed) -> bool {
 }
 
 /// The connections of every instance (`count` of them), each listed on both parts, in a
-/// stable order (by the other part, then the kinds).
+/// stable order (by the other part, then the kinds, then the direction).
 pub fn joins(count: usize, connectors: &[Placed]) -> Vec<Vec<Join>> {
-    let cell = |p: &Point3<f64>| {
-        let q = |v: f64| (v / (2.0 * POSITION_TOLERANCE)).floor() as i64;
-        (q(p.x), q(p.y), q(p.z))
-    };
-    let mut females: HashMap<(i64, i64, i64), Vec<usize>> = HashMap::new();
-    for (k, c) in connectors.iter().enumerate() {
-        if !c.kind.is_male() {
-            females.entry(cell(&c.origin)).or_default().push(k);
-        }
-    }
+    // Females by cells of twice the tolerance, sorted by cell; a male looks in its cell
+    // and, per axis, the neighbour on the side it is nearer (a female within the
+    // tolerance is at most half a cell away): up to 8 cells, in 4 runs of `sorted`, each
+    // found by a binary search.
+    let size = 2.0 * POSITION_TOLERANCE;
+    let cell = |p: &Point3<f64>| [p.x, p.y, p.z].map(|v| (v / size).floor() as i64);
+    let mut sorted: Vec<([i64; 3], usize)> =
+        connectors.iter().enumerate().filter(|(_, c)| !c.kind.is_male()).map(|(k, c)| (cell(&c.origin), k)).collect();
+    sorted.sort_unstable();
+    // Males in the same order, so that successive searches stay in the same stretch of
+    // `sorted` (and of the cache).
+    let mut males: Vec<([i64; 3], usize)> =
+        connectors.iter().enumerate().filter(|(_, c)| c.kind.is_male()).map(|(k, c)| (cell(&c.origin), k)).collect();
+    males.sort_unstable();
     let mut out: Vec<Vec<Join>> = vec![Vec::new(); count];
-    for male in connectors.iter().filter(|c| c.kind.is_male()) {
-        let (x, y, z) = cell(&male.origin);
-        for dx in -1..=1 {
-            for dy in -1..=1 {
-                for dz in -1..=1 {
-                    for &f in females.get(&(x + dx, y + dy, z + dz)).into_iter().flatten() {
-                        let female = &connectors[f];
-                        if !mates(male, female) {
-                            continue;
-                        }
-                        out[male.instance].push(Join {
-                            other: female.instance,
-                            kind: male.kind,
-                            other_kind: female.kind,
-                            direction: male.axis,
-                        });
-                        out[female.instance].push(Join {
-                            other: male.instance,
-                            kind: female.kind,
-                            other_kind: male.kind,
-                            direction: female.axis,
-                        });
+    for &(home, m) in &males {
+        let male = &connectors[m];
+        let at = [male.origin.x, male.origin.y, male.origin.z];
+        // Per axis: the home cell, and the neighbour within reach (both, exactly halfway).
+        let reach: [([i64; 3], usize); 3] = std::array::from_fn(|a| {
+            let fraction = at[a] / size - home[a] as f64;
+            let (low, high) = (fraction <= 0.5 + 1e-9, fraction >= 0.5 - 1e-9);
+            match (low, high) {
+                (true, true) => ([0, -1, 1], 3),
+                (true, false) => ([0, -1, 0], 2),
+                _ => ([0, 1, 0], 2),
+            }
+        });
+        // Cells sorted by x, y, then z: the cells of one (x, y) are one run.
+        let zs = &reach[2].0[..reach[2].1];
+        let (z_low, z_high) = (home[2] + zs.iter().min().unwrap_or(&0), home[2] + zs.iter().max().unwrap_or(&0));
+        for &dx in &reach[0].0[..reach[0].1] {
+            for &dy in &reach[1].0[..reach[1].1] {
+                let (low, high) = ([home[0] + dx, home[1] + dy, z_low], [home[0] + dx, home[1] + dy, z_high]);
+                let from = sorted.partition_point(|(k, _)| *k < low);
+                for &(_, f) in sorted[from..].iter().take_while(|(k, _)| *k <= high) {
+                    let female = &connectors[f];
+                    if !mates(male, female) {
+                        continue;
                     }
+                    out[male.instance].push(Join {
+                        other: female.instance,
+                        kind: male.kind,
+                        other_kind: female.kind,
+                        direction: male.axis,
+                    });
+                    out[female.instance].push(Join {
+                        other: male.instance,
+                        kind: female.kind,
+                        other_kind: male.kind,
+                        direction: female.axis,
+                    });
                 }
             }
         }
     }
+    // A total order, so the answer does not depend on the order cells are looked in.
     for list in &mut out {
-        list.sort_by_key(|j| (j.other, j.kind, j.other_kind));
+        list.sort_by(|a, b| {
+            (a.other, a.kind, a.other_kind).cmp(&(b.other, b.kind, b.other_kind)).then_with(|| {
+                a.direction
+                    .iter()
+                    .zip(b.direction.iter())
+                    .map(|(x, y)| x.total_cmp(y))
+                    .find(|o| o.is_ne())
+                    .unwrap_or(std::cmp::Ordering::Equal)
+            })
+        });
     }
     out
 }
@@ -172,6 +198,44 @@ mod tests {
         let pin = at(0, ConnectorKind::Pin, [0.0, 0.0, 0.0], [1.0, 0.0, 0.0]);
         let hole = at(1, ConnectorKind::PinHole, [0.0, 0.0, 0.0], [-1.0, 0.0, 0.0]);
         assert_eq!(joins(2, &[pin, hole])[1][0].direction, -Vector3::x(), "the beam slides onto the pin");
+    }
+
+    #[test]
+    fn the_cell_search_finds_what_every_pair_tested_finds() {
+        // Connectors scattered over a few cells, near their edges and corners, every kind
+        // and axis: the joins are exactly the mating pairs.
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = |n: u64| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state % n
+        };
+        let kinds = [ConnectorKind::Stud, ConnectorKind::Socket, ConnectorKind::Pin, ConnectorKind::PinHole];
+        let axes = [[0.0, 0.0, 1.0], [0.0, 0.0, -1.0], [1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]];
+        let connectors: Vec<Placed> = (0..400)
+            .map(|k| {
+                let coordinate = |n: u64| n as f64 * POSITION_TOLERANCE / 4.0;
+                at(
+                    k % 40,
+                    kinds[next(4) as usize],
+                    [coordinate(next(12)), coordinate(next(12)), coordinate(next(3))],
+                    axes[next(4) as usize],
+                )
+            })
+            .collect();
+        let found = joins(40, &connectors);
+        let mut expected = vec![0; 40];
+        for m in connectors.iter().filter(|c| c.kind.is_male()) {
+            for f in connectors.iter().filter(|c| !c.kind.is_male()) {
+                if mates(m, f) {
+                    expected[m.instance] += 1;
+                    expected[f.instance] += 1;
+                }
+            }
+        }
+        assert!(expected.iter().sum::<usize>() > 100, "the case has joins to find");
+        assert_eq!(found.iter().map(Vec::len).collect::<Vec<_>>(), expected);
     }
 
     #[test]

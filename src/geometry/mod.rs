@@ -6,7 +6,7 @@
 //! Frames: each assembly is built in its own frame (a subassembly on its build fixture),
 //! whose z = 0 plane is the surface it is built on. Poses here are `assembly_T_*`.
 
-mod connect;
+pub mod connect;
 mod dropped;
 mod index;
 mod orientation;
