@@ -467,6 +467,7 @@ impl Views<'_> {
             order.extend(orientations.iter().copied().filter(|&o| o != current));
             for o in order {
                 if let Some(solution) = self.largest_part(o, &left, &placed, budget, tool_at)
+                    && let Some(solution) = self.safe_prefix(orientations, &left, &placed, solution)
                     && best.as_ref().is_none_or(|(bo, b)| self.held(o, &solution, &placed) > self.held(*bo, b, &placed))
                 {
                     best = Some((o, solution));
@@ -488,6 +489,47 @@ impl Views<'_> {
             phases.push((o, solution));
         }
         Some(phases)
+    }
+
+    /// `solution` (a phase of `left`), or its longest beginning after which none of the
+    /// parts still left is dead every way: a phase that walls in the parts left (a plate
+    /// that hangs under the others, lowered into place once they are turned over, whose
+    /// grasps the parts around it would block) is cut back before those parts go in.
+    /// Deadness only grows as parts go in, so the longest such beginning is found by
+    /// bisection. `None` when even its first action walls some part in.
+    fn safe_prefix(
+        &self,
+        orientations: &[Orientation],
+        left: &[usize],
+        placed: &[bool],
+        mut solution: search::Solution,
+    ) -> Option<search::Solution> {
+        let walls_in = |count: usize| {
+            let mut after = placed.to_vec();
+            solution.actions[..count].iter().for_each(|a| after[a.instance] = true);
+            let rest: Vec<usize> = left.iter().copied().filter(|&i| !after[i]).collect();
+            !rest.is_empty() && self.dead_every_way(orientations, &rest, &after)
+        };
+        let all = solution.actions.len();
+        if !walls_in(all) {
+            return Some(solution);
+        }
+        if walls_in(1) {
+            return None;
+        }
+        // walls_in(low) is false and walls_in(high) true.
+        let (mut low, mut high) = (1, all);
+        while high - low > 1 {
+            let middle = (low + high) / 2;
+            if walls_in(middle) {
+                high = middle;
+            } else {
+                low = middle;
+            }
+        }
+        solution.actions.truncate(low);
+        solution.optimal = false;
+        Some(solution)
     }
 
     /// The most parts of `left` that go in in `orientation`, now, with the rest left for
