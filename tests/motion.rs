@@ -372,7 +372,18 @@ fn the_real_arm_builds_the_shared_ldraw_models() {
         let motions = driver::plan_motion(&mut checked, &planned, &arm, &asmc::cancel::Cancel::new(), &|| {})
             .unwrap_or_else(|| panic!("{model} gets motion: {:?}", checked.diagnostics));
         let tasks = asmc::motion::tasks(&checked.model, &planned.analyzed.geometry, &planned.sequence);
-        let placed_parts = tasks.iter().filter(|t| t.held.len() == 1).count();
+        let placed_parts: usize = planned
+            .sequence
+            .assemblies
+            .iter()
+            .map(|plan| {
+                let assembly = checked.model.assembly(plan.assembly);
+                let is_part = |a: &&asmc::sequence::Action| {
+                    matches!(assembly.instances[a.instance].kind, asmc::model::InstanceKind::Part(_))
+                };
+                plan.actions.iter().filter(is_part).count()
+            })
+            .sum();
         assert_eq!(motions.actions.len(), tasks.len(), "{model}");
         assert!(placed_parts >= parts, "{model}: {placed_parts} single parts placed, expected at least {parts}");
     }
@@ -410,4 +421,30 @@ fn cli_writes_trajectories_that_verify() {
     assert!(points.len() >= 4);
     assert_eq!(points[0]["time_from_start"], 0.0);
     assert!(action["planning"]["collision_checks"].as_u64().expect("checks") > 0);
+}
+
+#[test]
+fn a_subassembly_that_goes_in_turned_is_named() {
+    // The tractor is built upside down from its chassis on: the chassis, built upright on
+    // its fixture, would have to go in upside down, which the arm holding it from above
+    // cannot do. The motion stage says so at the chassis, rather than that no arm pose
+    // reaches the fixture.
+    let Some(dir) = shared_urdf() else { return };
+    let shared = dir.join("../..");
+    let world = asmc::source::Configured {
+        library: Some(shared.join("data/ldraw-parts")),
+        shadow: Some(shared.join("data/ldraw-shadow")),
+        ..asmc::source::Configured::new(FsWorld)
+    };
+    let path = shared.join("data/ldraw/cbots_tractor.mpd");
+    let text = std::fs::read_to_string(&path).expect("the tractor");
+    let mut checked = driver::check_text(&world, &path, text);
+    assert!(driver::select_root(&mut checked, None).is_none());
+    let arm = driver::load_arm(&world, &mut checked).expect("the arm loads");
+    let planned = driver::plan_for_arm(&world, &mut checked, &arm).expect("the tractor sequences");
+    let motions = driver::plan_motion(&mut checked, &planned, &arm, &asmc::cancel::Cancel::new(), &|| {});
+    assert!(motions.is_none());
+    let e = checked.diagnostics.iter().find(|d| d.code.as_str() == "E0803").expect("E0803");
+    assert!(e.message.contains("`chassis_1`") && e.message.contains("goes in upside down"), "{}", e.message);
+    assert!(e.message.contains("leaves it upright"), "{}", e.message);
 }

@@ -238,7 +238,10 @@ codes! {
         "No collision-free configuration of the cell's robot puts the tool where the action \
          needs it: above the part at the feeder, above its place, or on the straight way down \
          into it. The message says how far beyond the arm's reach the place is, when it is. Move \
-         the assembly or the robot.";
+         the assembly or the robot. It is also given at a subassembly that its build leaves one \
+         way up on its fixture and that goes in another way up: the arm holds it from above and \
+         cannot turn it over, and asmc does not yet turn a finished subassembly over at the \
+         station. Build the submodel the way it goes in, or compile with `--no-motion`.";
     MotionTimeLimit = "E0806", Error, "motion planning out of time",
         "The motion stage took longer than the plan's `total` time (`motion rrt_connect(total: T)`, \
          10 minutes by default) and stopped. The message says how far it got; the label points \

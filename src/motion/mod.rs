@@ -21,7 +21,7 @@ use rayon::prelude::*;
 
 use crate::cancel::Cancel;
 use crate::diag::{Code, Diagnostic};
-use crate::geometry::{Geometry, GraspOption, Reach};
+use crate::geometry::{Geometry, GraspOption, Orientation, Reach};
 use crate::model::{AssemblyId, Cell, InstanceKind, MAX_RESOLUTION, MAX_TIMEOUT, Model, Pose};
 use crate::sequence::Sequence;
 use crate::source::World;
@@ -95,6 +95,9 @@ pub struct Task {
     pub name: String,
     /// The names of the instances of the part's assembly, for diagnostics.
     pub part_names: std::sync::Arc<[String]>,
+    /// A subassembly that goes in another way up than its build left it on its fixture:
+    /// (how it sits, how it goes in). The arm cannot turn it over in its grip.
+    pub goes_in_turned: Option<(Orientation, Orientation)>,
 }
 
 impl Task {
@@ -268,6 +271,9 @@ fn collect(context: &Context, depth: usize, id: AssemblyId, cell_t_assembly: Pos
     let mut placed_instances: Vec<usize> = Vec::new();
     let mut sitting = plan.actions.first().map(|a| a.orientation);
     let part_names: std::sync::Arc<[String]> = assembly.instances.iter().map(|i| i.name.clone()).collect();
+    // How a subassembly's build leaves it on its fixture.
+    let sits_of =
+        |sub: AssemblyId| sequence.get(sub).and_then(|p| p.actions.last()).map_or(Orientation::ZUp, |a| a.orientation);
     for action in &plan.actions {
         let instance = &assembly.instances[action.instance];
         let Some(geo) = geometry.view(id, action.orientation) else { continue };
@@ -300,7 +306,20 @@ fn collect(context: &Context, depth: usize, id: AssemblyId, cell_t_assembly: Pos
                     feeder.z - bottom_centre.z,
                 ) * place
             }
-            InstanceKind::Subassembly(_) => fixture * (geo.turn * instance.pose).inverse() * option.tcp,
+            // As its build left it there: turned the way of its last action.
+            InstanceKind::Subassembly(sub) => {
+                let sub_turn = geometry.view(sub, sits_of(sub)).map_or(Pose::identity(), |g| g.turn);
+                fixture * sub_turn * (geo.turn * instance.pose).inverse() * option.tcp
+            }
+        };
+        let goes_in_turned = match instance.kind {
+            InstanceKind::Subassembly(sub) => {
+                // The sub's axis that points up once it is in, in its own frame.
+                let up = (geo.turn * instance.pose).rotation.inverse() * Vector3::z();
+                let sits = sits_of(sub);
+                Orientation::making(&-up).filter(|&goes_in| goes_in != sits).map(|goes_in| (sits, goes_in))
+            }
+            InstanceKind::Part(_) => None,
         };
         let up = |p: &Pose, d: f64| Isometry3::translation(0.0, 0.0, d) * p;
         let back = |p: &Pose, d: f64| {
@@ -327,6 +346,7 @@ fn collect(context: &Context, depth: usize, id: AssemblyId, cell_t_assembly: Pos
             span: instance.span,
             name: instance.name.clone(),
             part_names: part_names.clone(),
+            goes_in_turned,
         });
     }
 }
@@ -438,6 +458,10 @@ pub fn plan(
             ik::solve_near(robot, &target(tcp), seed, &[&arm.home], 24, rng, &mut |_| true)
                 .and_then(|q| hit(&q, scene, held))
         };
+        if let Some((sits, goes_in)) = task.goes_in_turned {
+            errors.push(turned_subassembly(task, sits, goes_in));
+            break;
+        }
         let result = (|| -> Result<Keys, (KeyPose, Option<String>)> {
             let pick_above =
                 solve(&task.pick_above, &previous, &scene_before, &no_held, &mut rng).ok_or_else(|| {
@@ -636,6 +660,25 @@ fn unreachable(arm: &Arm, task: &Task, at: KeyPose, contact: Option<String>) -> 
     let target = if at_feeder { task.pick } else { task.place }.translation.vector;
     let distance = (target - base).norm() - reach;
     unreachable_diagnostic(&task.name, task.span, at, distance, contact)
+}
+
+/// E0803 for a subassembly that its build leaves one way up on its fixture and that goes
+/// in another: the arm, holding it from above, cannot turn it over.
+fn turned_subassembly(task: &Task, sits: Orientation, goes_in: Orientation) -> Diagnostic {
+    Diagnostic::new(
+        Code::Unreachable,
+        task.span,
+        format!(
+            "the arm cannot place `{}`: its build leaves it {} on its fixture, and it goes in {}",
+            task.name,
+            sits.words(),
+            goes_in.words()
+        ),
+    )
+    .label("this subassembly")
+    .help(
+        "asmc does not yet turn a finished subassembly over before placing it: build the submodel the way it goes in, or compile with `--no-motion`",
+    )
 }
 
 /// [`unreachable`] once the distance beyond reach (metres, negative within it) is known.
