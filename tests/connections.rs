@@ -148,7 +148,7 @@ fn the_verifier_rejects_a_joint_made_upwards() {
 }
 
 fn placing(instance: usize, grasp: asmc::model::GraspId) -> asmc::verify::PlannedAction {
-    asmc::verify::PlannedAction { instance, grasp, orientation: asmc::geometry::Orientation::ZUp }
+    asmc::verify::PlannedAction { instance, grasp, orientation: asmc::geometry::Orientation::ZUp, picked: None }
 }
 
 #[test]

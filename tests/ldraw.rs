@@ -204,7 +204,16 @@ fn the_tractor_is_turned_over_for_its_axles() {
     let built = planned.sequence.get(root).expect("the root's actions");
     let ways: Vec<(&str, &str)> =
         built.actions.iter().map(|a| (assembly.instances[a.instance].name.as_str(), a.orientation.name())).collect();
-    assert_eq!(planned.sequence.turnovers, 1, "{ways:?}");
+    // The tractor once, and its chassis and both axles, each built upright, once each at
+    // the station so that they go in upside down.
+    assert_eq!(planned.sequence.turnovers, 4, "{ways:?}");
+    let turned: Vec<&str> = built
+        .actions
+        .iter()
+        .filter(|a| a.picked == Some(asmc::geometry::Orientation::ZDown))
+        .map(|a| assembly.instances[a.instance].name.as_str())
+        .collect();
+    assert_eq!(turned, ["chassis_1", "rear_axle_1", "front_axle_1"], "{ways:?}");
     assert_eq!(ways[0].0, "chassis_1", "{ways:?}");
     for axle in ["rear_axle_1", "front_axle_1"] {
         assert!(ways[1..3].contains(&(axle, "-z up")), "the axles go in upside down, onto the chassis: {ways:?}");
@@ -456,4 +465,49 @@ fn a_phase_never_walls_in_the_parts_left() {
         checked.diagnostics.iter().filter(|d| d.code == Code::NoValidOrder).map(|d| d.message.as_str()).collect();
     assert!(!stops.is_empty(), "the torso still stops it");
     assert!(!stops.iter().any(|m| m.contains("of `front`")), "{stops:?}");
+}
+
+#[test]
+fn the_verifier_rejects_a_subassembly_turned_the_wrong_way() {
+    // The tractor's plan turns its chassis upside down at the station before placing it;
+    // a plan that turns it on its side instead is rejected, at the chassis.
+    let Some(shared) = shared() else { return };
+    let mut checked = check_model(&shared, "cbots_tractor.mpd");
+    let planned = driver::plan(&world(&shared), &mut checked, Some(exact())).expect("plans");
+    let as_planned = |change: &dyn Fn(&mut asmc::verify::PlannedAction, &str)| asmc::verify::PlanInput {
+        assemblies: planned
+            .sequence
+            .assemblies
+            .iter()
+            .map(|plan| {
+                let assembly = checked.model.assembly(plan.assembly);
+                let actions = plan
+                    .actions
+                    .iter()
+                    .map(|a| {
+                        let mut planned: asmc::verify::PlannedAction = a.into();
+                        change(&mut planned, &assembly.instances[a.instance].name);
+                        planned
+                    })
+                    .collect();
+                (plan.assembly, actions)
+            })
+            .collect(),
+        relax_steps: false,
+        crossings: Vec::new(),
+    };
+    let geometry = &planned.analyzed.geometry;
+    assert!(asmc::verify::verify(&checked.model, geometry, &as_planned(&|_, _| {})).is_empty());
+    let sideways = as_planned(&|a, name| {
+        if name == "chassis_1" {
+            a.picked = Some(asmc::geometry::Orientation::XUp);
+        }
+    });
+    let messages: Vec<String> =
+        asmc::verify::verify(&checked.model, geometry, &sideways).into_iter().map(|d| d.message).collect();
+    assert_eq!(
+        messages,
+        ["`chassis_1` is turned on its side (+x up) before it is placed, but it goes in upside down"],
+        "{messages:?}"
+    );
 }

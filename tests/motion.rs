@@ -424,11 +424,11 @@ fn cli_writes_trajectories_that_verify() {
 }
 
 #[test]
-fn a_subassembly_that_goes_in_turned_is_named() {
-    // The tractor is built upside down from its chassis on: the chassis, built upright on
-    // its fixture, would have to go in upside down, which the arm holding it from above
-    // cannot do. The motion stage says so at the chassis, rather than that no arm pose
-    // reaches the fixture.
+fn subassemblies_are_turned_at_the_station_to_go_in_as_their_parent_needs() {
+    // The tractor is built upside down from its chassis on, so its chassis and axles, each
+    // built upright on its fixture, are turned over at the station before the arm picks
+    // them up: the plan has a turnover for each, the arm's motions verify, and the plan
+    // file reads back through the independent verifier.
     let Some(dir) = shared_urdf() else { return };
     let shared = dir.join("../..");
     let world = asmc::source::Configured {
@@ -443,8 +443,19 @@ fn a_subassembly_that_goes_in_turned_is_named() {
     let arm = driver::load_arm(&world, &mut checked).expect("the arm loads");
     let planned = driver::plan_for_arm(&world, &mut checked, &arm).expect("the tractor sequences");
     let motions = driver::plan_motion(&mut checked, &planned, &arm, &asmc::cancel::Cancel::new(), &|| {});
-    assert!(motions.is_none());
-    let e = checked.diagnostics.iter().find(|d| d.code.as_str() == "E0803").expect("E0803");
-    assert!(e.message.contains("`chassis_1`") && e.message.contains("goes in upside down"), "{}", e.message);
-    assert!(e.message.contains("leaves it upright"), "{}", e.message);
+    assert!(motions.is_some(), "{:?}", checked.diagnostics);
+    let doc = asmc::emit::plan_doc::plan_doc(
+        &checked.model,
+        &planned.analyzed.geometry,
+        &planned.sequence,
+        &checked.program.sources,
+        "tractor",
+    );
+    let turned: Vec<&str> =
+        doc.actions.iter().filter(|a| a.is_turnover() && !a.part.is_empty()).map(|a| a.part.as_str()).collect();
+    assert!(turned.contains(&"chassis_1"), "{turned:?}");
+    assert!(turned.contains(&"rear_axle_1") && turned.contains(&"front_axle_1"), "{turned:?}");
+    let input = asmc::emit::plan_doc::plan_input(&checked.model, &doc).expect("the plan reads back");
+    let problems = asmc::verify::verify(&checked.model, &planned.analyzed.geometry, &input);
+    assert!(problems.is_empty(), "{problems:?}");
 }

@@ -298,6 +298,30 @@ fn flatten(
                 let mut inner = via.to_vec();
                 inner.push(here.clone());
                 flatten(model, geometry, sequence, sources, s, &format!("{name}."), &inner, out, crossings);
+                // Turned over at the station before it is picked up: a turnover of the
+                // subassembly, named by its instance.
+                if let Some(picked) = action.picked {
+                    let sub = model.assembly(s);
+                    out.push(ActionDoc {
+                        index: out.len(),
+                        kind: "turn_over".to_string(),
+                        assembly: sub.name.clone(),
+                        orientation: picked.name().to_string(),
+                        turn: geometry.view(s, picked).map(|g| PoseDoc::new(&g.turn)),
+                        part: name.clone(),
+                        part_type: String::new(),
+                        step: instance.step + 1,
+                        step_name: assembly.steps.get(instance.step).and_then(|st| st.name.clone()),
+                        grasp: String::new(),
+                        fallback: false,
+                        source: SourceDoc { file: here.file.clone(), line: here.line, via: via.to_vec() },
+                        grasp_pose: None,
+                        opening: None,
+                        approach: None,
+                        trajectory: None,
+                        planning: None,
+                    });
+                }
                 ("subassembly", model.assembly(s).name.clone())
             }
         };
@@ -375,6 +399,8 @@ pub fn plan_input(model: &Model, doc: &PlanDoc) -> Result<PlanInput, Vec<Diagnos
     let mut errors = Vec::new();
     // The orientation each assembly's next placement is in, after the turnovers so far.
     let mut turned: std::collections::HashMap<String, Orientation> = std::collections::HashMap::new();
+    // Subassemblies (by their path) turned over before they are placed, and how.
+    let mut picked: std::collections::HashMap<String, Orientation> = std::collections::HashMap::new();
     for action in &doc.actions {
         let Some(orientation) = Orientation::from_name(&action.orientation) else {
             errors.push(stale(
@@ -387,7 +413,12 @@ pub fn plan_input(model: &Model, doc: &PlanDoc) -> Result<PlanInput, Vec<Diagnos
             continue;
         };
         if action.is_turnover() {
-            turned.insert(action.assembly.clone(), orientation);
+            // One that names a part turns that subassembly over before it is placed.
+            if action.part.is_empty() {
+                turned.insert(action.assembly.clone(), orientation);
+            } else {
+                picked.insert(action.part.clone(), orientation);
+            }
             continue;
         }
         let expected = *turned.entry(action.assembly.clone()).or_insert(orientation);
@@ -439,7 +470,8 @@ pub fn plan_input(model: &Model, doc: &PlanDoc) -> Result<PlanInput, Vec<Diagnos
             ));
             continue;
         };
-        let planned = crate::verify::PlannedAction { instance, grasp, orientation };
+        let planned =
+            crate::verify::PlannedAction { instance, grasp, orientation, picked: picked.remove(&action.part) };
         match assemblies.iter_mut().find(|(a, c, _)| *a == id && *c == copy) {
             Some((_, _, list)) => list.push(planned),
             None => assemblies.push((id, copy, vec![planned])),
@@ -487,6 +519,7 @@ pub fn sequence_from_doc(model: &Model, doc: &PlanDoc) -> Result<Sequence, Vec<D
                 grasp: a.grasp,
                 fallback: model.grasp(a.grasp).fallback,
                 orientation: a.orientation,
+                picked: a.picked,
             })
             .collect();
         assemblies.push(crate::sequence::AssemblyPlan { assembly, actions });

@@ -215,7 +215,7 @@ pub fn build(model: &Model, root: AssemblyId, world: &dyn World, diagnostics: &m
         }
         i += 1;
     }
-    let mut assemblies = Vec::with_capacity(order.len());
+    let mut assemblies: Vec<AssemblyGeometry> = Vec::with_capacity(order.len());
     let mut turned = Vec::new();
     for &a in &order {
         let up = builder.assembly(a, a == root, Orientation::ZUp, Pose::identity());
@@ -223,7 +223,21 @@ pub fn build(model: &Model, root: AssemblyId, world: &dyn World, diagnostics: &m
             .parts
             .iter()
             .fold(empty_aabb(), |b, p| Aabb { min: b.min.inf(&p.bounds.min), max: b.max.sup(&p.bounds.max) });
-        for o in turn_candidates(model.assembly(a), &up) {
+        // Also every way the subassembly goes into a view of its parent (built before it):
+        // its build may end that way, or the station turn it so, before it is placed.
+        let mut ways = turn_candidates(model.assembly(a), &up);
+        for parent in assemblies.iter().chain(turned.iter()) {
+            for (instance, _) in model.assembly(parent.assembly).instances.iter().zip(&parent.parts) {
+                if instance.kind == InstanceKind::Subassembly(a)
+                    && let Some(o) = Orientation::of_placement(&(parent.turn * instance.pose))
+                    && o != Orientation::ZUp
+                    && !ways.contains(&o)
+                {
+                    ways.push(o);
+                }
+            }
+        }
+        for o in ways {
             turned.push(builder.assembly(a, a == root, o, o.placement(&bounds)));
         }
         assemblies.push(up);

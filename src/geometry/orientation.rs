@@ -86,6 +86,13 @@ impl Orientation {
         UnitQuaternion::from_axis_angle(&axis, angle)
     }
 
+    /// How a subassembly at `view_T_sub` in its parent's view sits: the orientation whose
+    /// up axis (in the subassembly's frame) points up there, if it is near enough to one.
+    pub fn of_placement(view_t_sub: &Pose) -> Option<Orientation> {
+        let up = view_t_sub.rotation.inverse() * Vector3::z();
+        Orientation::making(&-up)
+    }
+
     /// The orientation in which a part moving `direction` (assembly frame) moves straight
     /// down, if the direction is near enough to an axis.
     pub fn making(direction: &Vector3<f64>) -> Option<Orientation> {

@@ -35,7 +35,7 @@ const ROOM: f64 = 8.0;
 
 /// The body of a part with faces `faces` and exact extent `extent` as at most
 /// [`MAX_BOXES`] boxes, or the extent alone when that many cannot describe it, when they
-/// leave no [`ROOM`] in it, or when it has no faces.
+/// leave no room (`ROOM`) in it, or when it has no faces.
 pub fn boxes(faces: &[Triangle], extent: &Extent) -> Vec<Extent> {
     if extent.is_empty() || faces.is_empty() {
         return vec![*extent];

@@ -306,18 +306,20 @@ fn collect(context: &Context, depth: usize, id: AssemblyId, cell_t_assembly: Pos
                     feeder.z - bottom_centre.z,
                 ) * place
             }
-            // As its build left it there: turned the way of its last action.
+            // As its build left it there (turned the way of its last action), or as the
+            // station turned it for placing.
             InstanceKind::Subassembly(sub) => {
-                let sub_turn = geometry.view(sub, sits_of(sub)).map_or(Pose::identity(), |g| g.turn);
+                let sits = action.picked.unwrap_or(sits_of(sub));
+                let sub_turn = geometry.view(sub, sits).map_or(Pose::identity(), |g| g.turn);
                 fixture * sub_turn * (geo.turn * instance.pose).inverse() * option.tcp
             }
         };
         let goes_in_turned = match instance.kind {
             InstanceKind::Subassembly(sub) => {
-                // The sub's axis that points up once it is in, in its own frame.
-                let up = (geo.turn * instance.pose).rotation.inverse() * Vector3::z();
-                let sits = sits_of(sub);
-                Orientation::making(&-up).filter(|&goes_in| goes_in != sits).map(|goes_in| (sits, goes_in))
+                let sits = action.picked.unwrap_or(sits_of(sub));
+                Orientation::of_placement(&(geo.turn * instance.pose))
+                    .filter(|&goes_in| goes_in != sits)
+                    .map(|goes_in| (sits, goes_in))
             }
             InstanceKind::Part(_) => None,
         };

@@ -17,7 +17,7 @@ use nalgebra::Vector3;
 
 use crate::geometry::{Geometry, Orientation, Reach};
 use crate::graph::Graph;
-use crate::model::{AssemblyId, GraspId, Model, Objective, Sequencer};
+use crate::model::{AssemblyId, GraspId, InstanceKind, Model, Objective, Sequencer};
 
 /// One placement: an instance of an assembly and the grasp option used.
 #[derive(Clone, Debug, PartialEq)]
@@ -30,6 +30,9 @@ pub struct Action {
     /// How the assembly sits on its fixture for this action; a change from the action
     /// before is a turnover.
     pub orientation: Orientation,
+    /// For a subassembly whose build leaves it another way up than it goes in: the way it
+    /// is turned at the station before it is picked up (a turnover of the subassembly).
+    pub picked: Option<Orientation>,
 }
 
 /// The sequence of one assembly, in build order.
@@ -103,7 +106,7 @@ const PROBE_NODES: u64 = 50_000;
 
 /// The most step problems the probes for turning one assembly set up: each costs time
 /// linear in the step, so this keeps turning a big model to seconds.
-const MAX_PROBES: usize = 400;
+const MAX_PROBES: usize = 1000;
 
 /// The most nodes all the probes for turning one assembly expand (about a second): past
 /// that, each probe counts as a no.
@@ -224,10 +227,36 @@ pub fn sequence(model: &Model, geometry: &Geometry, graph: &Graph, reach: &Reach
         out.infeasible.extend(built.infeasible);
         out.assemblies.push(AssemblyPlan { assembly: id, actions: built.actions });
     }
+    if can_turn {
+        out.turnovers += turn_subassemblies_for_placing(model, geometry, &mut out.assemblies);
+    }
     out.budget_exhausted = budget.exhausted;
     out.optimal &= !budget.exhausted;
     out.nodes = budget.nodes;
     out
+}
+
+/// Sets [`Action::picked`] on every placement of a subassembly that its build leaves one
+/// way up and that goes in another (its parent is turned meanwhile): the station turns it
+/// over first. Returns how many turnovers that adds.
+fn turn_subassemblies_for_placing(model: &Model, geometry: &Geometry, plans: &mut [AssemblyPlan]) -> usize {
+    let sits: Vec<(AssemblyId, Orientation)> =
+        plans.iter().map(|p| (p.assembly, p.actions.last().map_or(Orientation::ZUp, |a| a.orientation))).collect();
+    let mut added = 0;
+    for plan in plans.iter_mut() {
+        let assembly = model.assembly(plan.assembly);
+        for action in &mut plan.actions {
+            let InstanceKind::Subassembly(sub) = assembly.instances[action.instance].kind else { continue };
+            let Some(view) = geometry.view(plan.assembly, action.orientation) else { continue };
+            let sits = sits.iter().find(|(a, _)| *a == sub).map_or(Orientation::ZUp, |(_, o)| *o);
+            let goes_in = Orientation::of_placement(&(view.turn * assembly.instances[action.instance].pose));
+            if let Some(goes_in) = goes_in.filter(|&o| o != sits && geometry.view(sub, o).is_some()) {
+                action.picked = Some(goes_in);
+                added += 1;
+            }
+        }
+    }
+    added
 }
 
 /// One assembly built from one starting orientation.

@@ -616,6 +616,7 @@ impl StepProblem {
                     grasp: opt.grasp,
                     fallback: opt.fallback,
                     orientation: self.orientation,
+                    picked: None,
                 }
             })
             .collect()

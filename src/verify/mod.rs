@@ -15,11 +15,13 @@ pub struct PlannedAction {
     pub instance: usize,
     pub grasp: GraspId,
     pub orientation: Orientation,
+    /// A subassembly turned over at the station before it is picked up: how it then sits.
+    pub picked: Option<Orientation>,
 }
 
 impl From<&crate::sequence::Action> for PlannedAction {
     fn from(a: &crate::sequence::Action) -> PlannedAction {
-        PlannedAction { instance: a.instance, grasp: a.grasp, orientation: a.orientation }
+        PlannedAction { instance: a.instance, grasp: a.grasp, orientation: a.orientation, picked: a.picked }
     }
 }
 
@@ -145,7 +147,7 @@ fn verify_assembly(
         }
         ways
     };
-    for &PlannedAction { instance: i, grasp, orientation } in actions {
+    for &PlannedAction { instance: i, grasp, orientation, picked } in actions {
         let instance = &assembly.instances[i];
         let violation = |message: String, label: &str, help: &str| {
             Diagnostic::new(Code::PlanInvalid, instance.span, message).label(label.to_string()).help(help.to_string())
@@ -175,6 +177,32 @@ fn verify_assembly(
         }
         turned |= sitting.is_some_and(|s| s != orientation);
         sitting = Some(orientation);
+        if let Some(picked) = picked {
+            // A subassembly turned over before it is placed: at a station, and the way it
+            // goes in.
+            let goes_in = Orientation::of_placement(&(geo.turn * instance.pose));
+            if !matches!(instance.kind, crate::model::InstanceKind::Subassembly(_)) || goes_in != Some(picked) {
+                out.push(violation(
+                    format!(
+                        "`{}` is turned {} before it is placed, but it goes in {}",
+                        instance.name,
+                        picked.words(),
+                        goes_in.map_or("at a slant".to_string(), Orientation::words)
+                    ),
+                    "turned the wrong way",
+                    "turn it the way it goes in, or not at all",
+                ));
+            } else if !station {
+                out.push(violation(
+                    format!(
+                        "`{}` is turned over before it is placed, and the cell has no turnover station",
+                        instance.name
+                    ),
+                    "turned over first",
+                    "declare `turnover at (x, y, z)` in the cell, or build it the way it goes in",
+                ));
+            }
+        }
         // The way a part moves to make a joint, in the view: it must go down there.
         let turn = geo.turn.rotation;
         let goes_down = |way: &nalgebra::Vector3<f64>| (turn * way).z <= -0.98;
