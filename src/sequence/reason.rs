@@ -275,6 +275,11 @@ impl Infeasible {
                 "asmc lowers every part from above, and `{}` joins from below or the side: build `{}` turned, or put `{}` with what it joins into a subassembly that is placed as one unit",
                 assembly.instances[*part].name, assembly.name, assembly.instances[*part].name
             )
+        } else if assembly.interlocking && from_below && self.could_turn {
+            format!(
+                "a part goes in from below or the side once a part of an earlier step is there, and no orientation asmc tried, turning `{}` over between parts, places it: build the parts that go in that way as a subassembly placed as one unit",
+                assembly.name
+            )
         } else if assembly.interlocking && from_below {
             format!(
                 "asmc lowers every part from above, and here a part goes in from below or the side: it needs `{}` turned over (or a side insertion); in LDraw, a submodel built the other way up and placed as one unit does this",
