@@ -227,7 +227,7 @@ pub fn build(model: &Model, root: AssemblyId, world: &dyn World, diagnostics: &m
         // its build may end that way, or the station turn it so, before it is placed.
         let mut ways = turn_candidates(model.assembly(a), &up);
         for parent in assemblies.iter().chain(turned.iter()) {
-            for (instance, _) in model.assembly(parent.assembly).instances.iter().zip(&parent.parts) {
+            for instance in &model.assembly(parent.assembly).instances {
                 if instance.kind == InstanceKind::Subassembly(a)
                     && let Some(o) = Orientation::of_placement(&(parent.turn * instance.pose))
                     && o != Orientation::ZUp

@@ -86,6 +86,10 @@ pub struct PartShape {
     /// that is not a multiple of 90° (the eighth-circle primitives of round parts) maps
     /// its points, not the corners of its box, so extents stay exact.
     extreme: Vec<Vector3<f64>>,
+    /// With [`LdrawBody::Solid`]: the faces (triangles, quads split in two) with the
+    /// sub-files', each male top stud replaced by its base, the input of
+    /// [`Library::solid`]; empty otherwise.
+    faces: Rc<[Triangle]>,
 }
 
 /// A type-1 line of a library file, as connectors need it: the sub-file and its placement.
@@ -111,9 +115,6 @@ pub struct Library {
     shadow: Option<PathBuf>,
     /// Connectors read so far (`connectors.rs`).
     connectors: super::connectors::Cache,
-    /// Each file's faces (triangles, quads split in two) with its sub-files', without the
-    /// male top studs, in its frame: the input of [`Library::solid`].
-    faces: HashMap<String, Option<Rc<[Triangle]>>>,
     /// Each part's body as boxes ([`Library::solid`]).
     solids: HashMap<String, Option<Rc<[Extent]>>>,
 }
@@ -130,7 +131,6 @@ impl Library {
             embedded: HashMap::new(),
             shadow: None,
             connectors: Default::default(),
-            faces: HashMap::new(),
             solids: HashMap::new(),
         }
     }
@@ -254,16 +254,38 @@ impl Library {
             moved_to: file.moved_to.clone(),
             title: file.title.clone(),
             extreme: Vec::new(),
+            faces: Rc::from(Vec::new()),
         };
+        let solid = self.body == LdrawBody::Solid;
         let mut extreme = Vec::new();
+        let mut faces: Vec<Triangle> = Vec::new();
         for line in &file.lines {
             match line {
                 Line::Points(points) => {
                     points.iter().for_each(|p| shape.body.add_point(p));
                     extreme.extend(points.iter().copied());
+                    if solid && points.len() >= 3 {
+                        faces.push([points[0], points[1], points[2]]);
+                        if let Some(&fourth) = points.get(3) {
+                            faces.push([points[0], points[2], fourth]);
+                        }
+                    }
                 }
                 Line::Ref(r) => {
+                    // A part's top face often has a hole where each stud stands: the
+                    // stud's base closes it (a square of the stud's radius on its base
+                    // plane), or the part's inside would be outside.
+                    let stud_base = solid && is_top_stud(&r.key) && !is_stud_group(&r.key);
+                    if stud_base {
+                        let corner = |x: f64, z: f64| r.matrix * Vector3::new(x, 0.0, z) * STUD_RADIUS + r.offset;
+                        let [a, b, c, d] = [corner(-1.0, -1.0), corner(1.0, -1.0), corner(1.0, 1.0), corner(-1.0, 1.0)];
+                        faces.push([a, b, c]);
+                        faces.push([a, c, d]);
+                    }
                     let Some(child) = self.evaluate(&r.key, in_progress) else { continue };
+                    if solid && !stud_base {
+                        faces.extend(child.faces.iter().map(|t| t.map(|p| r.matrix * p + r.offset)));
+                    }
                     let placed = child.extreme.iter().map(|p| r.matrix * p + r.offset);
                     if is_top_stud(&r.key) {
                         placed.for_each(|p| shape.studs.add_point(&p));
@@ -279,6 +301,7 @@ impl Library {
             }
         }
         shape.extreme = hull_vertices(extreme);
+        shape.faces = Rc::from(faces);
         if self.body == LdrawBody::Hull {
             shape.hull = shape.extreme.clone();
         }
@@ -290,61 +313,18 @@ impl Library {
 
     /// The body of part `key` as a few boxes in its LDraw frame (see `solid.rs`): closer
     /// than its bounding box or hull where it has notches, arms or arches. `None` if the
-    /// part is missing or has no body.
+    /// part is missing or has no body. Needs [`LdrawBody::Solid`] (else the part has no
+    /// faces and this is its extent).
     pub fn solid(&mut self, key: &str) -> Option<Rc<[Extent]>> {
         if let Some(known) = self.solids.get(key) {
             return known.clone();
         }
-        let shape = self.shape(key);
-        let faces = self.faces(key, &mut Vec::new());
-        let found = match (shape, faces) {
-            (Some(shape), Some(faces)) if !shape.body.is_empty() => {
-                Some(Rc::from(super::solid::boxes(&faces, &shape.body)))
-            }
-            _ => None,
-        };
+        let found = self
+            .shape(key)
+            .filter(|shape| !shape.body.is_empty())
+            .map(|shape| Rc::from(super::solid::boxes(&shape.faces, &shape.body)));
         self.solids.insert(key.to_string(), found.clone());
         found
-    }
-
-    fn faces(&mut self, key: &str, in_progress: &mut Vec<String>) -> Option<Rc<[Triangle]>> {
-        if let Some(known) = self.faces.get(key) {
-            return known.clone();
-        }
-        if in_progress.iter().any(|k| k == key) || in_progress.len() >= MAX_DEPTH {
-            return None;
-        }
-        let file = self.load(key)?;
-        in_progress.push(key.to_string());
-        let mut faces: Vec<Triangle> = Vec::new();
-        for line in &file.lines {
-            match line {
-                Line::Points(p) if p.len() == 3 => faces.push([p[0], p[1], p[2]]),
-                Line::Points(p) if p.len() == 4 => {
-                    faces.push([p[0], p[1], p[2]]);
-                    faces.push([p[0], p[2], p[3]]);
-                }
-                // A part's top face often has a hole where each stud stands: the stud's
-                // base closes it (a square of the stud's radius on its base plane), or the
-                // part's inside would be outside.
-                Line::Ref(r) if is_top_stud(&r.key) && !is_stud_group(&r.key) => {
-                    let corner = |x: f64, z: f64| r.matrix * Vector3::new(x, 0.0, z) * STUD_RADIUS + r.offset;
-                    let [a, b, c, d] = [corner(-1.0, -1.0), corner(1.0, -1.0), corner(1.0, 1.0), corner(-1.0, 1.0)];
-                    faces.push([a, b, c]);
-                    faces.push([a, c, d]);
-                }
-                Line::Ref(r) => {
-                    if let Some(child) = self.faces(&r.key, in_progress) {
-                        faces.extend(child.iter().map(|t| t.map(|p| r.matrix * p + r.offset)));
-                    }
-                }
-                _ => {}
-            }
-        }
-        in_progress.pop();
-        let faces: Rc<[Triangle]> = Rc::from(faces);
-        self.faces.insert(key.to_string(), Some(faces.clone()));
-        Some(faces)
     }
 
     /// The file for `key` in the parts library.
@@ -658,7 +638,8 @@ mod tests {
 
     #[test]
     fn solid_bodies_leave_room_where_parts_do() {
-        let Some(mut library) = shared_library() else { return };
+        let Some(library) = shared_library() else { return };
+        let mut library = library.with_body(LdrawBody::Solid);
         let inside =
             |boxes: &[Extent], p: [f64; 3]| boxes.iter().any(|b| (0..3).all(|a| b.min[a] <= p[a] && p[a] <= b.max[a]));
         let fill = |boxes: &[Extent], e: &Extent| {

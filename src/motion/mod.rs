@@ -271,9 +271,6 @@ fn collect(context: &Context, depth: usize, id: AssemblyId, cell_t_assembly: Pos
     let mut placed_instances: Vec<usize> = Vec::new();
     let mut sitting = plan.actions.first().map(|a| a.orientation);
     let part_names: std::sync::Arc<[String]> = assembly.instances.iter().map(|i| i.name.clone()).collect();
-    // How a subassembly's build leaves it on its fixture.
-    let sits_of =
-        |sub: AssemblyId| sequence.get(sub).and_then(|p| p.actions.last()).map_or(Orientation::ZUp, |a| a.orientation);
     for action in &plan.actions {
         let instance = &assembly.instances[action.instance];
         let Some(geo) = geometry.view(id, action.orientation) else { continue };
@@ -292,6 +289,13 @@ fn collect(context: &Context, depth: usize, id: AssemblyId, cell_t_assembly: Pos
         let option: &GraspOption = &geo.parts[action.instance].grasps[action.option];
         let tool = model.tool(model.grasp(action.grasp).tool);
         let place = cell_t_assembly * option.tcp;
+        // How a subassembly sits on its fixture when it is picked up.
+        let sub_sits = match instance.kind {
+            InstanceKind::Subassembly(sub) => {
+                Some(action.picked.unwrap_or_else(|| sequence.get(sub).map_or(Orientation::ZUp, |p| p.sits())))
+            }
+            InstanceKind::Part(_) => None,
+        };
         // Where it is picked up: a part from the feeder, upright as it will be placed; a
         // subassembly from the fixture it was built on.
         let pick = match instance.kind {
@@ -309,20 +313,15 @@ fn collect(context: &Context, depth: usize, id: AssemblyId, cell_t_assembly: Pos
             // As its build left it there (turned the way of its last action), or as the
             // station turned it for placing.
             InstanceKind::Subassembly(sub) => {
-                let sits = action.picked.unwrap_or(sits_of(sub));
-                let sub_turn = geometry.view(sub, sits).map_or(Pose::identity(), |g| g.turn);
+                let sub_turn = sub_sits.and_then(|sits| geometry.view(sub, sits)).map_or(Pose::identity(), |g| g.turn);
                 fixture * sub_turn * (geo.turn * instance.pose).inverse() * option.tcp
             }
         };
-        let goes_in_turned = match instance.kind {
-            InstanceKind::Subassembly(sub) => {
-                let sits = action.picked.unwrap_or(sits_of(sub));
-                Orientation::of_placement(&(geo.turn * instance.pose))
-                    .filter(|&goes_in| goes_in != sits)
-                    .map(|goes_in| (sits, goes_in))
-            }
-            InstanceKind::Part(_) => None,
-        };
+        let goes_in_turned = sub_sits.and_then(|sits| {
+            Orientation::of_placement(&(geo.turn * instance.pose))
+                .filter(|&goes_in| goes_in != sits)
+                .map(|goes_in| (sits, goes_in))
+        });
         let up = |p: &Pose, d: f64| Isometry3::translation(0.0, 0.0, d) * p;
         let back = |p: &Pose, d: f64| {
             let dir = cell_t_assembly.rotation * option.approach;

@@ -41,6 +41,13 @@ pub struct AssemblyPlan {
     pub actions: Vec<Action>,
 }
 
+impl AssemblyPlan {
+    /// How the build leaves the assembly on its fixture: the way its last action sits.
+    pub fn sits(&self) -> Orientation {
+        self.actions.last().map_or(Orientation::ZUp, |a| a.orientation)
+    }
+}
+
 pub use reason::{Obstruction, Order, OtherStep};
 pub use search::{NODES_PER_SECOND, Unbuildable};
 
@@ -240,8 +247,7 @@ pub fn sequence(model: &Model, geometry: &Geometry, graph: &Graph, reach: &Reach
 /// way up and that goes in another (its parent is turned meanwhile): the station turns it
 /// over first. Returns how many turnovers that adds.
 fn turn_subassemblies_for_placing(model: &Model, geometry: &Geometry, plans: &mut [AssemblyPlan]) -> usize {
-    let sits: Vec<(AssemblyId, Orientation)> =
-        plans.iter().map(|p| (p.assembly, p.actions.last().map_or(Orientation::ZUp, |a| a.orientation))).collect();
+    let sits: Vec<(AssemblyId, Orientation)> = plans.iter().map(|p| (p.assembly, p.sits())).collect();
     let mut added = 0;
     for plan in plans.iter_mut() {
         let assembly = model.assembly(plan.assembly);
