@@ -452,6 +452,13 @@ fn compile(file: &Path, output: Option<&Path>, options: &CompileOptions, format:
         &checked.program.sources,
         &source,
     );
+    // The document itself, as it is written, is what the verifier passes: names, the
+    // order, and what it says holds each part.
+    let violations = plan_doc::verify_doc(&checked.model, &planned.analyzed.geometry, &doc);
+    if !violations.is_empty() {
+        report(checked, &violations, format);
+        return EXIT_INPUT;
+    }
     // Counted as the plan lists them: a subassembly placed twice is built twice.
     let stats = &planned.sequence;
     let fallbacks = doc.actions.iter().filter(|a| a.fallback).count();
@@ -578,14 +585,7 @@ fn verify(file: &Path, plan: &Path, assembly: Option<&str>, format: MessageForma
         report(checked, &[], format);
         return EXIT_INPUT;
     };
-    let input = match plan_doc::plan_input(&checked.model, &doc) {
-        Ok(input) => input,
-        Err(errors) => {
-            report(checked, &errors, format);
-            return EXIT_INPUT;
-        }
-    };
-    let violations = asmc::verify::verify(&checked.model, &analyzed.geometry, &input);
+    let violations = plan_doc::verify_doc(&checked.model, &analyzed.geometry, &doc);
     report(checked, &violations, format);
     if violations.is_empty() {
         if format == MessageFormat::Human {

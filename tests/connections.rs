@@ -148,7 +148,13 @@ fn the_verifier_rejects_a_joint_made_upwards() {
 }
 
 fn placing(instance: usize, grasp: asmc::model::GraspId) -> asmc::verify::PlannedAction {
-    asmc::verify::PlannedAction { instance, grasp, orientation: asmc::geometry::Orientation::ZUp, picked: None }
+    asmc::verify::PlannedAction {
+        instance,
+        grasp,
+        orientation: asmc::geometry::Orientation::ZUp,
+        picked: None,
+        held_by: None,
+    }
 }
 
 #[test]

@@ -103,6 +103,8 @@ fn actions(checked: &mut Checked, shared: &Path, sequencer: Sequencer) -> Result
         &checked.program.sources,
         "m",
     );
+    let problems = asmc::emit::plan_doc::verify_doc(model, &planned.analyzed.geometry, &doc);
+    assert!(problems.is_empty(), "the plan as written fails the verifier: {:?}", problems[0].message);
     Ok(doc
         .actions
         .iter()
@@ -510,4 +512,34 @@ fn the_verifier_rejects_a_subassembly_turned_the_wrong_way() {
         ["`chassis_1` is turned on its side (+x up) before it is placed, but it goes in upside down"],
         "{messages:?}"
     );
+}
+
+#[test]
+fn the_plan_says_what_holds_each_part_and_the_verifier_checks_it() {
+    // The tractor's plan, as written: the first plate stands on the fixture, the next joins
+    // it by studs, the round brick rests on the chassis by contact (no joint asmc models).
+    // A plan that claims a joint that is not there is rejected, at the part.
+    use asmc::emit::plan_doc;
+    let Some(shared) = shared() else { return };
+    let mut checked = check_model(&shared, "cbots_tractor.mpd");
+    let planned = driver::plan(&world(&shared), &mut checked, Some(exact())).expect("plans");
+    let geometry = &planned.analyzed.geometry;
+    let mut doc = plan_doc::plan_doc(&checked.model, geometry, &planned.sequence, &checked.program.sources, "t");
+    assert!(plan_doc::verify_doc(&checked.model, geometry, &doc).is_empty());
+    let held = |doc: &plan_doc::PlanDoc, part: &str| {
+        doc.actions
+            .iter()
+            .find(|a| a.part == part)
+            .and_then(|a| a.held_by.as_ref())
+            .map(|h| (h.fixture, h.joints.clone(), h.contact.clone()))
+    };
+    assert_eq!(held(&doc, "chassis_1.plate_2x3_1"), Some((true, vec![], vec![])));
+    assert_eq!(held(&doc, "chassis_1.plate_2x3_2"), Some((false, vec!["chassis_1.plate_2x3_1".to_string()], vec![])));
+    assert_eq!(held(&doc, "ldraw_3062b_1"), Some((false, vec![], vec!["chassis_1".to_string()])));
+    assert_eq!(doc.stats.as_ref().map(|s| s.held_by_contact), Some(1));
+    let brick = doc.actions.iter_mut().find(|a| a.part == "chassis_1.brick_1x2_1").expect("placed");
+    brick.held_by.as_mut().expect("said").joints.push("chassis_1.plate_2x3_1".to_string());
+    let messages: Vec<String> =
+        plan_doc::verify_doc(&checked.model, geometry, &doc).into_iter().map(|d| d.message).collect();
+    assert_eq!(messages, ["the plan says `brick_1x2_1` joins `plate_2x3_1`, and it does not"], "{messages:?}");
 }

@@ -85,6 +85,31 @@ pub struct ActionDoc {
     /// How much work the motion planner did for it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub planning: Option<PlanningDoc>,
+    /// What holds the placed part or subassembly once it is in (absent for a `turn_over`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub held_by: Option<HeldByDoc>,
+}
+
+/// What holds a part where it is placed, among what is there before it.
+#[derive(Serialize, Deserialize, Default, PartialEq, Debug)]
+pub struct HeldByDoc {
+    /// It stands on its assembly's fixture.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub fixture: bool,
+    /// Parts already placed that it joins by connectors, making the joint moving down.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub joints: Vec<String>,
+    /// Parts already placed that it rests on or presses into without a modelled joint:
+    /// held by contact.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub contact: Vec<String>,
+}
+
+impl HeldByDoc {
+    /// Held by contact alone: no joint, and not on the fixture.
+    pub fn contact_only(&self) -> bool {
+        !self.fixture && self.joints.is_empty() && !self.contact.is_empty()
+    }
 }
 
 /// The shape of a ROS `trajectory_msgs/JointTrajectory`.
@@ -201,6 +226,9 @@ pub struct StatsDoc {
     /// `turn_over` actions.
     #[serde(default)]
     pub turnovers: usize,
+    /// Placements held by contact alone (`held_by` has only `contact`).
+    #[serde(default)]
+    pub held_by_contact: usize,
 }
 
 fn round(v: f64) -> f64 {
@@ -227,6 +255,7 @@ pub fn plan_doc(model: &Model, geometry: &Geometry, sequence: &Sequence, sources
             budget_exhausted: sequence.budget_exhausted,
             nodes: sequence.nodes,
             travel: round(sequence.travel),
+            held_by_contact: actions.iter().filter(|a| a.held_by.as_ref().is_some_and(HeldByDoc::contact_only)).count(),
         }),
         actions,
         crossings,
@@ -257,6 +286,7 @@ fn flatten(
         });
     }
     let mut orientation = plan.actions.first().map_or(Orientation::ZUp, |a| a.orientation);
+    let mut placed = vec![false; assembly.instances.len()];
     for action in &plan.actions {
         let instance = &assembly.instances[action.instance];
         let name = format!("{prefix}{}", instance.name);
@@ -286,6 +316,7 @@ fn flatten(
                 approach: None,
                 trajectory: None,
                 planning: None,
+                held_by: None,
             });
         }
         let here = SourceLine {
@@ -320,6 +351,7 @@ fn flatten(
                         approach: None,
                         trajectory: None,
                         planning: None,
+                        held_by: None,
                     });
                 }
                 ("subassembly", model.assembly(s).name.clone())
@@ -344,7 +376,28 @@ fn flatten(
             approach: Some([round(option.approach.x), round(option.approach.y), round(option.approach.z)]),
             trajectory: None,
             planning: None,
+            held_by: Some(held_by(&geo.parts[action.instance], &placed, |k| {
+                format!("{prefix}{}", assembly.instances[k].name)
+            })),
         });
+        placed[action.instance] = true;
+    }
+}
+
+/// What holds `part` among the parts `placed` so far: the fixture (it stands on it, or
+/// is the first part), joints it makes moving down, and contact with the rest of its
+/// supporters.
+fn held_by(part: &crate::geometry::Placed, placed: &[bool], name: impl Fn(usize) -> String) -> HeldByDoc {
+    let mut joints: Vec<usize> =
+        part.joins.iter().filter(|j| j.goes_down() && placed[j.other]).map(|j| j.other).collect();
+    joints.sort_unstable();
+    joints.dedup();
+    let contact: Vec<usize> =
+        part.supporters.iter().copied().filter(|&a| placed[a] && joints.binary_search(&a).is_err()).collect();
+    HeldByDoc {
+        fixture: part.on_base || !placed.contains(&true),
+        joints: joints.into_iter().map(&name).collect(),
+        contact: contact.into_iter().map(&name).collect(),
     }
 }
 
@@ -380,6 +433,16 @@ fn find_statement(model: &Model, sources: &SourceMap, action: &ActionDoc) -> Opt
     Some(if action.part != local { text.replacen(local, &action.part, 1) } else { text })
 }
 
+/// The verifier's findings on a plan document, as it would be written or was read: the
+/// names it uses resolved against `model` (a name that matches nothing is an E0802),
+/// then every placement re-checked.
+pub fn verify_doc(model: &Model, geometry: &Geometry, doc: &PlanDoc) -> Vec<Diagnostic> {
+    match plan_input(model, doc) {
+        Ok(input) => crate::verify::verify(model, geometry, &input),
+        Err(errors) => errors,
+    }
+}
+
 /// A plan file's actions as the verifier's input; each name that matches nothing in the
 /// model is an E0802, at the assembly it names (or the root).
 pub fn plan_input(model: &Model, doc: &PlanDoc) -> Result<PlanInput, Vec<Diagnostic>> {
@@ -397,8 +460,11 @@ pub fn plan_input(model: &Model, doc: &PlanDoc) -> Result<PlanInput, Vec<Diagnos
     type Copy = (AssemblyId, String, Vec<crate::verify::PlannedAction>);
     let mut assemblies: Vec<Copy> = Vec::new();
     let mut errors = Vec::new();
-    // The orientation each assembly's next placement is in, after the turnovers so far.
-    let mut turned: std::collections::HashMap<String, Orientation> = std::collections::HashMap::new();
+    // The orientation each built copy's next placement is in (by assembly and copy
+    // prefix), after the turnovers so far; a `turn_over` names only the assembly, and
+    // turns the copy whose placement comes next.
+    let mut turned: std::collections::HashMap<(String, String), Orientation> = std::collections::HashMap::new();
+    let mut pending: std::collections::HashMap<String, Orientation> = std::collections::HashMap::new();
     // Subassemblies (by their path) turned over before they are placed, and how.
     let mut picked: std::collections::HashMap<String, Orientation> = std::collections::HashMap::new();
     for action in &doc.actions {
@@ -415,13 +481,19 @@ pub fn plan_input(model: &Model, doc: &PlanDoc) -> Result<PlanInput, Vec<Diagnos
         if action.is_turnover() {
             // One that names a part turns that subassembly over before it is placed.
             if action.part.is_empty() {
-                turned.insert(action.assembly.clone(), orientation);
+                pending.insert(action.assembly.clone(), orientation);
             } else {
                 picked.insert(action.part.clone(), orientation);
             }
             continue;
         }
-        let expected = *turned.entry(action.assembly.clone()).or_insert(orientation);
+        let local = action.part.rsplit('.').next().unwrap_or(&action.part);
+        let copy = action.part[..action.part.len() - local.len()].to_string();
+        let key = (action.assembly.clone(), copy.clone());
+        if let Some(turn) = pending.remove(&action.assembly) {
+            turned.insert(key.clone(), turn);
+        }
+        let expected = *turned.entry(key).or_insert(orientation);
         if expected != orientation {
             errors.push(stale(
                 root_span,
@@ -444,8 +516,6 @@ pub fn plan_input(model: &Model, doc: &PlanDoc) -> Result<PlanInput, Vec<Diagnos
             ));
             continue;
         };
-        let local = action.part.rsplit('.').next().unwrap_or(&action.part);
-        let copy = action.part[..action.part.len() - local.len()].to_string();
         let Some(instance) = model.assembly(id).instances.iter().position(|i| i.name == local) else {
             let span = model.assembly(id).span;
             errors.push(stale(
@@ -470,8 +540,33 @@ pub fn plan_input(model: &Model, doc: &PlanDoc) -> Result<PlanInput, Vec<Diagnos
             ));
             continue;
         };
+        let held_by = match &action.held_by {
+            None => None,
+            Some(claim) => {
+                let mut resolve = |names: &[String]| -> Vec<usize> {
+                    let mut out = Vec::new();
+                    for name in names {
+                        let local = name.strip_prefix(copy.as_str()).filter(|l| !l.contains('.'));
+                        match local.and_then(|l| model.assembly(id).instances.iter().position(|i| i.name == l)) {
+                            Some(k) => out.push(k),
+                            None => errors.push(stale(
+                                model.assembly(id).span,
+                                format!(
+                                    "action {} of the plan says `{name}` holds `{}`, and `{}` has no such part",
+                                    action.index, action.part, action.assembly
+                                ),
+                            )),
+                        }
+                    }
+                    out
+                };
+                let joints = resolve(&claim.joints);
+                let contact = resolve(&claim.contact);
+                Some(crate::verify::HeldClaim { fixture: claim.fixture, joints, contact })
+            }
+        };
         let planned =
-            crate::verify::PlannedAction { instance, grasp, orientation, picked: picked.remove(&action.part) };
+            crate::verify::PlannedAction { instance, grasp, orientation, picked: picked.remove(&action.part), held_by };
         match assemblies.iter_mut().find(|(a, c, _)| *a == id && *c == copy) {
             Some((_, _, list)) => list.push(planned),
             None => assemblies.push((id, copy, vec![planned])),

@@ -49,12 +49,26 @@ pub fn direction_words(d: &Vector3<f64>) -> String {
     let axes = [("x", d.x), ("y", d.y), ("z", d.z)];
     let (axis, value) =
         axes.iter().fold(("x", 0.0), |best, (a, v)| if v.abs() > f64::abs(best.1) { (a, *v) } else { best });
-    match (axis, value > 0.0) {
+    let words = match (axis, value > 0.0) {
         ("z", true) => "up".to_string(),
         ("z", false) => "down".to_string(),
         (axis, positive) => format!("sideways, along {}{axis}", if positive { "+" } else { "-" }),
+    };
+    // No axis-aligned orientation makes such a joint go straight down: say so.
+    if value.abs() < DOWN_TOLERANCE {
+        let nearest = match (axis, value > 0.0) {
+            ("z", true) => "straight up".to_string(),
+            ("z", false) => "straight down".to_string(),
+            (axis, positive) => format!("{}{axis}", if positive { "+" } else { "-" }),
+        };
+        format!("{SLANT}, {:.0} deg off {nearest}", value.abs().min(1.0).acos().to_degrees())
+    } else {
+        words
     }
 }
+
+/// How [`direction_words`] starts for a direction along no axis.
+pub const SLANT: &str = "at a slant";
 
 /// A connector placed in the assembly frame.
 #[derive(Copy, Clone, Debug)]
@@ -163,6 +177,16 @@ pub fn joins(count: usize, connectors: &[Placed]) -> Vec<Vec<Join>> {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn a_direction_along_no_axis_is_said_to_be_slanted() {
+        use super::direction_words;
+        assert_eq!(direction_words(&Vector3::new(0.0, 0.0, -1.0)), "down");
+        assert_eq!(direction_words(&Vector3::new(0.0, -1.0, 0.0)), "sideways, along -y");
+        let rotor = Vector3::new(0.866_025, 0.0, 0.5);
+        assert_eq!(direction_words(&rotor), "at a slant, 30 deg off +x");
+        assert_eq!(direction_words(&Vector3::new(0.2, 0.0, 0.98).normalize()), "at a slant, 12 deg off straight up");
+    }
+
     use super::*;
 
     fn at(instance: usize, kind: ConnectorKind, origin: [f64; 3], axis: [f64; 3]) -> Placed {

@@ -263,8 +263,24 @@ impl Infeasible {
                 _ => None,
             })
         });
+        let slanted = self.parts.iter().find_map(|(part, reasons)| {
+            reasons.iter().find_map(|r| match r {
+                Obstruction::OnlyJoins { joins } | Obstruction::JoinsAgainstTheTool { joins } => joins
+                    .iter()
+                    .find(|(_, way)| way.starts_with(crate::geometry::connect::SLANT))
+                    .map(|(other, _)| (*part, *other)),
+                _ => None,
+            })
+        });
         if reasons().any(Obstruction::out_of_reach) {
             "the arm cannot hold these parts where they go: move the assembly closer to the robot (`assembly ... in CELL at (...)`), or the robot closer to it".to_string()
+        } else if let Some((part, other)) = slanted {
+            format!(
+                "`{}` joins `{}` along a slanted axis, and asmc builds only with an axis of the assembly pointing up, so no turn makes that joint go straight down: put `{}` and what it joins into a subassembly (an LDraw submodel) drawn with that joint along one of its axes, placed as one unit",
+                assembly.instances[part].name,
+                assembly.instances[other].name,
+                assembly.instances[part].name
+            )
         } else if let Some(part) = hanging.filter(|_| self.could_turn) {
             format!(
                 "`{}` joins from below or the side, and no orientation asmc tried, turning `{}` over between parts, places it: put `{}` with what it joins into a subassembly that is placed as one unit",

@@ -10,18 +10,34 @@ use crate::geometry::{self, Geometry, Orientation};
 use crate::model::{AssemblyId, GraspId, Model};
 
 /// One placement: the instance, its grasp, and how the assembly sits meanwhile.
-#[derive(Copy, Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct PlannedAction {
     pub instance: usize,
     pub grasp: GraspId,
     pub orientation: Orientation,
     /// A subassembly turned over at the station before it is picked up: how it then sits.
     pub picked: Option<Orientation>,
+    /// What the plan says holds it once placed, to be checked (a plan file's `held_by`).
+    pub held_by: Option<HeldClaim>,
+}
+
+/// A plan's claim of what holds a placed part, by instance indices of its assembly.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct HeldClaim {
+    pub fixture: bool,
+    pub joints: Vec<usize>,
+    pub contact: Vec<usize>,
 }
 
 impl From<&crate::sequence::Action> for PlannedAction {
     fn from(a: &crate::sequence::Action) -> PlannedAction {
-        PlannedAction { instance: a.instance, grasp: a.grasp, orientation: a.orientation, picked: a.picked }
+        PlannedAction {
+            instance: a.instance,
+            grasp: a.grasp,
+            orientation: a.orientation,
+            picked: a.picked,
+            held_by: None,
+        }
     }
 }
 
@@ -147,7 +163,8 @@ fn verify_assembly(
         }
         ways
     };
-    for &PlannedAction { instance: i, grasp, orientation, picked } in actions {
+    for PlannedAction { instance: i, grasp, orientation, picked, held_by } in actions {
+        let (i, grasp, orientation, picked) = (*i, *grasp, *orientation, *picked);
         let instance = &assembly.instances[i];
         let violation = |message: String, label: &str, help: &str| {
             Diagnostic::new(Code::PlanInvalid, instance.span, message).label(label.to_string()).help(help.to_string())
@@ -268,6 +285,31 @@ fn verify_assembly(
                     )
                     .with_secondary(assembly.instances[a].span, "already placed"),
                 );
+            }
+        }
+        if let Some(claim) = held_by {
+            let first = !placed.contains(&true);
+            let mut wrong: Vec<String> = Vec::new();
+            if claim.fixture && !(on_base || first) {
+                wrong.push("stands on the fixture".to_string());
+            }
+            for &j in &claim.joints {
+                if !placed[j] || !joint_ways(i, j).iter().any(goes_down) {
+                    wrong.push(format!("joins `{}`", assembly.instances[j].name));
+                }
+            }
+            for &c in &claim.contact {
+                let rests = probe.intersects(&geo.parts[c].body) || joined(c);
+                if !placed[c] || !rests {
+                    wrong.push(format!("rests on `{}`", assembly.instances[c].name));
+                }
+            }
+            if !wrong.is_empty() {
+                out.push(violation(
+                    format!("the plan says `{}` {}, and it does not", instance.name, wrong.join(" and ")),
+                    "held otherwise",
+                    "compile the file again: `held_by` lists only what holds the part when it is placed",
+                ));
             }
         }
         if !supported {
