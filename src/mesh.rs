@@ -1,4 +1,4 @@
-//! Reading triangle meshes (STL, binary or ASCII) into vertex lists.
+//! Reading triangle meshes (STL, binary or ASCII, and Wavefront OBJ) into vertex lists.
 
 use nalgebra::Point3;
 
@@ -37,6 +37,58 @@ pub fn stl_points(bytes: &[u8]) -> Result<Vec<Point3<f64>>, String> {
         match coords.as_slice() {
             [x, y, z] => points.push(Point3::new(*x, *y, *z)),
             _ => return Err(format!("malformed vertex line `{}`", line.trim())),
+        }
+    }
+    check(points)
+}
+
+/// The triangles of a mesh file, three points each: Wavefront OBJ when `path` ends in
+/// `.obj`, else STL. COLLADA (`.dae`) is named as unsupported.
+pub fn mesh_points(path: &std::path::Path, bytes: &[u8]) -> Result<Vec<Point3<f64>>, String> {
+    let extension = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    match extension.as_deref() {
+        Some("obj") => obj_points(bytes),
+        Some("dae") => Err("it is a COLLADA (.dae) file: asmc reads STL and OBJ meshes".to_string()),
+        _ => stl_points(bytes),
+    }
+}
+
+/// The triangles of a Wavefront OBJ file: each face (`f`) fanned into triangles from its
+/// first vertex. Vertex references may be negative (counted from the last vertex) and
+/// carry texture and normal indices (`f 1/2/3 ...`), which are ignored.
+pub fn obj_points(bytes: &[u8]) -> Result<Vec<Point3<f64>>, String> {
+    let text = std::str::from_utf8(bytes).map_err(|_| "not an OBJ file (not text)".to_string())?;
+    let mut vertices: Vec<Point3<f64>> = Vec::new();
+    let mut points = Vec::new();
+    for (number, line) in text.lines().enumerate() {
+        let mut words = line.split_whitespace();
+        match words.next() {
+            Some("v") => {
+                let coords: Vec<f64> = words.take(3).filter_map(|w| w.parse().ok()).collect();
+                let [x, y, z] = coords.as_slice() else {
+                    return Err(format!("line {}: malformed vertex `{}`", number + 1, line.trim()));
+                };
+                vertices.push(Point3::new(*x, *y, *z));
+            }
+            Some("f") => {
+                let mut corners = Vec::new();
+                for word in words {
+                    let index: i64 = word
+                        .split('/')
+                        .next()
+                        .and_then(|i| i.parse().ok())
+                        .ok_or_else(|| format!("line {}: malformed face `{}`", number + 1, line.trim()))?;
+                    let at = if index < 0 { vertices.len() as i64 + index } else { index - 1 };
+                    let vertex = usize::try_from(at).ok().and_then(|a| vertices.get(a)).ok_or_else(|| {
+                        format!("line {}: face `{}` names a vertex not yet given", number + 1, line.trim())
+                    })?;
+                    corners.push(*vertex);
+                }
+                for k in 1..corners.len().saturating_sub(1) {
+                    points.extend([corners[0], corners[k], corners[k + 1]]);
+                }
+            }
+            _ => {}
         }
     }
     check(points)
@@ -132,6 +184,18 @@ fn check(points: Vec<Point3<f64>>) -> Result<Vec<Point3<f64>>, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_obj_file_is_read_as_triangles() {
+        let cube_face =
+            b"# a square\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1 4//1\nf -4 -3 -2\n";
+        let points = obj_points(cube_face).expect("reads");
+        assert_eq!(points.len(), 9, "a quad is two triangles, plus one more");
+        assert_eq!(points[5], Point3::new(0.0, 1.0, 0.0));
+        assert_eq!(points[8], Point3::new(1.0, 1.0, 0.0));
+        assert!(obj_points(b"v 0 0 0\nf 1 2 3\n").expect_err("bad index").contains("not yet given"));
+        assert!(mesh_points(std::path::Path::new("x.dae"), b"").expect_err("dae").contains("COLLADA"));
+    }
 
     #[test]
     fn reads_ascii_and_binary() {

@@ -459,3 +459,46 @@ fn subassemblies_are_turned_at_the_station_to_go_in_as_their_parent_needs() {
     let problems = asmc::verify::verify(&checked.model, &planned.analyzed.geometry, &input);
     assert!(problems.is_empty(), "{problems:?}");
 }
+
+#[test]
+fn the_panda_mesh_model_plans_a_tower_with_its_obj_meshes() {
+    // MotionBenchMaker's Panda (../shared/data/mbm): its collision meshes are Wavefront
+    // OBJ files, and its URDF, expanded by xacro, still declares the xacro namespace.
+    let panda = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/mbm/panda/panda.urdf");
+    if !panda.exists() {
+        eprintln!("skipped: ../shared/data/mbm is absent");
+        return;
+    }
+    let arm = Robot::load(&FsWorld, &panda, "panda_link8", Span::new(FileId(0), 0, 0))
+        .map_err(|d| format!("{d:?}"))
+        .expect("the Panda loads");
+    assert_eq!(arm.variables.len(), 7);
+    assert!(arm.links.iter().filter(|l| !l.shapes.is_empty()).count() >= 8, "every arm link has its mesh");
+    let text = format!(
+        r#"use std::grasps::{{pinch_x, pinch_y, top}}
+use std::lego::brick_2x4
+robot panda {{
+    urdf "{}"
+    flange "panda_link8"
+    home [0 deg, -45 deg, 0 deg, -135 deg, 0 deg, 90 deg, 45 deg]
+}}
+cell bench {{
+    robot panda at (0, 0, 0)
+    grasps pinch_x, pinch_y, top
+    table box(1 m, 1 m, 20 mm) at (300 mm, 0, -10 mm)
+    feeder at (300 mm, -300 mm, 0)
+}}
+assembly tower in bench at (450 mm, 0, 0) {{
+    step {{
+        a: brick_2x4 at (0, 0, 0)
+        b: brick_2x4 at (0, 0, 9.6 mm)
+    }}
+}}
+"#,
+        panda.display()
+    );
+    let (checked, motions) = compile_with_motion(Path::new("panda_tower.asm"), text);
+    let motions = motions.unwrap_or_else(|| panic!("no motion: {:?}", checked.diagnostics));
+    assert_eq!(motions.actions.len(), 2);
+    assert_eq!(motions.joint_names.len(), 7);
+}

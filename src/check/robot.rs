@@ -30,21 +30,7 @@ impl Checker<'_> {
             let file = self.string(expr, "a URDF file path")?;
             let path = self.relative_path(item.module, file);
             let text = self.require_file(&path, expr.span, "URDF file")?;
-            match urdf_rs::read_from_string(&text) {
-                Ok(robot) => Some((path, robot, expr.span)),
-                Err(error) => {
-                    self.report(
-                        Diagnostic::new(
-                            Code::BadUrdf,
-                            expr.span,
-                            format!("`{}` is not a valid URDF file", path.display()),
-                        )
-                        .label(error.to_string())
-                        .help("check the file with a URDF validator such as `check_urdf`"),
-                    );
-                    None
-                }
-            }
+            self.read_urdf(&path, &text, expr.span).map(|robot| (path, robot, expr.span))
         });
         let flange = flange.and_then(|p| {
             self.single(&p, "a link name").and_then(|e| self.string(e, "a link name").map(|s| (s.to_string(), e.span)))
@@ -133,6 +119,34 @@ impl Checker<'_> {
         self.robot_joints.insert(id, joints);
         self.robots.insert(item, Some(id));
         Some(id)
+    }
+
+    /// `text`, the URDF file `path` that `span` names, validated ([`crate::robot::validate`])
+    /// and read: every problem is an E0512 there, naming the file and the line.
+    pub fn read_urdf(&mut self, path: &std::path::Path, text: &str, span: Span) -> Option<urdf_rs::Robot> {
+        let problems = crate::robot::validate::validate(text);
+        for problem in &problems {
+            let at = problem.line.map_or(String::new(), |l| format!(", line {l}"));
+            self.report(
+                Diagnostic::new(Code::BadUrdf, span, format!("`{}`{at}: {}", path.display(), problem.message))
+                    .label("in this file")
+                    .help(problem.help.clone()),
+            );
+        }
+        if !problems.is_empty() {
+            return None;
+        }
+        match urdf_rs::read_from_string(text) {
+            Ok(robot) => Some(robot),
+            Err(error) => {
+                self.report(
+                    Diagnostic::new(Code::BadUrdf, span, format!("`{}` is not a valid URDF file: {error}", path.display()))
+                        .label("in this file")
+                        .help("check the element it names: URDF's required attributes are `name` on links and joints, `link` on a joint's parent and child, `type` on joints"),
+                );
+                None
+            }
+        }
     }
 
     /// A list of joint values, one per movable joint: angles for revolute joints, lengths

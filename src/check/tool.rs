@@ -242,17 +242,7 @@ impl Checker<'_> {
         let urdf_span = expr.span;
         let mount_t_root = self.pose(env, urdf.pose, None)?;
         let text = self.require_file(&path, urdf_span, "URDF file")?;
-        let parsed = match urdf_rs::read_from_string(&text) {
-            Ok(parsed) => parsed,
-            Err(error) => {
-                self.report(
-                    Diagnostic::new(Code::BadUrdf, urdf_span, format!("`{}` is not a valid URDF file", path.display()))
-                        .label(error.to_string())
-                        .help("check the file with a URDF validator such as `check_urdf`"),
-                );
-                return None;
-            }
-        };
+        let parsed = self.read_urdf(&path, &text, urdf_span)?;
         let Some(root) = parsed.links.iter().find(|l| parsed.joints.iter().all(|j| j.child.link != l.name)) else {
             self.report(
                 Diagnostic::new(Code::BadUrdf, urdf_span, format!("`{}` has no root link", path.display()))

@@ -340,7 +340,7 @@ impl Builder<'_> {
                 SharedShape::convex_hull(&shrunk)?
             }
             Shape::Mesh { path, scale } => {
-                let points = match self.world.read_bytes(path).map(|bytes| crate::mesh::stl_points(&bytes)) {
+                let points = match self.world.read_bytes(path).map(|bytes| crate::mesh::mesh_points(path, &bytes)) {
                     Ok(Ok(points)) => points,
                     Ok(Err(error)) => {
                         self.mesh_error(span, path, &error);

@@ -2,6 +2,8 @@
 //! kinematics. Meshes are read through the [`World`] and replaced by their convex hulls;
 //! `package://` URIs are resolved here (never by urdf-rs, which needs ROS).
 
+pub mod validate;
+
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
@@ -107,11 +109,15 @@ impl Robot {
     /// line that declared the robot).
     pub fn load(world: &dyn World, urdf: &Path, flange: &str, span: Span) -> Result<Robot, Vec<Diagnostic>> {
         let fail = |message: String, help: &str| {
-            vec![Diagnostic::new(Code::BadUrdf, span, message).label("this robot").help(help.to_string())]
+            vec![Diagnostic::new(Code::BadUrdf, span, message).label("declared here").help(help.to_string())]
         };
         let text = world
             .read(urdf)
             .map_err(|e| fail(format!("cannot read `{}`: {e}", urdf.display()), "check the `urdf` path"))?;
+        if let Some(problem) = validate::validate(&text).into_iter().next() {
+            let at = problem.line.map_or(String::new(), |l| format!(", line {l}"));
+            return Err(fail(format!("`{}`{at}: {}", urdf.display(), problem.message), &problem.help));
+        }
         let parsed = urdf_rs::read_from_string(&text).map_err(|e| {
             fail(format!("`{}` is not valid URDF: {e}", urdf.display()), "check the file with `check_urdf`")
         })?;
@@ -134,7 +140,7 @@ impl Robot {
             .into_iter()
             .map(|(item, problem)| {
                 Diagnostic::new(Code::BadUrdf, span, format!("{item} of `{}`: {problem}", urdf.display()))
-                    .label("this robot")
+                    .label("declared here")
                     .help(VALUES_HELP)
             })
             .collect();
@@ -144,7 +150,7 @@ impl Robot {
         let index: HashMap<&str, usize> = parsed.links.iter().enumerate().map(|(i, l)| (l.name.as_str(), i)).collect();
         let mut diagnostics = Vec::new();
         // Keyed by file and scale: each file is read once per scale it is used at.
-        let mut meshes: HashMap<(PathBuf, [u64; 3]), Option<Vec<SharedShape>>> = HashMap::new();
+        let mut meshes: HashMap<(PathBuf, [u64; 3]), Result<Vec<SharedShape>, MeshProblem>> = HashMap::new();
         let mut links = Vec::with_capacity(parsed.links.len());
         for link in &parsed.links {
             let mut shapes = Vec::new();
@@ -170,7 +176,7 @@ impl Robot {
                             None => {
                                 diagnostics.push(
                                     Diagnostic::new(Code::BadUrdf, span, format!("link `{}` of `{}`: cannot find mesh `{filename}`", link.name, urdf.display()))
-                                        .label("this robot")
+                                        .label("declared here")
                                         .help("`package://NAME/...` is looked up in --package-path, ROS_PACKAGE_PATH, then a folder NAME above the URDF"),
                                 );
                                 None
@@ -178,25 +184,33 @@ impl Robot {
                             Some(path) => {
                                 let key = (path.clone(), scale.map(f64::to_bits));
                                 let pieces = meshes.entry(key).or_insert_with(|| mesh_pieces(world, &path, scale));
-                                if pieces.is_none() {
-                                    diagnostics.push(
-                                        Diagnostic::new(
-                                            Code::BadUrdf,
-                                            span,
-                                            format!(
-                                                "link `{}` of `{}`: mesh `{}` cannot be read as STL",
-                                                link.name,
-                                                urdf.display(),
-                                                path.display()
-                                            ),
-                                        )
-                                        .label("this robot")
-                                        .help("collision meshes are binary or ASCII STL files"),
-                                    );
-                                }
-                                for piece in pieces.iter().flatten() {
-                                    shapes.push((origin, piece.clone()));
-                                }
+                                let (message, help) = match pieces {
+                                    Ok(pieces) => {
+                                        shapes.extend(pieces.iter().map(|piece| (origin, piece.clone())));
+                                        continue;
+                                    }
+                                    Err(MeshProblem::Missing(why)) => (
+                                        format!(
+                                            "link `{}` of `{}`: the mesh `{filename}` is not there (`{}`: {why})",
+                                            link.name,
+                                            urdf.display(),
+                                            path.display()
+                                        ),
+                                        "a relative mesh path is taken from the URDF's folder; `package://NAME/...` is looked up in --package-path, ROS_PACKAGE_PATH, then a folder NAME above the URDF",
+                                    ),
+                                    Err(MeshProblem::Unreadable(why)) => (
+                                        format!(
+                                            "link `{}` of `{}`: the mesh `{}` cannot be read: {why}",
+                                            link.name,
+                                            urdf.display(),
+                                            path.display()
+                                        ),
+                                        "collision meshes are STL (binary or ASCII) or Wavefront OBJ files",
+                                    ),
+                                };
+                                diagnostics.push(
+                                    Diagnostic::new(Code::BadUrdf, span, message).label("declared here").help(help),
+                                );
                                 None
                             }
                         }
@@ -230,7 +244,7 @@ impl Robot {
                         span,
                         format!("joint `{}` of `{}` joins a link that does not exist", j.name, urdf.display()),
                     )
-                    .label("this robot")
+                    .label("declared here")
                     .help("every joint's parent and child must be links of the file"),
                 );
                 continue;
@@ -252,7 +266,7 @@ impl Robot {
                     None => {
                         diagnostics.push(
                             Diagnostic::new(Code::BadUrdf, span, format!("joint `{}` of `{}` mimics `{}`, which is not a movable joint", j.name, urdf.display(), m.joint))
-                                .label("this robot")
+                                .label("declared here")
                                 .help("a mimic joint follows a revolute, continuous or prismatic joint that is not itself a mimic"),
                         );
                         Drive::None
@@ -281,14 +295,14 @@ impl Robot {
         if root.is_none() || ordered.len() != joints.len() {
             diagnostics.push(
                 Diagnostic::new(Code::BadUrdf, span, format!("the links of `{}` do not form one tree", urdf.display()))
-                    .label("this robot")
+                    .label("declared here")
                     .help("a URDF has one root link, and every other link is the child of exactly one joint"),
             );
         }
         let Some(&flange) = index.get(flange) else {
             diagnostics.push(
                 Diagnostic::new(Code::BadUrdf, span, format!("`{}` has no link `{flange}`", urdf.display()))
-                    .label("this robot")
+                    .label("declared here")
                     .help("name the link the tool is mounted on"),
             );
             return Err(diagnostics);
@@ -479,14 +493,26 @@ fn pose_of(p: &urdf_rs::Pose) -> Pose {
 }
 
 /// A mesh file as convex shapes covering it (see [`crate::mesh::convex_pieces`]).
-fn mesh_pieces(world: &dyn World, path: &Path, scale: [f64; 3]) -> Option<Vec<SharedShape>> {
-    let bytes = world.read_bytes(path).ok()?;
-    let points = crate::mesh::stl_points(&bytes).ok()?;
+/// Why a mesh file gives no shapes.
+#[derive(Clone, Debug)]
+enum MeshProblem {
+    /// The file is not there (or cannot be opened): the reason.
+    Missing(String),
+    /// It is there, and not a mesh asmc reads: why.
+    Unreadable(String),
+}
+
+fn mesh_pieces(world: &dyn World, path: &Path, scale: [f64; 3]) -> Result<Vec<SharedShape>, MeshProblem> {
+    let bytes = world.read_bytes(path).map_err(|e| MeshProblem::Missing(e.to_string()))?;
+    let points = crate::mesh::mesh_points(path, &bytes).map_err(MeshProblem::Unreadable)?;
     let points: Vec<Point3<f64>> =
         points.iter().map(|p| Point3::new(p.x * scale[0], p.y * scale[1], p.z * scale[2])).collect();
     let pieces: Vec<SharedShape> =
         crate::mesh::convex_pieces(&points).iter().filter_map(|piece| SharedShape::convex_hull(piece)).collect();
-    (!pieces.is_empty()).then_some(pieces)
+    if pieces.is_empty() {
+        return Err(MeshProblem::Unreadable("its triangles enclose no volume".to_string()));
+    }
+    Ok(pieces)
 }
 
 /// Where a URDF file reference points: `package://NAME/REST`, `file://PATH` or a path
@@ -555,6 +581,52 @@ mod tests {
     fn load(text: String) -> Result<Robot, Vec<String>> {
         Robot::load(&OneFile(text), Path::new("one.urdf"), "flange", Span::new(crate::source::FileId(0), 0, 0))
             .map_err(|ds| ds.into_iter().inspect(|d| assert_eq!(d.code, Code::BadUrdf)).map(|d| d.message).collect())
+    }
+
+    /// The URDF at `one.urdf`, and mesh files by path; anything else is not there.
+    struct Files(String, Vec<(&'static str, Vec<u8>)>);
+
+    impl World for Files {
+        fn read(&self, path: &Path) -> std::io::Result<String> {
+            String::from_utf8(self.read_bytes(path)?).map_err(|e| std::io::Error::other(e.to_string()))
+        }
+
+        fn read_bytes(&self, path: &Path) -> std::io::Result<Vec<u8>> {
+            if path == Path::new("one.urdf") {
+                return Ok(self.0.clone().into_bytes());
+            }
+            let found = self.1.iter().find(|(p, _)| Path::new(p) == path);
+            found.map(|(_, bytes)| bytes.clone()).ok_or_else(|| std::io::Error::from(std::io::ErrorKind::NotFound))
+        }
+    }
+
+    #[test]
+    fn a_missing_mesh_is_told_from_an_unreadable_one_and_obj_is_read() {
+        let limit = r#"<limit lower="-1" upper="1" effort="10" velocity="2"/>"#;
+        let text = one_joint(limit, r#"<mesh filename="meshes/base.obj"/>"#);
+        let load = |files: Vec<(&'static str, Vec<u8>)>| {
+            Robot::load(
+                &Files(text.clone(), files),
+                Path::new("one.urdf"),
+                "flange",
+                Span::new(crate::source::FileId(0), 0, 0),
+            )
+            .map_err(|ds| ds.into_iter().map(|d| (d.message, d.help.unwrap_or_default())).collect::<Vec<_>>())
+        };
+        let missing = load(Vec::new()).err().expect("no mesh");
+        assert!(
+            missing[0].0.starts_with("link `base` of `one.urdf`: the mesh `meshes/base.obj` is not there"),
+            "{missing:?}"
+        );
+        assert!(missing[0].1.contains("taken from the URDF's folder"), "{missing:?}");
+        let unreadable = load(vec![("meshes/base.obj", b"f 1 2 3\n".to_vec())]).err().expect("bad mesh");
+        assert!(
+            unreadable[0].0.contains("cannot be read: line 1: face `f 1 2 3` names a vertex not yet given"),
+            "{unreadable:?}"
+        );
+        let tetrahedron = b"v 0 0 0\nv 0.1 0 0\nv 0 0.1 0\nv 0 0 0.1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n".to_vec();
+        let robot = load(vec![("meshes/base.obj", tetrahedron)]).expect("an OBJ mesh is read");
+        assert!(!robot.links[0].shapes.is_empty());
     }
 
     #[test]
