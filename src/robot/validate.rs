@@ -258,6 +258,30 @@ pub fn validate(text: &str) -> Vec<Problem> {
     out
 }
 
+fn xacro(line: Option<u32>) -> Problem {
+    Problem::new(
+        "it is a xacro file, not yet expanded to URDF".to_string(),
+        "expand it first: `xacro robot.urdf.xacro > robot.urdf` (ROS's `xacro` package), and give the result",
+        line,
+    )
+}
+
+/// `text` with each `<!-- ... -->` comment blanked out, newlines kept, so that offsets
+/// still give lines.
+fn without_comments(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text;
+    while let Some(open) = rest.find("<!--") {
+        out.push_str(&rest[..open]);
+        let after = &rest[open..];
+        let close = after.find("-->").map_or(after.len(), |c| c + 3);
+        out.extend(after[..close].chars().map(|c| if c == '\n' { '\n' } else { ' ' }));
+        rest = &after[close..];
+    }
+    out.push_str(rest);
+    out
+}
+
 fn show(line: Option<u32>) -> String {
     line.map_or("?".to_string(), |l| l.to_string())
 }
@@ -275,14 +299,12 @@ fn sdf(line: Option<u32>) -> Problem {
 fn foreign_format(text: &str) -> Option<Problem> {
     let line_of =
         |needle: &str| text.find(needle).map(|at| text[..at].bytes().filter(|&b| b == b'\n').count() as u32 + 1);
-    // Expanded files keep the `xmlns:xacro` declaration; what is left unexpanded is a
-    // `<xacro:...>` element or a `${...}` or `$(...)` substitution.
-    if let Some(at) = ["<xacro:", "${", "$("].iter().filter_map(|n| line_of(n)).min() {
-        return Some(Problem::new(
-            "it is a xacro file, not yet expanded to URDF".to_string(),
-            "expand it first: `xacro robot.urdf.xacro > robot.urdf` (ROS's `xacro` package), and give the result",
-            Some(at),
-        ));
+    // Expanded files keep the `xmlns:xacro` declaration, and often the original lines in
+    // comments; what is left unexpanded is a `<xacro:...>` element or a `${...}` or
+    // `$(...)` substitution outside comments.
+    let code = without_comments(text);
+    if let Some(at) = ["<xacro:", "${", "$("].iter().filter_map(|n| code.find(n)).min() {
+        return Some(xacro(Some(code[..at].bytes().filter(|&b| b == b'\n').count() as u32 + 1)));
     }
     let head = text.trim_start_matches('\u{feff}').trim_start();
     let first_element = head
@@ -387,6 +409,9 @@ mod tests {
         assert_eq!(messages(xacro)[0], ("it is a xacro file, not yet expanded to URDF".to_string(), Some(2)));
         let expanded = robot(ARM).replace("<robot name", "<robot xmlns:xacro=\"http://www.ros.org/wiki/xacro\" name");
         assert_eq!(messages(&expanded), [], "an expanded file keeps the namespace");
+        let commented =
+            robot(ARM).replace("<link name=\"arm\"/>", "<link name=\"arm\"/><!-- <origin xyz=\"${offset} 0 0\"/> -->");
+        assert_eq!(messages(&commented), [], "and the original lines in comments");
         let text = robot(ARM);
         let cut = &text[..text.len() / 2];
         let found = validate(cut);
