@@ -502,3 +502,46 @@ assembly tower in bench at (450 mm, 0, 0) {{
     assert_eq!(motions.actions.len(), 2);
     assert_eq!(motions.joint_names.len(), 7);
 }
+
+#[test]
+fn links_bolted_together_and_a_many_shaped_tool_are_not_checked_against_each_other() {
+    // A cover bolted to the forearm through a mount, its two boxes inside the forearm's,
+    // and a tool of two boxes that always overlap the flange's link: each pair collides in
+    // every configuration, counted once per configuration however many shapes touch, and
+    // links bolted together are one body. Before, the forearm "hit" its cover.
+    let dir = tempfile::tempdir().expect("temp dir");
+    let urdf = dir.path().join("arm.urdf");
+    let boxed = |x: f64| {
+        format!(r#"<collision><origin xyz="{x} 0 0"/><geometry><box size="0.05 0.05 0.05"/></geometry></collision>"#)
+    };
+    std::fs::write(
+        &urdf,
+        format!(
+            r#"<robot name="a"><link name="base"/>
+<link name="forearm"><collision><origin xyz="0.2 0 0"/><geometry><box size="0.4 0.1 0.1"/></geometry></collision></link>
+<link name="mount"/><link name="cover">{}{}</link>
+<link name="flange"><collision><geometry><box size="0.04 0.04 0.04"/></geometry></collision></link>
+<joint name="shoulder" type="revolute"><parent link="base"/><child link="forearm"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+<joint name="bolt" type="fixed"><parent link="forearm"/><child link="mount"/></joint>
+<joint name="cover_bolt" type="fixed"><parent link="mount"/><child link="cover"/></joint>
+<joint name="wrist" type="revolute"><parent link="forearm"/><child link="flange"/><origin xyz="0.4 0 0"/><axis xyz="1 0 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+</robot>"#,
+            boxed(0.1),
+            boxed(0.2)
+        ),
+    )
+    .expect("write");
+    let arm = Robot::load(&FsWorld, &urdf, "flange", Span::new(FileId(0), 0, 0))
+        .map_err(|d| format!("{d:?}"))
+        .expect("loads");
+    let link = |name: &str| arm.links.iter().position(|l| l.name == name).expect("a link");
+    let shape = || parry3d_f64::shape::SharedShape::cuboid(0.01, 0.01, 0.01);
+    let tool =
+        vec![(nalgebra::Isometry3::identity(), shape()), (nalgebra::Isometry3::translation(0.005, 0.0, 0.0), shape())];
+    let allowed = asmc::motion::scene::allowed_collisions(&arm, &tool, 200, 1);
+    let pair = |a: usize, b: usize| (a.min(b), a.max(b));
+    assert!(allowed.contains(&pair(link("forearm"), link("cover"))), "bolted together");
+    let tool_link = arm.links.len();
+    assert!(allowed.contains(&pair(link("flange"), tool_link)), "the tool on the flange");
+    assert!(allowed.contains(&pair(link("forearm"), tool_link)), "the tool on the flange's joint's parent");
+}

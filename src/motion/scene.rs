@@ -73,7 +73,7 @@ pub fn cached_allowed_collisions(
 
 /// Version 2 ends with `end COUNT CHECKSUM`, so that a file cut anywhere (even at a line
 /// boundary) or changed is not trusted.
-const ACM_HEADER: &str = "asmc allowed-collision matrix 2";
+const ACM_HEADER: &str = "asmc allowed-collision matrix 3";
 
 fn fnv1a(bytes: &[u8]) -> u64 {
     fnv1a_extend(FNV_OFFSET, bytes)
@@ -160,39 +160,80 @@ fn parse_acm(bytes: &[u8], key: &str, links: usize) -> Option<HashSet<(usize, us
     (pairs.len() == count && body.lines().count() == count).then_some(pairs)
 }
 
-/// Link pairs never checked against each other: joined by a joint, or found always (or
-/// never) in collision over random configurations, as MoveIt's setup assistant does. The
-/// pseudo-link `links.len()` is the tool.
+/// Of the sampled configurations, the share in which a link pair collides at or above
+/// which it is taken to collide always, as MoveIt's setup assistant does (its default).
+pub const ALWAYS_SHARE: f64 = 0.95;
+
+/// Link pairs never checked against each other, as MoveIt's setup assistant finds them.
+/// Links bolted together by fixed joints are one rigid body: any two of them, and any
+/// two of two such bodies a moving joint joins, are adjacent. Other pairs are allowed
+/// when they collide in at least [`ALWAYS_SHARE`] of `samples` random configurations, or
+/// in none; each configuration counts once for a pair, however many of their shapes
+/// touch. The pseudo-link `links.len()` is the tool, rigid with the flange.
 pub fn allowed_collisions(robot: &Robot, tool: &Attached, samples: usize, seed: u64) -> HashSet<(usize, usize)> {
     let n = robot.links.len();
-    let mut allowed: HashSet<(usize, usize)> = robot.adjacent_links().into_iter().collect();
-    // The tool is mounted on the flange and touches it, and the links the flange is on.
-    allowed.insert((robot.flange.min(n), robot.flange.max(n)));
-    if let Some(j) = robot.joints.iter().find(|j| j.child == robot.flange) {
-        allowed.insert((j.parent.min(n), j.parent.max(n)));
+    let body = rigid_bodies(robot);
+    let mut allowed: HashSet<(usize, usize)> = HashSet::new();
+    let adjacent_bodies: HashSet<(usize, usize)> =
+        robot.joints.iter().map(|j| (body[j.parent].min(body[j.child]), body[j.parent].max(body[j.child]))).collect();
+    for a in 0..=n {
+        for b in a + 1..=n {
+            let (x, y) = (body[a].min(body[b]), body[a].max(body[b]));
+            if x == y || adjacent_bodies.contains(&(x, y)) {
+                allowed.insert((a, b));
+            }
+        }
     }
     let mut counts = vec![vec![0usize; n + 1]; n + 1];
+    let mut hit = vec![vec![false; n + 1]; n + 1];
     let mut rng = Rng::new(seed);
     for _ in 0..samples {
         let q: Vec<f64> = robot.variables.iter().map(|v| rng.range(v.lower, v.upper)).collect();
         let bodies = arm_bodies(robot, &Pose::identity(), &q, tool);
+        hit.iter_mut().for_each(|row| row.fill(false));
         for a in 0..bodies.len() {
             for b in a + 1..bodies.len() {
-                if bodies[a].0 != bodies[b].0 && collide(&bodies[a].1, &bodies[b].1) {
-                    let (x, y) = (bodies[a].0.min(bodies[b].0), bodies[a].0.max(bodies[b].0));
+                let (x, y) = (bodies[a].0.min(bodies[b].0), bodies[a].0.max(bodies[b].0));
+                if x != y && !hit[x][y] && !allowed.contains(&(x, y)) && collide(&bodies[a].1, &bodies[b].1) {
+                    hit[x][y] = true;
                     counts[x][y] += 1;
                 }
             }
         }
     }
+    let always = (ALWAYS_SHARE * samples as f64).ceil() as usize;
     for (a, row) in counts.iter().enumerate() {
         for (b, &count) in row.iter().enumerate().skip(a + 1) {
-            if samples > 0 && (count == samples || count == 0) {
+            if samples > 0 && (count >= always || count == 0) {
                 allowed.insert((a, b));
             }
         }
     }
     allowed
+}
+
+/// For each link, and for the tool (`links.len()`, on the flange), the rigid body it
+/// belongs to: the lowest link it is bolted to through fixed joints.
+fn rigid_bodies(robot: &Robot) -> Vec<usize> {
+    let n = robot.links.len();
+    let mut body: Vec<usize> = (0..=n).collect();
+    fn find(body: &mut [usize], mut x: usize) -> usize {
+        while body[x] != x {
+            body[x] = body[body[x]];
+            x = body[x];
+        }
+        x
+    }
+    let join = |body: &mut Vec<usize>, a: usize, b: usize| {
+        let (ra, rb) = (find(body, a), find(body, b));
+        let (low, high) = (ra.min(rb), ra.max(rb));
+        body[high] = low;
+    };
+    for j in robot.joints.iter().filter(|j| matches!(j.kind, crate::robot::JointKind::Fixed)) {
+        join(&mut body, j.parent, j.child);
+    }
+    join(&mut body, robot.flange, n);
+    (0..=n).map(|x| find(&mut body, x)).collect()
 }
 
 /// Every shape of the arm and of what it carries at `q`, with its link (the tool and the
