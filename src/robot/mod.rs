@@ -274,7 +274,11 @@ impl Robot {
                 },
                 (None, _) => Drive::Variable(variable_of[j.name.as_str()]),
             };
+            // Scaled to its largest component first: `1e300 1e300 0` is a direction too,
+            // and its norm would overflow.
             let axis = Vector3::new(j.axis.xyz[0], j.axis.xyz[1], j.axis.xyz[2]);
+            let largest = axis.amax();
+            let axis = if largest > 0.0 { axis / largest } else { axis };
             let axis = Unit::try_new(axis, 1e-12).unwrap_or(Vector3::x_axis());
             joints.push(Joint { name: j.name.clone(), kind, parent, child, origin: pose_of(&j.origin), axis, drive });
         }

@@ -1,0 +1,197 @@
+//! A property test of the robot loader on damaged real robot files: the standard KR5's
+//! URDF with names duplicated, links dropped, parents swapped, axes zeroed, numbers made
+//! NaN, huge or tiny, or the file cut short. Each one either gives E0512 diagnostics or
+//! loads as a robot whose forward kinematics is finite everywhere; none panics. The edits
+//! that would make urdf-rs read another robot than the file describes (a second link or
+//! joint of one name, a link no joint holds, a zero axis) are always refused.
+
+use std::path::{Path, PathBuf};
+
+use proptest::prelude::*;
+
+use asmc::motion::robot::Robot;
+use asmc::source::{FileId, Span, World};
+
+struct OneUrdf(String);
+
+impl World for OneUrdf {
+    fn read(&self, _: &Path) -> std::io::Result<String> {
+        Ok(self.0.clone())
+    }
+}
+
+fn kr5() -> String {
+    std::fs::read_to_string("stdlib/urdf/kr5_sixx.urdf").expect("the standard KR5")
+}
+
+#[derive(Debug, Clone)]
+enum Damage {
+    /// A second `<link name=...>` of an existing link's name, empty.
+    DuplicateLink(usize),
+    /// A second joint of an existing joint's name, fixing a new link to the base.
+    DuplicateJoint(usize),
+    /// A link no joint holds.
+    OrphanLink,
+    /// The n-th link element removed.
+    DropLink(usize),
+    /// The n-th joint's parent and child swapped.
+    SwapParent(usize),
+    /// The n-th axis set to `0 0 0`.
+    ZeroAxis(usize),
+    /// The n-th number of an attribute replaced.
+    Number(usize, &'static str),
+    /// The file cut at this fraction.
+    Cut(f64),
+}
+
+fn damage() -> impl Strategy<Value = Damage> {
+    prop_oneof![
+        (0usize..8).prop_map(Damage::DuplicateLink),
+        (0usize..7).prop_map(Damage::DuplicateJoint),
+        Just(Damage::OrphanLink),
+        (0usize..8).prop_map(Damage::DropLink),
+        (0usize..7).prop_map(Damage::SwapParent),
+        (0usize..6).prop_map(Damage::ZeroAxis),
+        (0usize..200, prop::sample::select(vec!["NaN", "inf", "-1e300", "1e300", "1e-300", "0", "-0.5"]))
+            .prop_map(|(n, v)| Damage::Number(n, v)),
+        (0.0..1.0f64).prop_map(Damage::Cut),
+    ]
+}
+
+/// The byte ranges of each `<tag ...>...</tag>` or `<tag .../>` element, in order.
+fn elements(text: &str, tag: &str) -> Vec<(usize, usize)> {
+    let open = format!("<{tag} ");
+    let close = format!("</{tag}>");
+    let mut out = Vec::new();
+    let mut from = 0;
+    while let Some(start) = text[from..].find(&open).map(|i| i + from) {
+        let head_end = text[start..].find('>').map_or(text.len(), |i| start + i + 1);
+        let end = if text[..head_end].ends_with("/>") {
+            head_end
+        } else {
+            text[start..].find(&close).map_or(text.len(), |i| start + i + close.len())
+        };
+        out.push((start, end));
+        from = end;
+    }
+    out
+}
+
+fn name_of(element: &str) -> String {
+    let at = element.find("name=\"").expect("a name") + 6;
+    element[at..].split('"').next().expect("quoted").to_string()
+}
+
+/// Applies `damage`; `true` when the result describes another robot than urdf-rs would
+/// read from it, so that loading must refuse it.
+fn apply(text: &str, damage: &Damage) -> (String, bool) {
+    let links = elements(text, "link");
+    let joints = elements(text, "joint");
+    let before_end = text.rfind("</robot>").expect("a robot");
+    let insert = |extra: &str| format!("{}{extra}\n{}", &text[..before_end], &text[before_end..]);
+    match damage {
+        Damage::DuplicateLink(n) => {
+            let (s, e) = links[n % links.len()];
+            (insert(&format!("<link name=\"{}\"/>", name_of(&text[s..e]))), true)
+        }
+        Damage::DuplicateJoint(n) => {
+            let (s, e) = joints[n % joints.len()];
+            let base = name_of(&text[links[0].0..links[0].1]);
+            let joint = format!(
+                "<link name=\"extra\"/><joint name=\"{}\" type=\"fixed\"><parent link=\"{base}\"/><child link=\"extra\"/></joint>",
+                name_of(&text[s..e])
+            );
+            (insert(&joint), true)
+        }
+        Damage::OrphanLink => (
+            insert(
+                "<link name=\"loose\"><collision><geometry><box size=\"0.1 0.1 0.1\"/></geometry></collision></link>",
+            ),
+            true,
+        ),
+        Damage::DropLink(n) => {
+            let (s, e) = links[n % links.len()];
+            (format!("{}{}", &text[..s], &text[e..]), false)
+        }
+        Damage::SwapParent(n) => {
+            let (s, e) = joints[n % joints.len()];
+            let joint = &text[s..e];
+            let parent = joint.split("<parent link=\"").nth(1).and_then(|r| r.split('"').next()).expect("parent");
+            let child = joint.split("<child link=\"").nth(1).and_then(|r| r.split('"').next()).expect("child");
+            let swapped = joint
+                .replace(&format!("<parent link=\"{parent}\""), "<parent link=\"\u{1}\"")
+                .replace(&format!("<child link=\"{child}\""), &format!("<child link=\"{parent}\""))
+                .replace("<parent link=\"\u{1}\"", &format!("<parent link=\"{child}\""));
+            (format!("{}{swapped}{}", &text[..s], &text[e..]), false)
+        }
+        Damage::ZeroAxis(n) => {
+            let axes: Vec<usize> = text.match_indices("<axis xyz=\"").map(|(i, _)| i + 11).collect();
+            let at = axes[n % axes.len()];
+            let end = at + text[at..].find('"').expect("quoted");
+            (format!("{}0 0 0{}", &text[..at], &text[end..]), true)
+        }
+        Damage::Number(n, value) => {
+            // The n-th number inside an attribute value, outside comments.
+            let code_start = text.find("<robot").expect("robot");
+            let mut numbers = Vec::new();
+            let bytes = text.as_bytes();
+            let mut i = code_start;
+            let mut in_value = false;
+            while i < bytes.len() {
+                match bytes[i] {
+                    b'"' => in_value = !in_value,
+                    b'-' | b'0'..=b'9' | b'.' if in_value => {
+                        let start = i;
+                        while i < bytes.len() && matches!(bytes[i], b'-' | b'0'..=b'9' | b'.' | b'e') {
+                            i += 1;
+                        }
+                        numbers.push((start, i));
+                        continue;
+                    }
+                    _ => {}
+                }
+                i += 1;
+            }
+            let (s, e) = numbers[n % numbers.len()];
+            (format!("{}{value}{}", &text[..s], &text[e..]), false)
+        }
+        Damage::Cut(fraction) => {
+            let mut at = (text.len() as f64 * fraction) as usize;
+            while !text.is_char_boundary(at) {
+                at -= 1;
+            }
+            (text[..at].to_string(), false)
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 256, failure_persistence: None, ..ProptestConfig::default() })]
+
+    #[test]
+    fn a_damaged_robot_file_is_refused_or_loads_as_a_sound_robot(damage in damage()) {
+        let (text, must_refuse) = apply(&kr5(), &damage);
+        let path = PathBuf::from("kr5_damaged.urdf");
+        let loaded = Robot::load(&OneUrdf(text), &path, "flange", Span::new(FileId(0), 0, 0));
+        match loaded {
+            Err(diagnostics) => {
+                prop_assert!(!diagnostics.is_empty());
+                for d in &diagnostics {
+                    prop_assert_eq!(d.code.as_str(), "E0512");
+                    prop_assert!(d.help.is_some(), "{}", d.message);
+                }
+            }
+            Ok(robot) => {
+                prop_assert!(!must_refuse, "{:?} loaded", damage);
+                for j in &robot.joints {
+                    prop_assert!(j.axis.iter().all(|v| v.is_finite()) && (j.axis.norm() - 1.0).abs() < 1e-9);
+                }
+                for q in [robot.variables.iter().map(|v| v.lower).collect::<Vec<_>>(), robot.variables.iter().map(|v| v.upper).collect()] {
+                    for pose in robot.link_poses(&q) {
+                        prop_assert!(pose.translation.vector.iter().all(|v| v.is_finite()), "{:?}: {:?}", damage, pose);
+                    }
+                }
+            }
+        }
+    }
+}
