@@ -3,7 +3,7 @@
 //! folder is absent — a user's own clone; CI always has it), the tower planned with the
 //! real arm, verified trajectories, and the same output for the same seed.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use proptest::prelude::*;
 
@@ -544,4 +544,80 @@ fn links_bolted_together_and_a_many_shaped_tool_are_not_checked_against_each_oth
     let tool_link = arm.links.len();
     assert!(allowed.contains(&pair(link("flange"), tool_link)), "the tool on the flange");
     assert!(allowed.contains(&pair(link("forearm"), tool_link)), "the tool on the flange's joint's parent");
+}
+
+/// The standard KR5 with the test gripper bolted to its flange, in one URDF, as robots
+/// with their own grippers come.
+fn kr5_with_its_gripper(dir: &Path) -> PathBuf {
+    let arm = std::fs::read_to_string("stdlib/urdf/kr5_sixx.urdf").expect("the KR5");
+    let gripper = std::fs::read_to_string("tests/ui/aux/gripper.urdf").expect("the gripper");
+    let body = |text: &str| {
+        let start = text.find("<robot").and_then(|s| text[s..].find('>').map(|e| s + e + 1)).expect("robot");
+        text[start..text.rfind("</robot>").expect("end")].to_string()
+    };
+    let combined = format!(
+        "<?xml version=\"1.0\"?>\n<robot name=\"kr5_with_gripper\">\n{}{}<joint name=\"flange_housing\" type=\"fixed\"><parent link=\"flange\"/><child link=\"housing\"/></joint>\n</robot>\n",
+        body(&arm),
+        body(&gripper)
+    );
+    let path = dir.join("kr5_with_gripper.urdf");
+    std::fs::write(&path, combined).expect("write");
+    path
+}
+
+#[test]
+fn a_robot_with_its_own_gripper_plans_with_the_jaw_driven_by_the_grasps() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let urdf = kr5_with_its_gripper(dir.path());
+    let text = format!(
+        r#"use std::lego::brick_2x4
+robot kr5_hand {{
+    urdf "{urdf}"
+    flange "flange"
+    hand "housing"
+    home [0 deg, 0 deg, 0 deg, 0 deg, 90 deg, 0 deg]
+}}
+tool own: parallel_gripper {{
+    urdf "{urdf}"
+    root "housing"
+    jaw "finger_left", closes
+    opening 0 .. 50 mm
+    length 110 mm
+}}
+grasp pinch: pinch(x) {{
+    tool own
+    contact 50 %
+    approach -z
+    distance 20 mm
+    clearance 1 mm
+}}
+cell bench {{
+    robot kr5_hand at (0, 0, 0)
+    grasps pinch
+    table box(1 m, 1 m, 20 mm) at (300 mm, 0, -10 mm)
+    feeder at (250 mm, -350 mm, 0)
+}}
+assembly tower in bench at (450 mm, 0, 0) {{
+    step {{
+        a: brick_2x4 at (0, 0, 0)
+        b: brick_2x4 at (0, 0, 9.6 mm)
+    }}
+}}
+"#,
+        urdf = urdf.display()
+    );
+    let (checked, motions) = compile_with_motion(&dir.path().join("own_gripper.asm"), text.clone());
+    let motions = motions.unwrap_or_else(|| panic!("no motion: {:?}", checked.diagnostics));
+    assert_eq!(motions.actions.len(), 2);
+    // The arm's joints only: the fingers are the tool's, set to each grasp's opening.
+    assert_eq!(motions.joint_names.len(), 6, "{:?}", motions.joint_names);
+    assert!(!motions.joint_names.iter().any(|j| j.starts_with("finger")));
+    let robot = &checked.model.robots[0];
+    let description = &robot.description;
+    assert!(!description.links.iter().any(|l| l.name == "housing"), "the hand is not part of the arm");
+    // Without `hand`, the driving finger is an arm joint and `home` needs seven values.
+    let whole = text.replace("    hand \"housing\"\n", "");
+    let checked = driver::check_text(&FsWorld, &dir.path().join("whole.asm"), whole);
+    let messages: Vec<&str> = checked.diagnostics.iter().map(|d| d.message.as_str()).collect();
+    assert!(messages.iter().any(|m| m.contains("7 movable joints")), "{messages:?}");
 }

@@ -17,7 +17,7 @@ impl Checker<'_> {
             return *id;
         }
         self.robots.insert(item, None);
-        const PROPS: &[&str] = &["urdf", "flange", "home", "allow_collision", "check_collision"];
+        const PROPS: &[&str] = &["urdf", "flange", "hand", "home", "allow_collision", "check_collision"];
         let decl = self.decl(item);
         let env = Env::module(item.module);
         let span = decl.name.as_ref().map_or(decl.span, |n| n.span);
@@ -50,6 +50,49 @@ impl Checker<'_> {
         }
         if !problems.is_empty() {
             return None;
+        }
+        // A URDF that includes its gripper: the links from `hand` down are a tool's (one
+        // with `root` at that link), not the arm's, and their joints are not planned.
+        let mut urdf_robot = urdf_robot;
+        if let Some(p) = props.one(self, "hand") {
+            let name = self
+                .single(&p, "a link name")
+                .and_then(|e| self.string(e, "a link name").map(|s| (s.to_string(), e.span)));
+            let (hand, hand_span) = name?;
+            let names: Vec<&str> = urdf_robot.links.iter().map(|l| l.name.as_str()).collect();
+            let is_root = urdf_robot.joints.iter().all(|j| j.child.link != hand);
+            let (arm, gripper) = crate::robot::split_at(&urdf_robot, &hand);
+            let problem = if !names.contains(&hand.as_str()) {
+                Some((
+                    format!("the URDF has no link \"{hand}\""),
+                    match closest(&hand, names.iter().copied()) {
+                        Some(s) => format!("did you mean \"{s}\"?"),
+                        None => "name the link the gripper starts at".to_string(),
+                    },
+                ))
+            } else if is_root {
+                Some((
+                    format!("\"{hand}\" is the URDF's root: the whole robot would be the gripper"),
+                    "name the link the gripper starts at, below the flange".to_string(),
+                ))
+            } else if gripper.links.iter().any(|l| l.name == flange) {
+                Some((
+                    format!("the flange \"{flange}\" is part of the hand \"{hand}\""),
+                    "the hand hangs from the flange: name a link below it".to_string(),
+                ))
+            } else {
+                None
+            };
+            if let Some((message, help)) = problem {
+                self.report(
+                    Diagnostic::new(Code::BadUrdf, hand_span, message)
+                        .label("not a gripper of this robot")
+                        .with_secondary(urdf_span, "in this file")
+                        .help(help),
+                );
+                return None;
+            }
+            urdf_robot = arm;
         }
         if !urdf_robot.links.iter().any(|l| l.name == flange) {
             let names: Vec<&str> = urdf_robot.links.iter().map(|l| l.name.as_str()).collect();

@@ -138,7 +138,7 @@ impl Checker<'_> {
         decl: &ast::Decl,
         span: Span,
     ) -> Option<(ToolKind, ToolBody, Vec<Solid>)> {
-        const PROPS: &[&str] = &["palm", "finger", "depth", "opening", "length", "mount", "urdf", "jaw"];
+        const PROPS: &[&str] = &["palm", "finger", "depth", "opening", "length", "mount", "urdf", "root", "jaw"];
         let props = self.props(decl.body.as_ref(), PROPS, "a parallel gripper");
         let ctx = "this gripper";
         let opening = props.required(self, "opening", span, ctx, "opening 0 mm .. 58 mm");
@@ -152,7 +152,8 @@ impl Checker<'_> {
             let (lo, hi) = opening_range?;
             let length_v = length_value?;
             let kind = ToolKind::ParallelGripper { opening_min: lo, opening_max: hi, length: length_v };
-            let urdf = self.tool_urdf(item, env, urdf, jaw, true, length_v)?;
+            let root = props.one(self, "root");
+            let urdf = self.tool_urdf(item, env, (urdf, root), jaw, true, length_v)?;
             let solids = urdf_solids(&urdf, &kind);
             return Some((kind, ToolBody::Urdf(urdf), solids));
         }
@@ -226,12 +227,13 @@ impl Checker<'_> {
     }
 
     /// A tool's URDF (`urdf "PATH" [pose]`, the pose being `mount_T_root`), loaded with
-    /// its meshes, and its `jaw` joint for a gripper.
+    /// its meshes, and its `jaw` joint for a gripper. With `root "LINK"`, the tool is the
+    /// links of the URDF from LINK down (a robot's URDF that includes its gripper).
     fn tool_urdf(
         &mut self,
         item: ItemRef,
         env: Env,
-        urdf: Prop,
+        (urdf, root): (Prop, Option<Prop>),
         jaw: Option<Prop>,
         gripper: bool,
         length: f64,
@@ -242,7 +244,25 @@ impl Checker<'_> {
         let urdf_span = expr.span;
         let mount_t_root = self.pose(env, urdf.pose, None)?;
         let text = self.require_file(&path, urdf_span, "URDF file")?;
-        let parsed = self.read_urdf(&path, &text, urdf_span)?;
+        let mut parsed = self.read_urdf(&path, &text, urdf_span)?;
+        if let Some(p) = root {
+            let expr = self.single(&p, "a link name")?;
+            let link = self.string(expr, "a link name")?.to_string();
+            if !parsed.links.iter().any(|l| l.name == link) {
+                let help = match closest(&link, parsed.links.iter().map(|l| l.name.as_str())) {
+                    Some(s) => format!("did you mean \"{s}\"?"),
+                    None => "name the link of the URDF the tool starts at".to_string(),
+                };
+                self.report(
+                    Diagnostic::new(Code::BadUrdf, expr.span, format!("the URDF has no link \"{link}\""))
+                        .label("not a link of this tool's URDF")
+                        .with_secondary(urdf_span, "in this file")
+                        .help(help),
+                );
+                return None;
+            }
+            parsed = crate::robot::split_at(&parsed, &link).1;
+        }
         let Some(root) = parsed.links.iter().find(|l| parsed.joints.iter().all(|j| j.child.link != l.name)) else {
             self.report(
                 Diagnostic::new(Code::BadUrdf, urdf_span, format!("`{}` has no root link", path.display()))
@@ -326,7 +346,7 @@ impl Checker<'_> {
         decl: &ast::Decl,
         span: Span,
     ) -> Option<(ToolKind, ToolBody, Vec<Solid>)> {
-        const PROPS: &[&str] = &["body", "tip", "length", "mount", "urdf"];
+        const PROPS: &[&str] = &["body", "tip", "length", "mount", "urdf", "root"];
         let props = self.props(decl.body.as_ref(), PROPS, "a press tool");
         let ctx = "this press tool";
         let length = props.required(self, "length", span, ctx, "length 186 mm");
@@ -335,7 +355,8 @@ impl Checker<'_> {
             self.not_with_urdf(&props, &["body", "tip"], &urdf, "press");
             let length_v = self.tool_length(env, length, "the tool length")?;
             let kind = ToolKind::Press { length: length_v };
-            let urdf = self.tool_urdf(item, env, urdf, None, false, length_v)?;
+            let root = props.one(self, "root");
+            let urdf = self.tool_urdf(item, env, (urdf, root), None, false, length_v)?;
             let solids = urdf_solids(&urdf, &kind);
             return Some((kind, ToolBody::Urdf(urdf), solids));
         }

@@ -101,6 +101,37 @@ pub fn is_variable(joint: &urdf_rs::Joint) -> bool {
     moves(joint) && joint.mimic.is_none()
 }
 
+/// `urdf` cut at the link `at`: the rest (with the joint that holds `at`), and the links
+/// from `at` down with the joints among them. A robot whose URDF includes its gripper
+/// is the first; the gripper, as a tool, the second.
+pub fn split_at(urdf: &urdf_rs::Robot, at: &str) -> (urdf_rs::Robot, urdf_rs::Robot) {
+    let mut below: Vec<&str> = vec![at];
+    let mut k = 0;
+    while k < below.len() {
+        let parent = below[k];
+        for j in urdf.joints.iter().filter(|j| j.parent.link == parent) {
+            if !below.contains(&j.child.link.as_str()) {
+                below.push(j.child.link.as_str());
+            }
+        }
+        k += 1;
+    }
+    let inside = |link: &str| below.contains(&link);
+    let part = |keep_inside: bool| urdf_rs::Robot {
+        name: urdf.name.clone(),
+        links: urdf.links.iter().filter(|l| inside(&l.name) == keep_inside).cloned().collect(),
+        joints: urdf
+            .joints
+            .iter()
+            .filter(|j| if keep_inside { inside(&j.parent.link) } else { !inside(&j.child.link) })
+            .cloned()
+            .collect(),
+        materials: urdf.materials.clone(),
+        version: urdf.version.clone(),
+    };
+    (part(false), part(true))
+}
+
 /// The range a continuous joint is sampled in.
 const CONTINUOUS_RANGE: f64 = std::f64::consts::PI;
 
