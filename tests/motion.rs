@@ -621,3 +621,59 @@ assembly tower in bench at (450 mm, 0, 0) {{
     let messages: Vec<&str> = checked.diagnostics.iter().map(|d| d.message.as_str()).collect();
     assert!(messages.iter().any(|m| m.contains("7 movable joints")), "{messages:?}");
 }
+
+#[test]
+fn the_motionbenchmaker_robots_build_a_tower() {
+    // The UR5 and the Panda of ../shared/data/mbm, each in its mesh and its spherized
+    // model. The UR5 stands on a 914.4 mm pedestal in its URDF (lowered onto the table
+    // here), takes MoveIt's allowed pairs from its SRDF, and has its Robotiq hand (fixed
+    // fingers) cut off by `hand` for the PG70 on `tool0`. The Panda's meshes are OBJ.
+    let mbm = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/mbm");
+    if !mbm.exists() {
+        eprintln!("skipped: ../shared/data/mbm is absent");
+        return;
+    }
+    let ur5 = |urdf: &str| {
+        format!(
+            "robot arm {{\n    urdf \"{}\"\n    srdf \"{}\"\n    flange \"tool0\"\n    hand \"fts_robotside\"\n    home [0 deg, -90 deg, 90 deg, -90 deg, -90 deg, 0 deg]\n}}\n",
+            mbm.join("ur5").join(urdf).display(),
+            mbm.join("ur5/ur5.srdf").display()
+        )
+    };
+    let panda = |urdf: &str| {
+        format!(
+            "robot arm {{\n    urdf \"{}\"\n    flange \"panda_link8\"\n    home [0 deg, -45 deg, 0 deg, -135 deg, 0 deg, 90 deg, 45 deg]\n}}\n",
+            mbm.join("panda").join(urdf).display()
+        )
+    };
+    for (robot, base_z, joints) in [
+        (ur5("ur5.urdf"), "-914.4 mm", 6),
+        (ur5("ur5_spherized.urdf"), "-914.4 mm", 6),
+        (panda("panda.urdf"), "0", 7),
+        (panda("panda_spherized.urdf"), "0", 7),
+    ] {
+        let text = format!(
+            r#"use std::grasps::{{pinch_x, pinch_y, top}}
+use std::lego::brick_2x4
+{robot}
+cell bench {{
+    robot arm at (0, 0, {base_z})
+    grasps pinch_x, pinch_y, top
+    table box(1 m, 1 m, 20 mm) at (300 mm, 0, -10 mm)
+    feeder at (300 mm, -300 mm, 0)
+}}
+assembly tower in bench at (450 mm, 0, 0) {{
+    step {{
+        a: brick_2x4 at (0, 0, 0)
+        b: brick_2x4 at (0, 0, 9.6 mm)
+        c: brick_2x4 at (0, 0, 19.2 mm) rot 90 deg
+    }}
+}}
+"#
+        );
+        let (checked, motions) = compile_with_motion(Path::new("mbm_tower.asm"), text);
+        let motions = motions.unwrap_or_else(|| panic!("{robot}: no motion: {:?}", checked.diagnostics));
+        assert_eq!(motions.actions.len(), 3, "{robot}");
+        assert_eq!(motions.joint_names.len(), joints, "{robot}");
+    }
+}

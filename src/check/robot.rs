@@ -17,7 +17,7 @@ impl Checker<'_> {
             return *id;
         }
         self.robots.insert(item, None);
-        const PROPS: &[&str] = &["urdf", "flange", "hand", "home", "allow_collision", "check_collision"];
+        const PROPS: &[&str] = &["urdf", "srdf", "flange", "hand", "home", "allow_collision", "check_collision"];
         let decl = self.decl(item);
         let env = Env::module(item.module);
         let span = decl.name.as_ref().map_or(decl.span, |n| n.span);
@@ -54,6 +54,7 @@ impl Checker<'_> {
         // A URDF that includes its gripper: the links from `hand` down are a tool's (one
         // with `root` at that link), not the arm's, and their joints are not planned.
         let mut urdf_robot = urdf_robot;
+        let all_links: Vec<String> = urdf_robot.links.iter().map(|l| l.name.clone()).collect();
         if let Some(p) = props.one(self, "hand") {
             let name = self
                 .single(&p, "a link name")
@@ -139,6 +140,42 @@ impl Checker<'_> {
                     }
                 }
                 collisions.push((a.clone(), b.clone(), allowed));
+            }
+        }
+        // A MoveIt SRDF's `disable_collisions` pairs are allowed, as `allow_collision` is.
+        if let Some(p) = props.one(self, "srdf") {
+            let expr = self.single(&p, "a file path")?;
+            let file = self.string(expr, "an SRDF file path")?;
+            let srdf = self.relative_path(item.module, file);
+            let text = self.require_file(&srdf, expr.span, "SRDF file")?;
+            match srdf_allowed_pairs(&text) {
+                Ok(pairs) => {
+                    for (a, b, line) in pairs {
+                        let unknown = [&a, &b].into_iter().find(|n| !all_links.contains(n));
+                        if let Some(name) = unknown {
+                            self.report(
+                                Diagnostic::new(
+                                    Code::BadUrdf,
+                                    expr.span,
+                                    format!("`{}`, line {line}: `disable_collisions` names `{name}`, which is no link of the URDF", srdf.display()),
+                                )
+                                .label("in this file")
+                                .help("give the SRDF written for this URDF"),
+                            );
+                            collisions_ok = false;
+                        } else {
+                            collisions.push((a, b, true));
+                        }
+                    }
+                }
+                Err(error) => {
+                    self.report(
+                        Diagnostic::new(Code::BadUrdf, expr.span, format!("`{}` is not an SRDF file: {error}", srdf.display()))
+                            .label("in this file")
+                            .help("give MoveIt's SRDF of this robot (`<robot>` with `<disable_collisions link1=... link2=...>`)"),
+                    );
+                    collisions_ok = false;
+                }
             }
         }
         let description = std::sync::Arc::new(urdf_robot);
@@ -254,6 +291,24 @@ impl Checker<'_> {
 
 /// The joints a configuration gives values for: revolute, continuous and prismatic
 /// joints that do not mimic another.
+/// The link pairs of an SRDF's `<disable_collisions>` elements, each with its line.
+fn srdf_allowed_pairs(text: &str) -> Result<Vec<(String, String, u32)>, String> {
+    let document = roxmltree::Document::parse(text).map_err(|e| e.to_string())?;
+    let root = document.root_element();
+    if !root.has_tag_name("robot") {
+        return Err(format!("its root element is `<{}>`", root.tag_name().name()));
+    }
+    let mut out = Vec::new();
+    for node in root.children().filter(|n| n.has_tag_name("disable_collisions")) {
+        let line = document.text_pos_at(node.range().start).row;
+        match (node.attribute("link1"), node.attribute("link2")) {
+            (Some(a), Some(b)) => out.push((a.to_string(), b.to_string(), line)),
+            _ => return Err(format!("the `disable_collisions` at line {line} does not name `link1` and `link2`")),
+        }
+    }
+    Ok(out)
+}
+
 fn movable_joints(robot: &urdf_rs::Robot) -> Vec<urdf_rs::Joint> {
     robot.joints.iter().filter(|j| crate::robot::is_variable(j)).cloned().collect()
 }
