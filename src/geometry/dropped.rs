@@ -18,6 +18,8 @@ pub enum Dropped {
     AbovePart { contact: f64, height: f64 },
     /// The tool's volume hits a fixture of the cell or the build surface.
     HitsObstacle { name: String },
+    /// The tool reaches into the part it holds (its palm or a link past the fingers).
+    IntoHeldPart,
     /// No collision-free arm configuration puts the tool there; `beyond` is how far the
     /// place lies outside the arm's reach (0 when within it), `hit` what the arm hits in a
     /// pose that reaches it (if one does).
@@ -66,6 +68,9 @@ impl Dropped {
                 format!("holds parts {:.1} mm up; the part is {:.1} mm high", contact * 1e3, height * 1e3)
             }
             Dropped::HitsObstacle { name } => format!("the tool hits {name}"),
+            Dropped::IntoHeldPart => {
+                "the tool reaches into the part it holds (its palm, or a link below the finger tips)".to_string()
+            }
             Dropped::Unreachable { beyond, .. } if self.beyond_reach() => {
                 format!("is {} beyond the arm's reach", distance_words(*beyond))
             }
@@ -97,6 +102,7 @@ impl Dropped {
         match (self, other) {
             (Dropped::TooWide { opening: a, .. }, Dropped::TooWide { opening: b, .. }) => a == b,
             (Dropped::AbovePart { .. }, Dropped::AbovePart { .. }) => true,
+            (Dropped::IntoHeldPart, Dropped::IntoHeldPart) => true,
             (Dropped::HitsObstacle { name: a }, Dropped::HitsObstacle { name: b }) => a == b,
             (Dropped::Unreachable { beyond: a, hit: x }, Dropped::Unreachable { beyond: b, hit: y }) => {
                 let beyond = |d: f64| d > 0.0 || d.is_nan();
@@ -121,6 +127,9 @@ impl Dropped {
             }
             Dropped::AbovePart { .. } => format!("its contact height is above {them}"),
             Dropped::HitsObstacle { name } => format!("the tool hits {name}"),
+            Dropped::IntoHeldPart => {
+                format!("the tool reaches into {them} (its palm, or a link below the finger tips)")
+            }
             Dropped::Unreachable { .. } if self.beyond_reach() => {
                 let how_far = distance_words(farthest);
                 let verb = if one {

@@ -429,6 +429,9 @@ impl Builder<'_> {
                         None if option.volume.aabb.min.z < -TOLERANCE => {
                             dropped.push((g, Dropped::HitsObstacle { name: "the build surface".to_string() }))
                         }
+                        // A palm deeper than the fingers are long, or a tool from a URDF
+                        // whose links reach past its TCP: it would hold the part from inside.
+                        None if option.volume.intersects(&body) => dropped.push((g, Dropped::IntoHeldPart)),
                         None => grasps.push(option),
                     },
                     Err(reason) => dropped.push((g, reason)),
