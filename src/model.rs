@@ -13,6 +13,10 @@ use crate::source::Span;
 
 pub use crate::pose::{MAX_LENGTH, Pose, spans_volume};
 
+/// The name `allow_collision` and `check_collision` give the tool (with the part it
+/// holds), where the robot's URDF has no link of that name.
+pub const TOOL_PSEUDO_LINK: &str = "tool";
+
 /// Index of a part type in [`Model::part_types`].
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct PartTypeId(pub u32);

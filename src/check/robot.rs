@@ -125,7 +125,9 @@ impl Checker<'_> {
                     continue;
                 };
                 for (name, at) in [(a, a_span), (b, b_span)] {
-                    if !urdf_robot.links.iter().any(|l| &l.name == name) {
+                    // `tool`, where no link has that name, is the tool and what it holds.
+                    let is_tool = name == TOOL_PSEUDO_LINK;
+                    if !is_tool && !urdf_robot.links.iter().any(|l| &l.name == name) {
                         let help = match closest(name, urdf_robot.links.iter().map(|l| l.name.as_str())) {
                             Some(s) => format!("did you mean \"{s}\"?"),
                             None => "name links of the robot's URDF".to_string(),

@@ -142,7 +142,10 @@ impl Arm {
             .map(|t| attached_tool(t, t.kind.opening_max()))
             .unwrap_or_default();
         let mut allowed = scene::cached_allowed_collisions(world, &robot, &tool, ACM_SAMPLES, model.plan.motion.seed);
-        let link = |name: &str| robot.links.iter().position(|l| l.name == name);
+        let link = |name: &str| {
+            let tool = (name == crate::model::TOOL_PSEUDO_LINK).then_some(robot.links.len());
+            robot.links.iter().position(|l| l.name == name).or(tool)
+        };
         for (a, b, allow) in &declared.collisions {
             if let (Some(a), Some(b)) = (link(a), link(b)) {
                 let pair = (a.min(b), a.max(b));
