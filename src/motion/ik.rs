@@ -140,5 +140,64 @@ pub fn solve_near(
             consider(q, &mut best);
         }
     }
+    // Last, seeds spread evenly over the joint ranges (the same on every run): a redundant
+    // arm's solutions lie in families that random seeds can all miss.
+    for k in 0..SPREAD_SEEDS {
+        if best.is_some() {
+            break;
+        }
+        if let Some(q) = solve_from(robot, target, &spread_seed(robot, k)) {
+            consider(q, &mut best);
+        }
+    }
     best.map(|(_, q)| q)
+}
+
+/// How many evenly spread seeds [`solve_near`] tries when the others find nothing.
+pub const SPREAD_SEEDS: usize = 32;
+
+/// The `k`-th seed of a low-discrepancy sequence over the joint ranges: joint `j` at the
+/// fractional part of `0.5 + k·α_j`, with `α_j` the square root of the `j`-th prime, so
+/// that no two joints move in step.
+pub fn spread_seed(robot: &Robot, k: usize) -> Vec<f64> {
+    const PRIMES: [f64; 10] = [2.0, 3.0, 5.0, 7.0, 11.0, 13.0, 17.0, 19.0, 23.0, 29.0];
+    robot
+        .variables
+        .iter()
+        .enumerate()
+        .map(|(j, v)| {
+            let alpha = PRIMES[j % PRIMES.len()].sqrt() + (j / PRIMES.len()) as f64;
+            let fraction = (0.5 + k as f64 * alpha).fract();
+            v.lower + fraction * (v.upper - v.lower)
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn spread_seeds_cover_each_joint_range_evenly() {
+        let path = crate::stdlib::module_path("robots").expect("std::robots").with_file_name("urdf/kr5_sixx.urdf");
+        let robot = Robot::load(
+            &crate::source::FsWorld,
+            &path,
+            "flange",
+            crate::source::Span::new(crate::source::FileId(0), 0, 0),
+        )
+        .map_err(|d| format!("{d:?}"))
+        .expect("loads");
+        let seeds: Vec<Vec<f64>> = (0..SPREAD_SEEDS).map(|k| spread_seed(&robot, k)).collect();
+        assert_eq!(seeds, (0..SPREAD_SEEDS).map(|k| spread_seed(&robot, k)).collect::<Vec<_>>(), "deterministic");
+        for (j, v) in robot.variables.iter().enumerate() {
+            let mut values: Vec<f64> = seeds.iter().map(|s| (s[j] - v.lower) / (v.upper - v.lower)).collect();
+            values.sort_by(f64::total_cmp);
+            assert!(values.iter().all(|f| (0.0..1.0).contains(f)));
+            // No gap wider than a tenth of the range.
+            let widest =
+                values.windows(2).map(|w| w[1] - w[0]).fold(values[0] + 1.0 - values[values.len() - 1], f64::max);
+            assert!(widest < 0.1, "joint {j}: a gap of {widest}");
+        }
+    }
 }

@@ -656,13 +656,11 @@ impl KeyPose {
 }
 
 /// E0803: the arm cannot reach `at` of `task`, with what it hits in a pose that reaches
-/// it (if one does). How far out of reach is measured from the arm's base.
+/// it (if one does). How far out of reach is measured from the arm's shoulder.
 fn unreachable(arm: &Arm, task: &Task, at: KeyPose, contact: Option<String>) -> Diagnostic {
-    let base = arm.base.translation.vector;
-    let reach = reach_of(&arm.robot) + arm.tool_length;
     let at_feeder = at.at_feeder();
     let target = if at_feeder { task.pick } else { task.place }.translation.vector;
-    let distance = (target - base).norm() - reach;
+    let distance = beyond_reach(arm, &target);
     unreachable_diagnostic(&task.name, task.span, at, distance, contact)
 }
 
@@ -718,14 +716,39 @@ fn unreachable_diagnostic(
 }
 
 /// The farthest the flange gets from the base over sampled configurations.
-fn reach_of(robot: &Robot) -> f64 {
+/// The arm's shoulder (in its base frame) and how far the flange gets from it. The
+/// shoulder is where the second moving joint's origin lies on the first one's axis: the
+/// first joint turns everything about that axis, so the point stays put, and a tall
+/// arm's reach is a ball about its shoulder, not its foot.
+fn reach_of(robot: &Robot) -> (Vector3<f64>, f64) {
+    let middle: Vec<f64> = robot.variables.iter().map(|v| (v.lower + v.upper) / 2.0).collect();
+    let poses = robot.link_poses(&middle);
+    let mut moving = robot.joints.iter().filter(|j| !matches!(j.drive, robot::Drive::None));
+    let shoulder = match (moving.next(), moving.next()) {
+        (Some(first), Some(second)) => {
+            let on_axis = poses[first.parent] * first.origin;
+            let direction = on_axis.rotation * first.axis.into_inner();
+            let second_origin = (poses[second.parent] * second.origin).translation.vector;
+            let point = on_axis.translation.vector;
+            point + direction * direction.dot(&(second_origin - point))
+        }
+        _ => Vector3::zeros(),
+    };
     let mut rng = Rng::new(7);
-    (0..2000)
+    let radius = (0..2000)
         .map(|_| {
             let q: Vec<f64> = robot.variables.iter().map(|v| rng.range(v.lower, v.upper)).collect();
-            robot.flange_pose(&q).translation.vector.norm()
+            (robot.flange_pose(&q).translation.vector - shoulder).norm()
         })
-        .fold(0.0, f64::max)
+        .fold(0.0, f64::max);
+    (shoulder, radius)
+}
+
+/// How far `target` (in the cell) lies beyond the reach of the arm with its tool:
+/// negative within it.
+fn beyond_reach(arm: &Arm, target: &Vector3<f64>) -> f64 {
+    let (shoulder, radius) = reach_of(&arm.robot);
+    (target - (arm.base * nalgebra::Point3::from(shoulder)).coords).norm() - (radius + arm.tool_length)
 }
 
 /// What every action's free-space planning shares.
@@ -848,7 +871,8 @@ pub fn reach(arm: &Arm, model: &Model, geometry: &Geometry) -> Reach {
     let mut out = Reach::default();
     let Some(root) = model.root else { return out };
     let Some((_, cell_t_root)) = model.assembly(root).placement else { return out };
-    let reach = reach_of(&arm.robot) + arm.tool_length;
+    let (shoulder, radius) = reach_of(&arm.robot);
+    let shoulder = arm.base * nalgebra::Point3::from(shoulder);
     let obstacles = cell_obstacles(geometry, root, &cell_t_root);
     let scene = Scene::new(&arm.robot, arm.base, obstacles, &arm.allowed);
     let mut rng = Rng::new(model.plan.motion.seed);
@@ -871,7 +895,8 @@ pub fn reach(arm: &Arm, model: &Model, geometry: &Geometry) -> Reach {
                 let mut valid = |q: &[f64]| scene.valid(q, &attached, &Vec::new());
                 let missed = [place, above].into_iter().find(|tcp| solve(tcp, &mut rng, &mut valid).is_none());
                 if let Some(tcp) = missed {
-                    let beyond = ((place.translation.vector - arm.base.translation.vector).norm() - reach).max(0.0);
+                    let beyond =
+                        ((place.translation.vector - shoulder.coords).norm() - (radius + arm.tool_length)).max(0.0);
                     // What the arm hits where it would hold the tool ignoring collisions.
                     let hit = solve(&tcp, &mut rng, &mut |_| true)
                         .and_then(|q| scene.explain(&q, &attached, &Vec::new(), &|_| String::new()));
@@ -887,6 +912,19 @@ pub fn reach(arm: &Arm, model: &Model, geometry: &Geometry) -> Reach {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn reach_is_measured_from_the_shoulder() {
+        // The standard KR5: A1 turns about z, A2's origin is 0.203 + 0.13 m up, so the
+        // shoulder is on the z axis at that height; the flange gets about 0.7 m from it.
+        let path = crate::stdlib::module_path("robots").expect("std::robots").with_file_name("urdf/kr5_sixx.urdf");
+        let span = crate::source::Span::new(crate::source::FileId(0), 0, 0);
+        let robot =
+            Robot::load(&crate::source::FsWorld, &path, "flange", span).map_err(|d| format!("{d:?}")).expect("loads");
+        let (shoulder, radius) = reach_of(&robot);
+        assert!((shoulder - Vector3::new(0.0, 0.0, 0.333)).norm() < 1e-9, "{shoulder:?}");
+        assert!((0.6..0.8).contains(&radius), "{radius}");
+    }
 
     #[test]
     fn an_unreachable_key_pose_says_where_how_far_and_what_to_move() {
