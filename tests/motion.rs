@@ -677,3 +677,42 @@ assembly tower in bench at (450 mm, 0, 0) {{
         assert_eq!(motions.joint_names.len(), joints, "{robot}");
     }
 }
+
+#[test]
+fn the_panda_builds_a_tower_with_its_feeder_anywhere_within_seventy_percent_of_its_reach() {
+    // A 7-joint arm: the MotionBenchMaker Panda (855 mm reach), its feeder 600 mm out at
+    // six angles around it, the tower 400 mm out in front.
+    let panda = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/mbm/panda/panda.urdf");
+    if !panda.exists() {
+        eprintln!("skipped: ../shared/data/mbm is absent");
+        return;
+    }
+    for degrees in [60.0f64, 120.0, 180.0, 210.0, 270.0, 300.0] {
+        let (x, y) = (600.0 * degrees.to_radians().cos(), 600.0 * degrees.to_radians().sin());
+        let text = format!(
+            r#"use std::grasps::{{pinch_x, pinch_y, top}}
+use std::lego::brick_2x4
+robot panda {{
+    urdf "{}"
+    flange "panda_link8"
+    home [0 deg, -45 deg, 0 deg, -135 deg, 0 deg, 90 deg, 45 deg]
+}}
+cell bench {{
+    robot panda at (0, 0, 0)
+    grasps pinch_x, pinch_y, top
+    table box(2 m, 2 m, 20 mm) at (0, 0, -10 mm)
+    feeder at ({x:.1} mm, {y:.1} mm, 0)
+}}
+assembly tower in bench at (400 mm, 0, 0) {{
+    step {{
+        a: brick_2x4 at (0, 0, 0)
+        b: brick_2x4 at (0, 0, 9.6 mm)
+    }}
+}}
+"#,
+            panda.display()
+        );
+        let (checked, motions) = compile_with_motion(Path::new("panda_feeder.asm"), text);
+        assert!(motions.is_some(), "feeder at {degrees} deg: {:?}", checked.diagnostics);
+    }
+}
