@@ -1,9 +1,10 @@
-//! A property test of the robot loader on damaged real robot files: the standard KR5's
-//! URDF with names duplicated, links dropped, parents swapped, axes zeroed, numbers made
-//! NaN, huge or tiny, or the file cut short. Each one either gives E0512 diagnostics or
-//! loads as a robot whose forward kinematics is finite everywhere; none panics. The edits
-//! that would make urdf-rs read another robot than the file describes (a second link or
-//! joint of one name, a link no joint holds, a zero axis) are always refused.
+//! Property tests of the robot loader. Random serial robot files (some numbers zero,
+//! NaN, huge or tiny), and the standard KR5's URDF damaged: names duplicated, links
+//! dropped, parents swapped, axes zeroed, numbers made NaN, huge or tiny, the file cut
+//! short. Each one either gives E0512 diagnostics, each with a help, or loads as a robot
+//! whose forward kinematics is finite everywhere and whose scene checks run; none panics.
+//! The edits that would make urdf-rs read another robot than the file describes (a second
+//! link or joint of one name, a link no joint holds, a zero axis) are always refused.
 
 use std::path::{Path, PathBuf};
 
@@ -194,4 +195,99 @@ proptest! {
             }
         }
     }
+}
+
+/// A random serial robot file: 1 to 7 joints of random types, axes and origins (some
+/// zero, huge or tiny), box, cylinder and sphere links (some of zero or negative size).
+fn random_robot() -> impl Strategy<Value = String> {
+    let number = prop_oneof![
+        40 => -1.0..1.0f64,
+        1 => prop::sample::select(vec![0.0, 1e-300, -1e300, 1e300, f64::NAN, f64::INFINITY]),
+    ];
+    let joint = (
+        prop::sample::select(vec!["revolute", "continuous", "prismatic", "fixed", "floating", "planar"]),
+        [number.clone(), number.clone(), number.clone()],
+        [number.clone(), number.clone(), number.clone()],
+        (number.clone(), number.clone()),
+    );
+    let link = (0usize..4, [number.clone(), number.clone(), number]);
+    prop::collection::vec((joint, link), 1..8).prop_map(|chain| {
+        let mut text = String::from("<?xml version=\"1.0\"?>\n<robot name=\"random\">\n<link name=\"l0\"/>\n");
+        for (k, ((kind, axis, origin, (a, b)), (shape, size))) in chain.iter().enumerate() {
+            // Mostly ordered limits; NaN stays NaN.
+            let (lower, upper) = if a <= b { (a, b) } else { (b, a) };
+            // Sizes mostly positive; the special values stay as they are (bar their sign).
+            let size = size.map(f64::abs);
+            let geometry = match shape {
+                0 => format!("<box size=\"{} {} {}\"/>", size[0], size[1], size[2]),
+                1 => format!("<cylinder radius=\"{}\" length=\"{}\"/>", size[0], size[1]),
+                2 => format!("<sphere radius=\"{}\"/>", size[0]),
+                _ => String::new(),
+            };
+            let collision = if geometry.is_empty() {
+                String::new()
+            } else {
+                format!("<collision><geometry>{geometry}</geometry></collision>")
+            };
+            text.push_str(&format!("<link name=\"l{}\">{collision}</link>\n", k + 1));
+            text.push_str(&format!(
+                "<joint name=\"j{k}\" type=\"{kind}\"><parent link=\"l{k}\"/><child link=\"l{}\"/><origin xyz=\"{} {} {}\"/><axis xyz=\"{} {} {}\"/><limit lower=\"{lower}\" upper=\"{upper}\" effort=\"1\" velocity=\"1\"/></joint>\n",
+                k + 1,
+                origin[0],
+                origin[1],
+                origin[2],
+                axis[0],
+                axis[1],
+                axis[2]
+            ));
+        }
+        text.push_str("</robot>\n");
+        text
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 256, failure_persistence: None, ..ProptestConfig::default() })]
+
+    #[test]
+    fn a_random_robot_file_is_refused_or_loads_and_checks_soundly(text in random_robot()) {
+        let flange = format!("l{}", text.matches("<joint ").count());
+        let loaded = Robot::load(&OneUrdf(text.clone()), Path::new("random.urdf"), &flange, Span::new(FileId(0), 0, 0));
+        match loaded {
+            Err(diagnostics) => {
+                prop_assert!(!diagnostics.is_empty());
+                prop_assert!(diagnostics.iter().all(|d| d.code.as_str() == "E0512" && d.help.is_some()));
+            }
+            Ok(robot) => {
+                let allowed = asmc::motion::scene::allowed_collisions(&robot, &Vec::new(), 20, 1);
+                let scene = asmc::motion::scene::Scene::new(&robot, nalgebra::Isometry3::identity(), Vec::new(), &allowed);
+                let mut rng = asmc::motion::rng::Rng::new(5);
+                for _ in 0..20 {
+                    let q: Vec<f64> = robot.variables.iter().map(|v| rng.range(v.lower, v.upper)).collect();
+                    for pose in robot.link_poses(&q) {
+                        prop_assert!(pose.translation.vector.iter().all(|v| v.is_finite()), "{}", text);
+                    }
+                    let _ = scene.valid(&q, &Vec::new(), &Vec::new());
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn random_robot_files_load_often_enough_to_test_the_loaded_ones() {
+    // A generator that only made broken files would test only the refusals.
+    let mut runner = proptest::test_runner::TestRunner::new(ProptestConfig { cases: 200, ..ProptestConfig::default() });
+    let loaded = std::sync::atomic::AtomicUsize::new(0);
+    runner
+        .run(&random_robot(), |text| {
+            let flange = format!("l{}", text.matches("<joint ").count());
+            if Robot::load(&OneUrdf(text), Path::new("random.urdf"), &flange, Span::new(FileId(0), 0, 0)).is_ok() {
+                loaded.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            }
+            Ok(())
+        })
+        .expect("runs");
+    let loaded = loaded.into_inner();
+    assert!(loaded >= 40, "only {loaded} of 200 random robots load");
 }
