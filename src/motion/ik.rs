@@ -14,6 +14,10 @@ const ITERATIONS: usize = 200;
 const DAMPING: f64 = 0.02;
 /// The longest step in joint space per iteration, radians (or metres).
 const MAX_STEP: f64 = 0.4;
+/// How far each step of [`toward_rest`] moves a redundant arm towards its rest, and at
+/// most how many steps it takes.
+const NULL_SPACE_GAIN: f64 = 0.3;
+const NULL_SPACE_STEPS: usize = 20;
 
 /// The 6-vector from `current` to `target`: position, then rotation (axis × angle).
 fn error(current: &Pose, target: &Pose) -> [f64; 6] {
@@ -41,17 +45,7 @@ pub fn solve_from(robot: &Robot, target: &Pose, seed: &[f64]) -> Option<Vec<f64>
         if converged(&e) {
             return Some(q);
         }
-        // The Jacobian by forward differences: FK is cheap and this works for any tree.
-        let h = 1e-7;
-        let mut jacobian = DMatrix::<f64>::zeros(6, n);
-        for k in 0..n {
-            let mut moved = q.clone();
-            moved[k] += h;
-            let d = error(&current, &robot.flange_pose(&moved));
-            for r in 0..6 {
-                jacobian[(r, k)] = d[r] / h;
-            }
-        }
+        let jacobian = jacobian_at(robot, &q, &current);
         let jt = jacobian.transpose();
         let mut square = &jacobian * &jt;
         for d in 0..6 {
@@ -84,6 +78,54 @@ pub fn solve_from(robot: &Robot, target: &Pose, seed: &[f64]) -> Option<Vec<f64>
     converged(&e).then_some(q)
 }
 
+/// The flange's Jacobian at `q` (whose flange pose is `current`), by forward
+/// differences: FK is cheap and this works for any tree.
+fn jacobian_at(robot: &Robot, q: &[f64], current: &Pose) -> DMatrix<f64> {
+    let n = robot.variables.len();
+    let h = 1e-7;
+    let mut jacobian = DMatrix::<f64>::zeros(6, n);
+    for k in 0..n {
+        let mut moved = q.to_vec();
+        moved[k] += h;
+        let d = error(current, &robot.flange_pose(&moved));
+        for r in 0..6 {
+            jacobian[(r, k)] = d[r] / h;
+        }
+    }
+    jacobian
+}
+
+/// For an arm with more joints than the six a pose needs: `q` (a solution for `target`)
+/// moved through the joint motion that leaves the flange in place, towards `rest`, as
+/// far as that brings it closer (each step projected into the Jacobian's null space and
+/// then put back on the target).
+pub fn toward_rest(robot: &Robot, target: &Pose, q: Vec<f64>, rest: &[f64]) -> Vec<f64> {
+    let n = robot.variables.len();
+    if n <= 6 {
+        return q;
+    }
+    let mut q = q;
+    for _ in 0..NULL_SPACE_STEPS {
+        let current = robot.flange_pose(&q);
+        let jacobian = jacobian_at(robot, &q, &current);
+        let jt = jacobian.transpose();
+        let mut square = &jacobian * &jt;
+        for d in 0..6 {
+            square[(d, d)] += DAMPING * DAMPING;
+        }
+        let Some(projector) = square.lu().solve(&jacobian) else { break };
+        let null = DMatrix::<f64>::identity(n, n) - &jt * projector;
+        let pull = DVector::from_iterator(n, rest.iter().zip(&q).map(|(r, x)| NULL_SPACE_GAIN * (r - x)));
+        let step = null * pull;
+        let moved: Vec<f64> = q.iter().zip(step.iter()).map(|(x, d)| x + d).collect();
+        match solve_from(robot, target, &moved) {
+            Some(next) if distance(&next, rest) + 1e-9 < distance(&q, rest) => q = next,
+            _ => break,
+        }
+    }
+    q
+}
+
 fn norm(e: &[f64; 6]) -> f64 {
     e.iter().map(|v| v * v).sum::<f64>().sqrt()
 }
@@ -114,9 +156,16 @@ pub fn solve_near(
 ) -> Option<Vec<f64>> {
     let mut best: Option<(f64, Vec<f64>)> = None;
     let mut consider = |q: Vec<f64>, best: &mut Option<(f64, Vec<f64>)>| {
-        let d = distance(&q, previous);
-        if best.as_ref().is_none_or(|(b, _)| d < *b) && valid(&q) {
-            *best = Some((d, q));
+        // A redundant arm's solution, brought as near the previous configuration as its
+        // spare joint motion allows; the solution as found if that one collides.
+        let near = toward_rest(robot, target, q.clone(), previous);
+        let candidates = if near == q { vec![q] } else { vec![near, q] };
+        for q in candidates {
+            let d = distance(&q, previous);
+            if best.as_ref().is_none_or(|(b, _)| d < *b) && valid(&q) {
+                *best = Some((d, q));
+                return;
+            }
         }
     };
     if let Some(q) = solve_from(robot, target, previous) {
@@ -176,6 +225,36 @@ pub fn spread_seed(robot: &Robot, k: usize) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_redundant_arm_is_brought_towards_its_rest_without_moving_the_flange() {
+        // The MotionBenchMaker Panda (7 joints), where ../shared is present.
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/mbm/panda/panda.urdf");
+        if !path.exists() {
+            eprintln!("skipped: ../shared/data/mbm is absent");
+            return;
+        }
+        let span = crate::source::Span::new(crate::source::FileId(0), 0, 0);
+        let robot = Robot::load(&crate::source::FsWorld, &path, "panda_link8", span)
+            .map_err(|d| format!("{d:?}"))
+            .expect("loads");
+        let home = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785];
+        let mut rng = Rng::new(3);
+        let (mut before, mut after, mut solved) = (0.0, 0.0, 0);
+        for _ in 0..60 {
+            let q: Vec<f64> = robot.variables.iter().map(|v| rng.range(v.lower, v.upper)).collect();
+            let target = robot.flange_pose(&q);
+            let Some(found) = solve_from(&robot, &target, &home) else { continue };
+            let moved = toward_rest(&robot, &target, found.clone(), &home);
+            assert!(converged(&error(&robot.flange_pose(&moved), &target)), "the flange stays on the target");
+            assert!(distance(&moved, &home) <= distance(&found, &home) + 1e-12);
+            before += distance(&found, &home);
+            after += distance(&moved, &home);
+            solved += 1;
+        }
+        assert!(solved > 20, "{solved}");
+        assert!(after < before, "nearer home: {after} against {before}");
+    }
 
     #[test]
     fn spread_seeds_cover_each_joint_range_evenly() {
