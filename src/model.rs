@@ -322,6 +322,8 @@ pub struct ToolUrdf {
     pub tcp_t_root: Pose,
     /// The joint that moves the fingers; `None` for a press.
     pub jaw: Option<Jaw>,
+    /// `root "LINK"`: the link of the URDF the tool starts at, where it is not the root.
+    pub root: Option<String>,
 }
 
 impl std::fmt::Debug for ToolUrdf {
@@ -444,8 +446,19 @@ pub struct Robot {
     /// Link pairs the file says never to check (`true`: `allow_collision`) or always to
     /// check (`false`: `check_collision`), overriding the computed matrix.
     pub collisions: Vec<(String, String, bool)>,
+    /// `hand "LINK"`: the URDF's own gripper, left out of the arm, and where it sits.
+    pub hand: Option<Hand>,
     /// The robot's name in its declaration.
     pub span: Span,
+}
+
+/// A robot's own gripper: the link it starts at, fixed below the flange.
+#[derive(Clone, Debug)]
+pub struct Hand {
+    /// The link the gripper starts at.
+    pub link: String,
+    /// Where the URDF puts it on the flange, through fixed joints.
+    pub flange_t_hand: Pose,
 }
 
 /// A fixed body of a cell that neither the arm nor the parts may hit: the table or a

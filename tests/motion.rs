@@ -716,3 +716,107 @@ assembly tower in bench at (400 mm, 0, 0) {{
         assert!(motions.is_some(), "feeder at {degrees} deg: {:?}", checked.diagnostics);
     }
 }
+
+/// The MotionBenchMaker Panda as franka_description ships it: the hand's finger joints
+/// prismatic (0 .. 40 mm each, finger 2 mimicking finger 1), where MotionBenchMaker fixes
+/// them open. Written beside a link to the shared meshes.
+fn panda_with_moving_fingers(dir: &Path, mbm_panda: &Path) -> PathBuf {
+    let mut text = std::fs::read_to_string(mbm_panda.join("panda.urdf")).expect("the Panda");
+    for (n, y) in [("1", "0.065"), ("2", "-0.065")] {
+        let fixed = format!("<joint name=\"panda_finger_joint{n}\" type=\"fixed\">");
+        assert!(text.contains(&fixed), "MotionBenchMaker's finger joint {n} is fixed");
+        text = text.replace(&fixed, &format!("<joint name=\"panda_finger_joint{n}\" type=\"prismatic\">"));
+        let origin = format!("xyz=\"0 {y} 0.0584\"></origin>");
+        assert!(text.contains(&origin), "finger {n} is held open at {y}");
+        text = text.replacen(
+            &origin,
+            "xyz=\"0 0 0.0584\"></origin>\n<limit effort=\"20\" lower=\"0.0\" upper=\"0.04\" velocity=\"0.2\"/>",
+            1,
+        );
+    }
+    #[cfg(unix)]
+    std::os::unix::fs::symlink(mbm_panda.join("meshes"), dir.join("meshes")).expect("link the meshes");
+    let path = dir.join("panda_hand.urdf");
+    std::fs::write(&path, text).expect("write");
+    path
+}
+
+#[test]
+#[cfg(unix)]
+fn the_panda_builds_a_tower_with_its_own_hand_and_the_fingers_close_on_each_brick() {
+    let mbm_panda = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/mbm/panda");
+    if !mbm_panda.exists() {
+        eprintln!("skipped: ../shared/data/mbm is absent");
+        return;
+    }
+    let dir = tempfile::tempdir().expect("temp dir");
+    let urdf = panda_with_moving_fingers(dir.path(), &mbm_panda);
+    // The hand hangs -45 deg about z under link 8 and closes along its y axis; the tool
+    // frame closes along x, so the URDF root sits at -90 deg in the mount frame and the
+    // mount at +45 deg on the flange. The finger tips are 112 mm below the hand's origin.
+    let text = r#"use std::lego::brick_2x4
+robot panda {
+    urdf "panda_hand.urdf"
+    flange "panda_link8"
+    hand "panda_hand"
+    home [0 deg, -45 deg, 0 deg, -135 deg, 0 deg, 90 deg, 45 deg]
+}
+tool franka_hand: parallel_gripper {
+    urdf "panda_hand.urdf" rot -90 deg
+    root "panda_hand"
+    jaw "panda_finger_joint1", opens
+    opening 0 .. 80 mm
+    length 112 mm
+    mount rot 45 deg
+}
+grasp pinch: pinch(y) {
+    tool franka_hand
+    contact 50 %
+    approach -z
+    distance 20 mm
+    clearance 1 mm
+}
+cell bench {
+    robot panda at (0, 0, 0)
+    grasps pinch
+    table box(1 m, 1 m, 20 mm) at (300 mm, 0, -10 mm)
+    feeder at (300 mm, -300 mm, 0)
+}
+assembly tower in bench at (450 mm, 0, 0) {
+    step {
+        a: brick_2x4 at (0, 0, 0)
+        b: brick_2x4 at (0, 0, 9.6 mm)
+        c: brick_2x4 at (0, 0, 19.2 mm) rot 90 deg
+    }
+}
+"#;
+    let (checked, motions) = compile_with_motion(&dir.path().join("panda_own_hand.asm"), text.to_string());
+    let motions = motions.unwrap_or_else(|| panic!("no motion: {:?}", checked.diagnostics));
+    assert_eq!(motions.joint_names.len(), 7, "the arm's joints only: {:?}", motions.joint_names);
+    // An independent look with the whole URDF, fingers and all: at each place, the two
+    // finger frames straddle the brick's grasp point across its 16 mm side, 17.8 mm apart
+    // (the brick and a clearance on each side), and the hand is over that point.
+    let whole = Robot::load(&FsWorld, &urdf, "panda_grasptarget", Span::new(FileId(0), 0, 0)).expect("loads");
+    let link = |name: &str| whole.links.iter().position(|l| l.name == name).expect(name);
+    let (left, right, target) = (link("panda_leftfinger"), link("panda_rightfinger"), link("panda_grasptarget"));
+    let expected =
+        [(0.0048, nalgebra::Vector3::y()), (0.0144, nalgebra::Vector3::y()), (0.024, nalgebra::Vector3::x())];
+    for (action, (z, across)) in motions.actions.iter().zip(expected) {
+        let arm_q = &action.points[action.place_index].positions;
+        let mut q = arm_q.clone();
+        q.push(0.0178 / 2.0);
+        let poses = whole.link_poses(&q);
+        let (l, r) = (poses[left].translation.vector, poses[right].translation.vector);
+        let grasp_point = nalgebra::Vector3::new(0.45, 0.0, z);
+        // The URDF's grasp target is 105 mm below the hand, the finger tips (the TCP) 112.
+        let off = poses[target].translation.vector - grasp_point;
+        assert!(
+            (off - nalgebra::Vector3::new(0.0, 0.0, 0.007)).norm() < 1e-4,
+            "the hand is over the grasp point: {off:?}"
+        );
+        let between = (l + r) / 2.0 - grasp_point;
+        assert!(between.xy().norm() < 1e-4, "the fingers are either side of the grasp point: {between:?}");
+        assert!(((l - r).norm() - 0.0178).abs() < 1e-4, "the fingers are 17.8 mm apart: {}", (l - r).norm());
+        assert!((l - r).normalize().dot(&across).abs() > 0.999, "they close across the brick's short side");
+    }
+}

@@ -3,6 +3,7 @@
 
 use super::eval::{Env, describe};
 use super::{Checker, Prop, placeholder};
+use crate::diag::{Code, Diagnostic};
 use crate::model::*;
 use crate::resolve::ItemRef;
 use crate::syntax::ast::{self, DeclKind, ExprKind};
@@ -103,6 +104,7 @@ impl Checker<'_> {
         if !fixtures_ok {
             return None;
         }
+        self.check_hand_mounts(robot, &grasps, span);
         let id = CellId(self.model.cells.len() as u32);
         self.model.cells.push(Cell {
             name: self.program.qualified_name(item),
@@ -119,6 +121,61 @@ impl Checker<'_> {
         });
         self.cells.insert(item, Some(id));
         Some(id)
+    }
+
+    /// A tool that is the robot's own hand (`root` the robot's `hand`, in the robot's URDF)
+    /// must be mounted where the URDF puts the hand: the arm is planned with the tool's
+    /// mount, and the real hand is where the URDF says.
+    fn check_hand_mounts(&mut self, robot: RobotId, grasps: &[GraspId], cell_span: crate::source::Span) {
+        let robot = self.model.robot(robot);
+        let Some(hand) = &robot.hand else { return };
+        let mut seen = Vec::new();
+        let mut problems = Vec::new();
+        for &g in grasps {
+            let tool_id = self.model.grasp(g).tool;
+            if seen.contains(&tool_id) {
+                continue;
+            }
+            seen.push(tool_id);
+            let tool = self.model.tool(tool_id);
+            let ToolBody::Urdf(urdf) = &tool.body else { continue };
+            if urdf.path != robot.urdf || urdf.root.as_deref() != Some(hand.link.as_str()) {
+                continue;
+            }
+            let tool_flange_t_hand = tool.flange_t_tcp * urdf.tcp_t_root;
+            let off = tool_flange_t_hand.inverse() * hand.flange_t_hand;
+            if off.translation.vector.norm() <= 1e-6 && off.rotation.angle() <= 1e-6 {
+                continue;
+            }
+            // flange_T_mount = flange_T_hand · (mount_T_hand)⁻¹, where mount_T_hand is
+            // the tool's URDF pose: what `mount` must say.
+            let flange_t_mount = tool.flange_t_tcp * Pose::translation(0.0, 0.0, -tool.kind.length());
+            let mount_t_hand = flange_t_mount.inverse() * tool_flange_t_hand;
+            let wanted = hand.flange_t_hand * mount_t_hand.inverse();
+            problems.push(
+                Diagnostic::new(
+                    Code::BadUrdf,
+                    tool.span,
+                    format!(
+                        "tool `{}` is the hand \"{}\" of robot `{}`, mounted {:.1} mm and {:.1} deg from where its URDF puts it",
+                        tool.name,
+                        hand.link,
+                        robot.name,
+                        off.translation.vector.norm() * 1e3,
+                        off.rotation.angle().to_degrees()
+                    ),
+                )
+                .label("its `mount` and `urdf` pose place the hand elsewhere")
+                .with_secondary(cell_span, "on this cell's robot")
+                .help(format!(
+                    "the arm would be planned for a hand that is not there: with this `urdf` pose, write `mount {}`",
+                    crate::pose::pose_text(&wanted)
+                )),
+            );
+        }
+        for d in problems {
+            self.report(d);
+        }
     }
 
     /// The one value of a property that may also carry a pose.

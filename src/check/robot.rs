@@ -55,6 +55,7 @@ impl Checker<'_> {
         // with `root` at that link), not the arm's, and their joints are not planned.
         let mut urdf_robot = urdf_robot;
         let all_links: Vec<String> = urdf_robot.links.iter().map(|l| l.name.clone()).collect();
+        let mut hand_mount = None;
         if let Some(p) = props.one(self, "hand") {
             let name = self
                 .single(&p, "a link name")
@@ -82,7 +83,13 @@ impl Checker<'_> {
                     "the hand hangs from the flange: name a link below it".to_string(),
                 ))
             } else {
-                None
+                match crate::robot::fixed_chain(&urdf_robot, &flange, &hand) {
+                    Ok(flange_t_hand) => {
+                        hand_mount = Some(Hand { link: hand.clone(), flange_t_hand });
+                        None
+                    }
+                    Err(why) => Some((why, "name the link the gripper starts at, bolted below the flange".to_string())),
+                }
             };
             if let Some((message, help)) = problem {
                 self.report(
@@ -196,6 +203,7 @@ impl Checker<'_> {
             joints: joints.iter().map(|j| j.name.clone()).collect(),
             home,
             collisions,
+            hand: hand_mount,
             span,
         });
         self.robot_joints.insert(id, joints);

@@ -245,6 +245,7 @@ impl Checker<'_> {
         let mount_t_root = self.pose(env, urdf.pose, None)?;
         let text = self.require_file(&path, urdf_span, "URDF file")?;
         let mut parsed = self.read_urdf(&path, &text, urdf_span)?;
+        let mut root_link = None;
         if let Some(p) = root {
             let expr = self.single(&p, "a link name")?;
             let link = self.string(expr, "a link name")?.to_string();
@@ -262,6 +263,7 @@ impl Checker<'_> {
                 return None;
             }
             parsed = crate::robot::split_at(&parsed, &link).1;
+            root_link = Some(link);
         }
         let Some(root) = parsed.links.iter().find(|l| parsed.joints.iter().all(|j| j.child.link != l.name)) else {
             self.report(
@@ -319,6 +321,15 @@ impl Checker<'_> {
                     return None;
                 };
                 let variable = robot.variables.iter().position(|v| v.name == name);
+                if joint.joint_type == urdf_rs::JointType::Fixed {
+                    self.report(
+                        Diagnostic::new(Code::BadUrdf, name_expr.span, format!("joint \"{name}\" is fixed: its finger cannot move"))
+                            .label("the jaw must be a prismatic joint")
+                            .with_secondary(urdf_span, "in this file")
+                            .help("use a URDF whose finger joint is prismatic with its travel as `limit` (some benchmark files, MotionBenchMaker's Panda among them, fix the fingers open)"),
+                    );
+                    return None;
+                }
                 let (true, Some(variable)) = (joint.joint_type == urdf_rs::JointType::Prismatic, variable) else {
                     self.report(
                         Diagnostic::new(
@@ -336,7 +347,7 @@ impl Checker<'_> {
             }
         };
         let tcp_t_root = Pose::translation(0.0, 0.0, -length) * mount_t_root;
-        Some(std::sync::Arc::new(ToolUrdf { path, robot, tcp_t_root, jaw }))
+        Some(std::sync::Arc::new(ToolUrdf { path, robot, tcp_t_root, jaw, root: root_link }))
     }
 
     fn press(

@@ -175,7 +175,9 @@ codes! {
          declaration names (a robot's `flange` link, the joints of `home`, a gripper's \
          `jaw`), names a mesh that cannot be found or read, or has a number that cannot be \
          used: a collision size that is not above zero, a joint limit that is not finite or \
-         a `lower` above `upper`, a negative velocity or effort limit.";
+         a `lower` above `upper`, a negative velocity or effort limit. A robot's own hand (`hand`, \
+         and a tool with `root` at it) must hang from the flange by fixed joints and be mounted \
+         where the URDF puts it.";
     ToolKindMismatch = "E0513", Error, "grasp does not fit its tool",
         "A grasp's kind needs another kind of tool: a `pinch` needs a `parallel_gripper`, a \
          `top` grasp a `press` tool or a gripper.";

@@ -8,7 +8,7 @@ use std::ops::Range;
 use nalgebra::Vector3;
 
 use super::lower::{Lowered, PartDef, Target};
-use crate::pose::Pose;
+use crate::pose::{length_text as mm, pose_text as pose};
 use crate::source::Span;
 
 /// Where the text goes: a module others import, or a file compiled on its own.
@@ -53,35 +53,6 @@ fn box_at(min: &Vector3<f64>, max: &Vector3<f64>) -> String {
         mm(centre.y),
         mm(centre.z)
     )
-}
-
-fn mm(v: f64) -> String {
-    let text = format!("{:.6}", v * 1000.0);
-    let text = text.trim_end_matches('0').trim_end_matches('.');
-    let text = if text == "-0" { "0" } else { text };
-    format!("{text} mm")
-}
-
-fn deg(v: f64) -> String {
-    let text = format!("{:.9}", v.to_degrees());
-    let text = text.trim_end_matches('0').trim_end_matches('.');
-    let text = if text == "-0" { "0" } else { text };
-    format!("{text} deg")
-}
-
-fn pose(p: &Pose) -> String {
-    let t = p.translation.vector;
-    let mut out = format!("at ({}, {}, {})", mm(t.x), mm(t.y), mm(t.z));
-    let (roll, pitch, yaw) = p.rotation.euler_angles();
-    let small = |a: f64| a.abs() < 1e-12;
-    if !(small(roll) && small(pitch) && small(yaw)) {
-        if small(roll) && small(pitch) {
-            let _ = write!(out, " rot {}", deg(yaw));
-        } else {
-            let _ = write!(out, " rot ({}, {}, {})", deg(roll), deg(pitch), deg(yaw));
-        }
-    }
-    out
 }
 
 pub fn write(lowered: &Lowered, source_name: &str, mode: &Mode) -> Written {

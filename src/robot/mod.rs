@@ -132,6 +132,40 @@ pub fn split_at(urdf: &urdf_rs::Robot, at: &str) -> (urdf_rs::Robot, urdf_rs::Ro
     (part(false), part(true))
 }
 
+/// `from_T_to` for two links of `urdf` that are one rigid body: each hangs by fixed joints
+/// only from the links they both hang from (a hand bolted below a flange, or beside it on
+/// the wrist). Otherwise why not.
+pub fn fixed_chain(urdf: &urdf_rs::Robot, from: &str, to: &str) -> Result<Pose, String> {
+    // Each link's ancestors, nearest first, with `link_T_ancestor`-wards poses and
+    // whether every joint on the way is fixed. The bound keeps a malformed tree total.
+    let up = |start: &str| {
+        let mut chain = vec![(start.to_string(), Pose::identity(), None::<String>)];
+        let mut link = start.to_string();
+        for _ in 0..urdf.joints.len() {
+            let Some(joint) = urdf.joints.iter().find(|j| j.child.link == link) else { break };
+            let (_, ancestor_t_start, moving) = chain.last().cloned().expect("starts with one");
+            let moving = moving.or_else(|| (joint.joint_type != urdf_rs::JointType::Fixed).then(|| joint.name.clone()));
+            link = joint.parent.link.clone();
+            chain.push((link.clone(), pose_of(&joint.origin) * ancestor_t_start, moving));
+        }
+        chain
+    };
+    let (from_up, to_up) = (up(from), up(to));
+    let common = to_up.iter().find_map(|(link, ancestor_t_to, moving)| {
+        from_up
+            .iter()
+            .find(|(l, ..)| l == link)
+            .map(|(_, ancestor_t_from, m)| (ancestor_t_from, ancestor_t_to, m, moving))
+    });
+    match common {
+        None => Err(format!("\"{to}\" and the flange \"{from}\" are not in one tree")),
+        Some((_, _, Some(joint), _) | (_, _, None, Some(joint))) => {
+            Err(format!("joint \"{joint}\" between the flange \"{from}\" and \"{to}\" moves"))
+        }
+        Some((ancestor_t_from, ancestor_t_to, None, None)) => Ok(ancestor_t_from.inverse() * ancestor_t_to),
+    }
+}
+
 /// The range a continuous joint is sampled in.
 const CONTINUOUS_RANGE: f64 = std::f64::consts::PI;
 
@@ -593,6 +627,33 @@ mod tests {
         Robot::load(&FsWorld, &path, "flange", Span::new(crate::source::FileId(0), 0, 0))
             .map_err(|d| format!("{d:?}"))
             .expect("loads")
+    }
+
+    #[test]
+    fn a_hand_is_found_below_or_beside_the_flange_on_one_rigid_body() {
+        // wrist -(revolute)- ... the flange and the hand both bolted to the wrist, the
+        // hand 10 mm out and turned a quarter; a finger on a prismatic joint below it.
+        let text = r#"<robot name="r"><link name="base"/><link name="wrist"/><link name="flange"/>
+            <link name="hand"/><link name="finger"/>
+            <joint name="turn" type="revolute"><parent link="base"/><child link="wrist"/>
+              <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+            <joint name="to_flange" type="fixed"><parent link="wrist"/><child link="flange"/>
+              <origin xyz="0 0 0.1"/></joint>
+            <joint name="to_hand" type="fixed"><parent link="wrist"/><child link="hand"/>
+              <origin xyz="0 0 0.11" rpy="0 0 1.5707963267948966"/></joint>
+            <joint name="slide" type="prismatic"><parent link="hand"/><child link="finger"/>
+              <axis xyz="1 0 0"/><limit lower="0" upper="0.02" effort="1" velocity="1"/></joint>
+            </robot>"#;
+        let urdf = urdf_rs::read_from_string(text).expect("parses");
+        let flange_t_hand = fixed_chain(&urdf, "flange", "hand").expect("one body");
+        assert!((flange_t_hand.translation.vector - Vector3::new(0.0, 0.0, 0.01)).norm() < 1e-12);
+        assert!((flange_t_hand.rotation.angle() - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+        assert_eq!(fixed_chain(&urdf, "flange", "flange").map(|p| p.translation.vector.norm()), Ok(0.0));
+        assert_eq!(
+            fixed_chain(&urdf, "flange", "finger").unwrap_err(),
+            "joint \"slide\" between the flange \"flange\" and \"finger\" moves"
+        );
+        assert!(fixed_chain(&urdf, "flange", "base").unwrap_err().contains("\"turn\""));
     }
 
     /// A URDF whose base has the collision `shape` and turns the flange through one
