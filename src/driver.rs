@@ -213,6 +213,19 @@ pub fn check_text(world: &dyn World, path: &Path, text: String) -> Checked {
     Checked { program, model, diagnostics: diagnostics.into_sorted() }
 }
 
+/// What `asmc check` reports: the front end's diagnostics and, where the file places one
+/// assembly in a cell, those of geometry, graph and sequencing too (overlaps, floating
+/// parts, grasps that never fit, steps no order builds), without motion. A file that
+/// places none (a library of parts) or several is checked by the front end only.
+pub fn check_through_plan(world: &dyn World, path: &Path, text: String, cancel: &crate::cancel::Cancel) -> Checked {
+    let mut checked = check_text(world, path, text);
+    if checked.has_errors() || select_root(&mut checked, None).is_some() {
+        return checked;
+    }
+    let _ = plan_with(world, &mut checked, &Sequencing { cancel: cancel.clone(), ..Sequencing::default() });
+    checked
+}
+
 /// Chooses the assembly to compile: the one named, or the only one placed in a cell.
 /// Returns the diagnostic to report when there is none to choose.
 pub fn select_root(checked: &mut Checked, name: Option<&str>) -> Option<Diagnostic> {

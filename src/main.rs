@@ -117,10 +117,14 @@ enum SequencerArg {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Parse, resolve and check files; report every problem found.
+    /// Parse, resolve and check files, then (for a file that places one assembly in a
+    /// cell) its geometry and build order, without motion; report every problem found.
     Check {
         #[arg(required = true)]
         files: Vec<PathBuf>,
+        /// Only parse, resolve and check: no geometry or sequencing.
+        #[arg(long)]
+        front_end: bool,
         #[arg(long, value_enum, default_value = "human")]
         message_format: MessageFormat,
     },
@@ -240,7 +244,7 @@ fn main() -> ExitCode {
     }
     let code = match cli.command {
         Command::Import { file, output } => import(&file, output.as_deref()),
-        Command::Check { files, message_format } => check(&files, message_format),
+        Command::Check { files, front_end, message_format } => check(&files, front_end, message_format),
         Command::Fmt { files, check } => fmt(&files, check),
         Command::Compile {
             file,
@@ -308,7 +312,7 @@ fn plural(n: usize) -> &'static str {
     if n == 1 { "" } else { "s" }
 }
 
-fn check(files: &[PathBuf], format: MessageFormat) -> u8 {
+fn check(files: &[PathBuf], front_end: bool, format: MessageFormat) -> u8 {
     let world = world();
     let mut exit = 0;
     let (mut errors, mut warnings) = (0, 0);
@@ -321,7 +325,11 @@ fn check(files: &[PathBuf], format: MessageFormat) -> u8 {
                 continue;
             }
         };
-        let checked = driver::check_text(world, file, text);
+        let checked = if front_end {
+            driver::check_text(world, file, text)
+        } else {
+            driver::check_through_plan(world, file, text, &asmc::cancel::Cancel::new())
+        };
         report(&checked, &[], format);
         errors += checked.diagnostics.iter().filter(|d| d.severity() == Severity::Error).count();
         warnings += checked.diagnostics.iter().filter(|d| d.severity() == Severity::Warning).count();

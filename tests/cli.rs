@@ -27,10 +27,41 @@ fn every_example_checks_cleanly() {
     let files = examples();
     assert!(files.len() >= 4, "tower, wall, pyramid and a non-LEGO example");
     for file in files {
-        let out = asmc(&["check", file.to_str().expect("utf-8 path")]);
+        let path = file.to_str().expect("utf-8 path");
+        let out = asmc(&["check", "--front-end", path]);
         assert_eq!(out.status.code(), Some(0), "{}: {}", file.display(), stderr(&out));
         assert!(out.stderr.is_empty(), "{} has warnings: {}", file.display(), stderr(&out));
+        // Through geometry and sequencing, `check` says what `compile --no-motion` says
+        // (the wall's fence leaves `pinch_y` no room, W0703).
+        let checked = asmc(&["check", "--message-format", "json", path]);
+        assert_eq!(checked.status.code(), Some(0), "{}: {}", file.display(), stderr(&checked));
+        let plan = tempfile::NamedTempFile::new().expect("temp file");
+        let compiled = asmc(&[
+            "compile",
+            "--no-motion",
+            "--message-format",
+            "json",
+            path,
+            "-o",
+            plan.path().to_str().expect("utf-8"),
+        ]);
+        assert_eq!(compiled.status.code(), Some(0), "{}: {}", file.display(), stderr(&compiled));
+        assert_eq!(checked.stdout, compiled.stdout, "{}", file.display());
     }
+}
+
+#[test]
+fn check_reports_geometry_and_sequencing_problems_unless_front_end() {
+    // The tool's palm reaches into the part (geometry drops the grasp) and no other grasp
+    // is left (sequencing: the step cannot be built).
+    let file = "tests/ui/tool_palm_into_part.asm";
+    let out = asmc(&["check", "--message-format", "json", file]);
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("\"W0703\"") && text.contains("\"E0801\""), "{text}");
+    let front = asmc(&["check", "--front-end", "--message-format", "json", file]);
+    assert_eq!(front.status.code(), Some(0), "{}", stderr(&front));
+    assert!(front.stdout.is_empty(), "{}", String::from_utf8_lossy(&front.stdout));
 }
 
 /// The allowed-collision matrix is kept in ASMC_CACHE_DIR between runs, unless
