@@ -4,7 +4,9 @@
 //! short. Each one either gives E0512 diagnostics, each with a help, or loads as a robot
 //! whose forward kinematics is finite everywhere and whose scene checks run; none panics.
 //! The edits that would make urdf-rs read another robot than the file describes (a second
-//! link or joint of one name, a link no joint holds, a zero axis) are always refused.
+//! link or joint of one name, a link no joint holds, a zero axis) are always refused. A
+//! damaged file that still plans gives trajectories that keep the arm the file describes
+//! (posed here by the file's own joint tree) out of a post in the cell.
 
 use std::path::{Path, PathBuf};
 
@@ -290,4 +292,191 @@ fn random_robot_files_load_often_enough_to_test_the_loaded_ones() {
         .expect("runs");
     let loaded = loaded.into_inner();
     assert!(loaded >= 40, "only {loaded} of 200 random robots load");
+}
+
+/// Link poses of a URDF by its own joint tree, computed here from the file (not by asmc's
+/// loader): `world_T_link` for each link with collision boxes, cylinders or spheres, and
+/// those shapes. Joint values by name; mimics follow their joint.
+fn independent_link_shapes(
+    urdf: &urdf_rs::Robot,
+    values: &std::collections::HashMap<&str, f64>,
+) -> Vec<(nalgebra::Isometry3<f64>, parry3d_f64::shape::SharedShape)> {
+    use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+    let origin = |p: &urdf_rs::Pose| {
+        Isometry3::from_parts(
+            Translation3::new(p.xyz[0], p.xyz[1], p.xyz[2]),
+            UnitQuaternion::from_euler_angles(p.rpy[0], p.rpy[1], p.rpy[2]),
+        )
+    };
+    let value = |joint: &urdf_rs::Joint| match &joint.mimic {
+        Some(m) => {
+            values.get(m.joint.as_str()).copied().unwrap_or(0.0) * m.multiplier.unwrap_or(1.0) + m.offset.unwrap_or(0.0)
+        }
+        None => values.get(joint.name.as_str()).copied().unwrap_or(0.0),
+    };
+    let mut out = Vec::new();
+    for link in &urdf.links {
+        let mut pose = Isometry3::identity();
+        let mut name = link.name.as_str();
+        while let Some(joint) = urdf.joints.iter().find(|j| j.child.link == name) {
+            let axis = Vector3::new(joint.axis.xyz[0], joint.axis.xyz[1], joint.axis.xyz[2]).normalize();
+            let motion = match joint.joint_type {
+                urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => {
+                    Isometry3::from_parts(Translation3::identity(), UnitQuaternion::new(axis * value(joint)))
+                }
+                urdf_rs::JointType::Prismatic => {
+                    Isometry3::translation(0.0, 0.0, 0.0) * Translation3::from(axis * value(joint))
+                }
+                _ => Isometry3::identity(),
+            };
+            pose = origin(&joint.origin) * motion * pose;
+            name = &joint.parent.link;
+        }
+        for c in &link.collision {
+            let shape = match &c.geometry {
+                urdf_rs::Geometry::Box { size } => {
+                    parry3d_f64::shape::SharedShape::cuboid(size[0] / 2.0, size[1] / 2.0, size[2] / 2.0)
+                }
+                urdf_rs::Geometry::Cylinder { radius, length } => {
+                    // URDF cylinders stand along z, parry's along y.
+                    let upright = Isometry3::rotation(Vector3::x() * std::f64::consts::FRAC_PI_2);
+                    out.push((
+                        pose * origin(&c.origin) * upright,
+                        parry3d_f64::shape::SharedShape::cylinder(length / 2.0, *radius),
+                    ));
+                    continue;
+                }
+                urdf_rs::Geometry::Sphere { radius } => parry3d_f64::shape::SharedShape::ball(*radius),
+                _ => continue,
+            };
+            out.push((pose * origin(&c.origin), shape));
+        }
+    }
+    out
+}
+
+/// The cell of the tower below: a 40 mm post stands beside the way from the feeder to the
+/// tower, where a wrongly modelled arm would pass through it.
+const POST_CENTRE: [f64; 3] = [0.40, -0.19, 0.15];
+const POST_HALF: [f64; 3] = [0.02, 0.02, 0.15];
+
+fn tower_beside_a_post(urdf: &str) -> String {
+    format!(
+        r#"use std::grasps::{{pinch_x, pinch_y, top}}
+use std::lego::brick_2x4
+robot damaged {{
+    urdf "{urdf}"
+    flange "flange"
+    home [0 deg, 0 deg, 0 deg, 0 deg, 90 deg, 0 deg]
+}}
+cell bench {{
+    robot damaged at (0, 0, 0)
+    grasps pinch_x, pinch_y, top
+    table box(800 mm, 800 mm, 20 mm) at (300 mm, 0, -10 mm)
+    fixture "post", box(40 mm, 40 mm, 300 mm) at (400 mm, -190 mm, 150 mm)
+    feeder at (250 mm, -350 mm, 0)
+}}
+assembly tower in bench at (450 mm, 0, 0) {{
+    step {{
+        a: brick_2x4 at (0, 0, 0)
+        b: brick_2x4 at (0, 0, 9.6 mm)
+    }}
+}}
+"#
+    )
+}
+
+/// The joint names of a plan's trajectories, and their points.
+type JointsAndPoints = (Vec<String>, Vec<Vec<f64>>);
+
+/// Compiles the tower with `urdf_text` as the arm, with motion. `Err` with the codes of
+/// the diagnostics where it is refused; `Ok` with the joint names and every trajectory
+/// point, in order.
+fn plan_tower(urdf_text: &str) -> Result<JointsAndPoints, Vec<String>> {
+    let dir = tempfile::tempdir().expect("temp dir");
+    std::fs::write(dir.path().join("arm.urdf"), urdf_text).expect("write");
+    let path = dir.path().join("tower.asm");
+    let text = tower_beside_a_post("arm.urdf");
+    let options = asmc::driver::CompileOptions { until: asmc::driver::Until::Motion, ..Default::default() };
+    let compiled = asmc::driver::compile(&asmc::source::FsWorld, &path, text, &options, &|_| {});
+    match compiled.motions {
+        Some(motions) => {
+            let points = motions.actions.iter().flat_map(|a| a.points.iter().map(|p| p.positions.clone())).collect();
+            Ok((motions.joint_names, points))
+        }
+        None => Err(compiled.checked.diagnostics.iter().map(|d| d.code.as_str().to_string()).collect()),
+    }
+}
+
+/// The first trajectory configuration (points and 0.01 rad steps between them) where a
+/// link of `urdf`, posed by [`independent_link_shapes`], is inside the post.
+fn first_point_in_the_post(urdf: &urdf_rs::Robot, names: &[String], points: &[Vec<f64>]) -> Option<Vec<f64>> {
+    use nalgebra::Isometry3;
+    let post = parry3d_f64::shape::Cuboid::new(POST_HALF.into());
+    let post_pose = Isometry3::translation(POST_CENTRE[0], POST_CENTRE[1], POST_CENTRE[2]);
+    let hits = |q: &[f64]| {
+        let values = names.iter().map(String::as_str).zip(q.iter().copied()).collect();
+        independent_link_shapes(urdf, &values).iter().any(|(pose, shape)| {
+            parry3d_f64::query::intersection_test(pose, shape.as_ref(), &post_pose, &post).unwrap_or(true)
+        })
+    };
+    for pair in points.windows(2) {
+        let longest = pair[0].iter().zip(&pair[1]).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        let steps = (longest / 0.01).ceil().max(1.0) as usize;
+        for k in 0..=steps {
+            let t = k as f64 / steps as f64;
+            let q: Vec<f64> = pair[0].iter().zip(&pair[1]).map(|(a, b)| a + (b - a) * t).collect();
+            if hits(&q) {
+                return Some(q);
+            }
+        }
+    }
+    None
+}
+
+#[test]
+fn the_undamaged_arm_plans_the_tower_beside_the_post_and_the_recheck_sees_a_wrong_arm() {
+    // The property below is only worth its cases if the undamaged arm plans, and if the
+    // re-check finds a trajectory through the post when the arm it checks is not the one
+    // planned: here the plan's trajectory replayed on the arm with its shoulder turned by
+    // a quarter, so it swings through the post.
+    let text = kr5();
+    let (names, points) = plan_tower(&text).unwrap_or_else(|codes| panic!("the KR5 is refused: {codes:?}"));
+    let urdf = urdf_rs::read_from_string(&text).expect("parses");
+    assert_eq!(first_point_in_the_post(&urdf, &names, &points), None, "the verified plan is clear of the post");
+    let post_direction = POST_CENTRE[1].atan2(POST_CENTRE[0]);
+    let tower_direction = 0.0f64;
+    let turned: Vec<Vec<f64>> = points
+        .iter()
+        .map(|q| {
+            let mut q = q.clone();
+            q[0] += post_direction - tower_direction;
+            q
+        })
+        .collect();
+    assert!(first_point_in_the_post(&urdf, &names, &turned).is_some(), "the re-check finds the post");
+    // And damaged files that still plan are common enough for the property to see them.
+    let planned = (0..20).filter(|n| plan_tower(&apply(&text, &Damage::Number(n * 3, "0")).0).is_ok()).count();
+    assert!(planned >= 5, "only {planned} of 20 files with a number zeroed plan");
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, failure_persistence: None, ..ProptestConfig::default() })]
+
+    /// A damaged robot file that asmc accepts gives a plan that is safe for the robot the
+    /// file describes: every point of every trajectory, re-posed by the file's own joint
+    /// tree computed here, keeps the arm out of the post.
+    #[test]
+    fn a_damaged_robot_is_refused_or_its_plan_is_clear_of_the_cell(damage in damage()) {
+        let (text, must_refuse) = apply(&kr5(), &damage);
+        match plan_tower(&text) {
+            Err(codes) => prop_assert!(!codes.is_empty()),
+            Ok((names, points)) => {
+                prop_assert!(!must_refuse, "{:?} planned", damage);
+                let urdf = urdf_rs::read_from_string(&text).expect("asmc read it");
+                let hit = first_point_in_the_post(&urdf, &names, &points);
+                prop_assert!(hit.is_none(), "{:?}: the arm is in the post at {:?}", damage, hit);
+            }
+        }
+    }
 }
