@@ -98,7 +98,11 @@ impl Obstruction {
                 text
             }
             Obstruction::GraspHitsIfFirst { grasp: g, parts } => {
-                format!("grasp {} hits {} if placed first", grasp(*g), names(parts, ", "))
+                let first = match parts.as_slice() {
+                    [one] => format!("if {} goes in first", name(*one)),
+                    _ => "if they go in first".to_string(),
+                };
+                format!("grasp {} hits {} {first}", grasp(*g), names(parts, ", "))
             }
             Obstruction::MustFollow { parts } => format!("must come after {}", names(parts, ", ")),
             Obstruction::RestsOn { parts } => format!("rests on {}", names(parts, " or ")),
@@ -432,7 +436,7 @@ assembly wall in workbench at (450 mm, 0, 0) {
         let b = vec![Obstruction::MustFollow { parts: vec![1] }, Obstruction::RestsOn { parts: vec![0, 1] }];
         let d = proved(vec![(1, a), (2, b)]).to_diagnostic(&model);
         assert_eq!(d.message, "step 2 \"bricks\" of `wall` cannot be built: no order places `a`, `b`");
-        assert_eq!(d.primary.message, "grasp `pinch_y` hits `b` if placed first");
+        assert_eq!(d.primary.message, "grasp `pinch_y` hits `b` if `b` goes in first");
         assert_eq!(d.secondary.len(), 1, "no part outside the set stands in the way");
         assert_eq!(d.secondary[0].message, "must come after `a`; rests on `base` or `a`");
         assert!(d.help.as_deref().is_some_and(|h| h.starts_with("add a grasp")), "{:?}", d.help);
