@@ -7,7 +7,7 @@ use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_m
 use nalgebra::{Point3, Vector3};
 
 use asmc::geometry::connect::{Placed, joins};
-use asmc::model::ConnectorKind;
+use asmc::model::{ConnectorKind, ConnectorSource};
 
 const PITCH: f64 = 0.008;
 const HEIGHT: f64 = 0.0096;
@@ -28,12 +28,14 @@ fn bricks(count: usize) -> Vec<Placed> {
                 kind: ConnectorKind::Stud,
                 origin: Point3::new(x, y, (level + 1.0) * HEIGHT),
                 axis: Vector3::z(),
+                source: ConnectorSource::Shadow,
             });
             out.push(Placed {
                 instance: part,
                 kind: ConnectorKind::Socket,
                 origin: Point3::new(x, y, level * HEIGHT),
                 axis: -Vector3::z(),
+                source: ConnectorSource::Shadow,
             });
         }
     }

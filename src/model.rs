@@ -178,6 +178,33 @@ pub struct Connector {
     /// opening), +z the way the part moves to join: towards a male's tip, out of a female's
     /// opening. Two connectors mate where their origins meet and their +z are opposite.
     pub pose: Pose,
+    /// Where the connector came from.
+    pub source: ConnectorSource,
+}
+
+/// Where a part's connector came from: written in the part (`connector stud`), read from
+/// LDCad's Shadow Library (`connector stud, shadow`), or inferred from the LDraw
+/// primitives the part uses (`connector stud, inferred`).
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum ConnectorSource {
+    /// Written in the part.
+    #[default]
+    Declared,
+    /// An `!LDCAD SNAP_*` line of the Shadow Library.
+    Shadow,
+    /// Guessed from the LDraw primitives the part uses.
+    Inferred,
+}
+
+impl ConnectorSource {
+    /// Its name in the language and in the plan's stats.
+    pub fn name(self) -> &'static str {
+        match self {
+            ConnectorSource::Declared => "declared",
+            ConnectorSource::Shadow => "shadow",
+            ConnectorSource::Inferred => "inferred",
+        }
+    }
 }
 
 /// The kinds of connector (`connector stud`, ...), each male or female.

@@ -543,3 +543,43 @@ fn the_plan_says_what_holds_each_part_and_the_verifier_checks_it() {
         plan_doc::verify_doc(&checked.model, geometry, &doc).into_iter().map(|d| d.message).collect();
     assert_eq!(messages, ["the plan says `brick_1x2_1` joins `plate_2x3_1`, and it does not"], "{messages:?}");
 }
+
+#[test]
+fn the_plan_counts_connections_by_where_their_connectors_came_from() {
+    // Two round 1x1 bricks (3062b) stacked, a 1x1 brick (3005, which is std::lego's
+    // brick_1x1) on top. With the Shadow Library the round bricks' connectors are its;
+    // without it they are read off the primitives. The 1x1 brick's are declared in std.
+    let Some(shared) = shared() else { return };
+    let ldr = "0 STEP\n1 4 0 0 0 1 0 0 0 1 0 0 0 1 3062b.dat\n0 STEP\n1 4 0 -24 0 1 0 0 0 1 0 0 0 1 3062b.dat\n\
+               0 STEP\n1 4 0 -48 0 1 0 0 0 1 0 0 0 1 3005.dat\n";
+    let counts = |shadow: bool| {
+        let world = Configured { shadow: shadow.then(|| shared.join("ldraw-shadow")), ..world(&shared) };
+        let mut checked = driver::check_text(&world, Path::new("stack.ldr"), ldr.to_string());
+        assert!(driver::select_root(&mut checked, None).is_none());
+        let planned = driver::plan(&world, &mut checked, Some(exact())).expect("plans");
+        let doc = asmc::emit::plan_doc::plan_doc(
+            &checked.model,
+            &planned.analyzed.geometry,
+            &planned.sequence,
+            &checked.program.sources,
+            "stack.ldr",
+        );
+        let c = doc.stats.expect("stats").connections;
+        (c.declared, c.shadow > 0, c.inferred > 0, c.mixed)
+    };
+    assert_eq!(counts(true), (0, true, false, 1), "round on round from the shadow library, round to std mixed");
+    assert_eq!(counts(false), (0, false, true, 1), "round on round inferred");
+    // An imported file keeps the sources in its text.
+    let dir = tempfile::tempdir().expect("temp dir");
+    std::fs::write(dir.path().join("stack.ldr"), ldr).expect("write");
+    let out = Command::new(env!("CARGO_BIN_EXE_asmc"))
+        .args(["--ldraw-library", shared.join("ldraw-parts").to_str().expect("utf-8")])
+        .args(["--ldraw-shadow", shared.join("ldraw-shadow").to_str().expect("utf-8")])
+        .args(["import", "stack.ldr", "-o", "stack.asm"])
+        .current_dir(dir.path())
+        .output()
+        .expect("runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = std::fs::read_to_string(dir.path().join("stack.asm")).expect("written");
+    assert!(text.contains("connector stud, shadow at"), "{text}");
+}

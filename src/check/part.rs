@@ -285,7 +285,47 @@ impl Checker<'_> {
             *ok = false;
             return;
         };
-        into.extend(offsets.into_iter().map(|offset| Connector { kind, pose: pose * offset }));
+        let source = match &prop.values[1..] {
+            [] => ConnectorSource::Declared,
+            [source] => match self.connector_source(source) {
+                Some(s) => s,
+                None => {
+                    *ok = false;
+                    return;
+                }
+            },
+            [_, extra, ..] => {
+                self.type_error::<()>(extra, "at most a kind and where it came from", "a third value");
+                *ok = false;
+                return;
+            }
+        };
+        into.extend(offsets.into_iter().map(|offset| Connector { kind, pose: pose * offset, source }));
+    }
+
+    /// `shadow` or `inferred` after a connector's kind (an LDraw import says where each
+    /// connector came from); `declared` is the default.
+    fn connector_source(&mut self, expr: &ast::Expr) -> Option<ConnectorSource> {
+        let sources = [ConnectorSource::Declared, ConnectorSource::Shadow, ConnectorSource::Inferred];
+        if let ExprKind::Path(p) = &expr.kind
+            && let Some(source) = sources.into_iter().find(|s| p.is_single() && p.segments[0].name == s.name())
+        {
+            return Some(source);
+        }
+        let help = match &expr.kind {
+            ExprKind::Path(p) => crate::diag::closest(&p.to_text(), sources.iter().map(|s| s.name())),
+            _ => None,
+        };
+        let help = match help {
+            Some(name) => format!("did you mean `{name}`?"),
+            None => "`shadow`: LDCad's Shadow Library; `inferred`: the LDraw primitives; or leave it out".to_string(),
+        };
+        self.report(
+            Diagnostic::new(Code::TypeMismatch, expr.span, "a connector comes from `declared`, `shadow` or `inferred`")
+                .label(describe(expr))
+                .help(help),
+        );
+        None
     }
 
     fn connector_kind(&mut self, expr: &ast::Expr) -> Option<ConnectorKind> {

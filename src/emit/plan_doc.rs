@@ -7,7 +7,7 @@ use std::fmt::Write;
 use super::model_json::PoseDoc;
 use crate::diag::{Code, Diagnostic};
 use crate::geometry::{Geometry, Orientation};
-use crate::model::{AssemblyId, InstanceKind, Model};
+use crate::model::{AssemblyId, ConnectorSource, InstanceKind, Model};
 use crate::sequence::Sequence;
 use crate::source::{SourceMap, Span};
 use crate::verify::PlanInput;
@@ -229,6 +229,41 @@ pub struct StatsDoc {
     /// Placements held by contact alone (`held_by` has only `contact`).
     #[serde(default)]
     pub held_by_contact: usize,
+    /// The connections between parts (a stud in a socket, a pin or an axle in a hole),
+    /// each once, by where their connectors came from.
+    #[serde(default)]
+    pub connections: ConnectionsDoc,
+}
+
+/// Connections counted by the source of their two connectors: both declared in `.asm`,
+/// both from the Shadow Library, both inferred from LDraw primitives, or one and another.
+#[derive(Serialize, Deserialize, Default, Debug, PartialEq, Eq)]
+pub struct ConnectionsDoc {
+    pub declared: usize,
+    pub shadow: usize,
+    pub inferred: usize,
+    pub mixed: usize,
+}
+
+impl ConnectionsDoc {
+    /// Every connection of each assembly of `geometry` (its first view: the others are the
+    /// same parts turned), counted from its male side.
+    pub fn count(geometry: &Geometry) -> ConnectionsDoc {
+        let mut out = ConnectionsDoc::default();
+        let mut seen = std::collections::HashSet::new();
+        for assembly in geometry.assemblies.iter().filter(|a| seen.insert(a.assembly)) {
+            for join in assembly.parts.iter().flat_map(|p| &p.joins).filter(|j| j.kind.is_male()) {
+                let slot = match join.sources {
+                    [a, b] if a != b => &mut out.mixed,
+                    [ConnectorSource::Declared, _] => &mut out.declared,
+                    [ConnectorSource::Shadow, _] => &mut out.shadow,
+                    [ConnectorSource::Inferred, _] => &mut out.inferred,
+                };
+                *slot += 1;
+            }
+        }
+        out
+    }
 }
 
 fn round(v: f64) -> f64 {
@@ -256,6 +291,7 @@ pub fn plan_doc(model: &Model, geometry: &Geometry, sequence: &Sequence, sources
             nodes: sequence.nodes,
             travel: round(sequence.travel),
             held_by_contact: actions.iter().filter(|a| a.held_by.as_ref().is_some_and(HeldByDoc::contact_only)).count(),
+            connections: ConnectionsDoc::count(geometry),
         }),
         actions,
         crossings,

@@ -4,7 +4,7 @@
 
 use nalgebra::{Point3, Vector3};
 
-use crate::model::{Connector, ConnectorKind, Pose};
+use crate::model::{Connector, ConnectorKind, ConnectorSource, Pose};
 
 /// How far apart two mating points may lie, metres: LDraw positions are often rounded to
 /// a tenth of an LDU (0.04 mm), rounded rotations move a connector a little more, and
@@ -26,6 +26,8 @@ pub struct Join {
     pub other_kind: ConnectorKind,
     /// The way this part moves to make the connection, in the assembly frame (unit).
     pub direction: Vector3<f64>,
+    /// Where this part's connector came from, and the other's.
+    pub sources: [ConnectorSource; 2],
 }
 
 /// How close to straight down a joint must go for the tool, which comes from above, to
@@ -78,6 +80,8 @@ pub struct Placed {
     pub origin: Point3<f64>,
     /// +z of the connector: the way its part moves to join.
     pub axis: Vector3<f64>,
+    /// Where the connector came from (for the plan's stats).
+    pub source: ConnectorSource,
 }
 
 impl Placed {
@@ -88,6 +92,7 @@ impl Placed {
             kind: connector.kind,
             origin: Point3::from(pose.translation.vector),
             axis: pose.rotation * Vector3::z(),
+            source: connector.source,
         }
     }
 }
@@ -148,12 +153,14 @@ pub fn joins(count: usize, connectors: &[Placed]) -> Vec<Vec<Join>> {
                         kind: male.kind,
                         other_kind: female.kind,
                         direction: male.axis,
+                        sources: [male.source, female.source],
                     });
                     out[female.instance].push(Join {
                         other: male.instance,
                         kind: female.kind,
                         other_kind: male.kind,
                         direction: female.axis,
+                        sources: [female.source, male.source],
                     });
                 }
             }
@@ -190,7 +197,13 @@ mod tests {
     use super::*;
 
     fn at(instance: usize, kind: ConnectorKind, origin: [f64; 3], axis: [f64; 3]) -> Placed {
-        Placed { instance, kind, origin: Point3::from(origin), axis: Vector3::from(axis).normalize() }
+        Placed {
+            instance,
+            kind,
+            origin: Point3::from(origin),
+            axis: Vector3::from(axis).normalize(),
+            source: ConnectorSource::Declared,
+        }
     }
 
     #[test]

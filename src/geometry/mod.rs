@@ -288,8 +288,7 @@ impl Builder<'_> {
         let mut connectors = Vec::new();
         for instance in &self.model.assembly(id).instances {
             let inner = self.instance_local(&instance.kind);
-            connectors
-                .extend(inner.connectors.iter().map(|c| Connector { kind: c.kind, pose: instance.pose * c.pose }));
+            connectors.extend(inner.connectors.iter().map(|c| Connector { pose: instance.pose * c.pose, ..*c }));
             let b = transformed_bounds(&inner.bounds, &instance.pose);
             bounds.min = bounds.min.inf(&b.min);
             bounds.max = bounds.max.sup(&b.max);

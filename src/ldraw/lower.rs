@@ -80,7 +80,15 @@ fn joints_of(connector: &super::connectors::Connector, to_part: &Matrix3<f64>) -
     let (start, end) = (connector.start(), connector.end());
     let put = |kind: &'static str, origin: Vector3<f64>, way: Vector3<f64>| {
         let way = to_part * way;
-        (way.norm() > 1e-9).then(|| PartConnector { kind, origin: to_part * origin * LDU, axis: way.normalize() })
+        (way.norm() > 1e-9).then(|| PartConnector {
+            kind,
+            origin: to_part * origin * LDU,
+            axis: way.normalize(),
+            source: match connector.origin {
+                super::connectors::Origin::Shadow => "shadow",
+                super::connectors::Origin::Inferred => "inferred",
+            },
+        })
     };
     let male_kind = |axle: bool, length: f64| {
         if axle {
@@ -148,6 +156,8 @@ pub struct PartConnector {
     pub origin: Vector3<f64>,
     /// Unit: the way the part moves to make the joint.
     pub axis: Vector3<f64>,
+    /// Where it came from, as the language says it: `shadow` or `inferred`.
+    pub source: &'static str,
 }
 
 impl PartDef {

@@ -102,7 +102,7 @@ pub fn write(lowered: &Lowered, source_name: &str, mode: &Mode) -> Written {
             let _ = writeln!(text, "    shape {}", box_at(min, max));
         }
         for c in connectors {
-            let _ = writeln!(text, "    connector {} {}", c.kind, connector_pose(&c.origin, &c.axis));
+            let _ = writeln!(text, "    connector {}, {} {}", c.kind, c.source, connector_pose(&c.origin, &c.axis));
         }
         let _ = writeln!(text, "    ldraw \"{number}\"");
         text.push_str("}\n");
