@@ -512,6 +512,19 @@ fn the_verifier_rejects_a_subassembly_turned_the_wrong_way() {
         ["`chassis_1` is turned on its side (+x up) before it is placed, but it goes in upside down"],
         "{messages:?}"
     );
+    // Nor may the plan leave the turn out: the gripper would have to turn the chassis over.
+    let unturned = as_planned(&|a, name| {
+        if name == "chassis_1" {
+            a.picked = None;
+        }
+    });
+    let messages: Vec<String> =
+        asmc::verify::verify(&checked.model, geometry, &unturned).into_iter().map(|d| d.message).collect();
+    assert_eq!(
+        messages,
+        ["`chassis_1` is left upright by its build, but goes in upside down, and the plan does not turn it"],
+        "{messages:?}"
+    );
 }
 
 #[test]

@@ -53,6 +53,12 @@ pub struct PlanInput {
 
 pub fn verify(model: &Model, geometry: &Geometry, plan: &PlanInput) -> Vec<Diagnostic> {
     let mut out = Vec::new();
+    // How each built copy of an assembly is left on its fixture: the orientation of its
+    // last placement (upright when it has none).
+    let mut ends: std::collections::HashMap<AssemblyId, Vec<Orientation>> = std::collections::HashMap::new();
+    for (id, actions) in &plan.assemblies {
+        ends.entry(*id).or_default().push(actions.last().map_or(Orientation::ZUp, |a| a.orientation));
+    }
     for geo in &geometry.assemblies {
         let assembly = model.assembly(geo.assembly);
         let copies: Vec<&Vec<PlannedAction>> =
@@ -72,7 +78,8 @@ pub fn verify(model: &Model, geometry: &Geometry, plan: &PlanInput) -> Vec<Diagn
         for actions in copies {
             let listed: Vec<usize> =
                 plan.crossings.iter().filter(|(a, _)| *a == geo.assembly).map(|(_, i)| *i).collect();
-            verify_assembly(model, geometry, geo.assembly, actions, plan.relax_steps.then_some(&listed), &mut out);
+            let how = Copy { actions, crossings: plan.relax_steps.then_some(&listed), ends: &ends };
+            verify_assembly(model, geometry, geo.assembly, &how, &mut out);
         }
     }
     out
@@ -112,14 +119,18 @@ fn grown(bounds: &crate::model::Aabb) -> crate::model::Aabb {
     crate::model::Aabb { min: bounds.min - margin, max: bounds.max + margin }
 }
 
-fn verify_assembly(
-    model: &Model,
-    geometry: &Geometry,
-    id: AssemblyId,
-    actions: &[PlannedAction],
-    crossings: Option<&Vec<usize>>,
-    out: &mut Vec<Diagnostic>,
-) {
+/// One built copy of an assembly as the plan has it, with what the verifier needs of the
+/// rest of the plan.
+struct Copy<'a> {
+    actions: &'a [PlannedAction],
+    /// The parts listed as crossing steps, where the plan relaxes them.
+    crossings: Option<&'a Vec<usize>>,
+    /// How the built copies of each assembly are left on their fixture.
+    ends: &'a std::collections::HashMap<AssemblyId, Vec<Orientation>>,
+}
+
+fn verify_assembly(model: &Model, geometry: &Geometry, id: AssemblyId, copy: &Copy, out: &mut Vec<Diagnostic>) {
+    let Copy { actions, crossings, ends } = *copy;
     let assembly = model.assembly(id);
     let n = assembly.instances.len();
     let mut placed = vec![false; n];
@@ -217,6 +228,25 @@ fn verify_assembly(
                     ),
                     "turned over first",
                     "declare `turnover at (x, y, z)` in the cell, or build it the way it goes in",
+                ));
+            }
+        }
+        // A subassembly not turned before it is placed goes in as its build left it: the
+        // gripper, coming from above, holds it as it sits and cannot turn it over. (One
+        // that goes in at a slant is held with the tool tilted; motion decides that.)
+        let goes_in = Orientation::of_placement(&(geo.turn * instance.pose));
+        if let (None, crate::model::InstanceKind::Subassembly(sub), Some(goes_in)) = (picked, &instance.kind, goes_in) {
+            let sits = ends.get(sub).into_iter().flatten().find(|end| **end != goes_in);
+            if let Some(sits) = sits {
+                out.push(violation(
+                    format!(
+                        "`{}` is left {} by its build, but goes in {}, and the plan does not turn it",
+                        instance.name,
+                        sits.words(),
+                        goes_in.words()
+                    ),
+                    "placed another way up than it was built",
+                    "turn it over at the station first (`turnover at (x, y, z)` in the cell), or build it the way it goes in",
                 ));
             }
         }
