@@ -235,6 +235,12 @@ codes! {
     LdrawEmpty = "E0905", Error, "LDraw model places no parts",
         "The LDraw file's main model contains no part, directly or through its submodels, so \
          there is nothing to build.";
+    LdrawNotAPart = "W0906", Warning, "LDraw line places no real part",
+        "A type-1 line places a file of the parts library that is no part a robot could pick \
+         up: a helper (`light.dat`, a light source for renderers; `!CATEGORY Helper`) or a \
+         primitive (`stud.dat` and the like, pieces of parts' geometry, which some models place \
+         on their own for the look). It is left out of the build; the rest of the model is \
+         planned without it.";
 
     Unreachable = "E0803", Error, "the arm cannot reach a part",
         "No collision-free configuration of the cell's robot puts the tool where the action \

@@ -82,6 +82,8 @@ pub struct PartShape {
     /// The number the part was moved to, when the file is a `~Moved To` alias.
     pub moved_to: Option<String>,
     pub title: Option<String>,
+    /// Why the file is no part to place, if it is not (see [`super::read::LdrawFile::not_a_part`]).
+    pub not_a_part: Option<&'static str>,
     /// The vertices of the body's convex hull, always kept: a sub-file placed at an angle
     /// that is not a multiple of 90° (the eighth-circle primitives of round parts) maps
     /// its points, not the corners of its box, so extents stay exact.
@@ -253,6 +255,7 @@ impl Library {
             studs: Extent::EMPTY,
             moved_to: file.moved_to.clone(),
             title: file.title.clone(),
+            not_a_part: file.not_a_part,
             extreme: Vec::new(),
             faces: Rc::from(Vec::new()),
         };

@@ -396,6 +396,7 @@ pub fn lower(files: &[LdrawFile], library: &mut Library, diagnostics: &mut Vec<D
         models: HashMap::new(),
         part_index: HashMap::new(),
         missing: HashMap::new(),
+        not_parts: HashMap::new(),
         out: Lowered::default(),
         assembly_of: HashMap::new(),
         names: HashSet::new(),
@@ -412,6 +413,7 @@ pub fn lower(files: &[LdrawFile], library: &mut Library, diagnostics: &mut Vec<D
     let mut stack = Vec::new();
     let main = lowering.model(0, false, &mut stack);
     lowering.report_missing();
+    lowering.report_not_parts();
     if main.is_none() && !files.is_empty() {
         let span = files[0].span;
         lowering.diagnostics.push(
@@ -421,6 +423,13 @@ pub fn lower(files: &[LdrawFile], library: &mut Library, diagnostics: &mut Vec<D
         );
     }
     lowering.out
+}
+
+/// A library file placed that is no part: its title, what it is, the lines placing it.
+struct NotAPart {
+    name: String,
+    why: &'static str,
+    lines: Vec<Span>,
 }
 
 /// A lowered model file: its assembly, its extent in the assembly frame, and how that
@@ -443,6 +452,9 @@ struct Lowering<'a> {
     part_index: HashMap<(String, [i64; 9]), usize>,
     /// Parts not found: key to the lines that use them.
     missing: HashMap<String, Vec<Span>>,
+    /// Library files placed that are no parts (helpers, primitives): key to what the
+    /// library says it is, and the lines that place it.
+    not_parts: HashMap<String, NotAPart>,
     out: Lowered,
     /// Lowered files, by index and whether mirrored: their assembly and its extent (metres,
     /// in the assembly frame).
@@ -637,6 +649,15 @@ impl Lowering<'_> {
             self.note_missing(r);
             return None;
         };
+        if let Some(why) = shape.not_a_part {
+            let name = shape.title.as_deref().map_or(number.clone(), |t| t.trim_start_matches('~').to_string());
+            self.not_parts
+                .entry(r.key.clone())
+                .or_insert_with(|| NotAPart { name, why, lines: Vec::new() })
+                .lines
+                .push(r.span);
+            return None;
+        }
         let c = axes();
         let mut body = shape.body;
         if body.is_empty() {
@@ -698,6 +719,31 @@ impl Lowering<'_> {
     fn note_missing(&mut self, r: &Reference) {
         if self.reported.insert((Code::LdrawUnknownPart, r.span)) {
             self.missing.entry(r.key.clone()).or_default().push(r.span);
+        }
+    }
+
+    /// One W0906 per library file placed that is no part, at its first line.
+    fn report_not_parts(&mut self) {
+        let mut not_parts: Vec<(String, NotAPart)> = self.not_parts.drain().collect();
+        not_parts.sort_by_key(|(_, n)| n.lines[0].start);
+        for (key, NotAPart { name, why, lines: spans }) in not_parts {
+            let count = spans.len();
+            let mut diag = Diagnostic::new(
+                Code::LdrawNotAPart,
+                spans[0],
+                format!(
+                    "`{key}` ({name}) is {why}, not a part: {count} line{} left out",
+                    if count == 1 { "" } else { "s" }
+                ),
+            )
+            .label("left out of the build");
+            for &other in spans.iter().skip(1).take(3) {
+                diag = diag.with_secondary(other, "and here");
+            }
+            let more = if count > 4 { format!(" ({} more lines not shown)", count - 4) } else { String::new() };
+            self.diagnostics.push(diag.help(format!(
+                "nothing a robot places: the model is planned without it{more}; remove the lines to silence this"
+            )));
         }
     }
 

@@ -21,6 +21,10 @@ pub struct LdrawFile {
     /// `0 !LDRAW_ORG Part ...` (or a subpart, primitive, unofficial part): an embedded
     /// part, not a submodel.
     pub is_part: bool,
+    /// What the library says the file is when it is no part a robot could place: a helper
+    /// (`0 !CATEGORY Helper`, the light source `light.dat`) or a primitive (`0 !LDRAW_ORG
+    /// Primitive`, a piece of parts' geometry such as `stud.dat`).
+    pub not_a_part: Option<&'static str>,
     pub lines: Vec<Line>,
     /// The `0 FILE` line, or the first line.
     pub span: Span,
@@ -62,6 +66,7 @@ pub fn read(file: FileId, name: &str, text: &str, diagnostics: &mut Vec<Diagnost
         title: None,
         moved_to: None,
         is_part: false,
+        not_a_part: None,
         lines: Vec::new(),
         span: Span::new(file, 0, 0),
     };
@@ -96,6 +101,7 @@ pub fn read(file: FileId, name: &str, text: &str, diagnostics: &mut Vec<Diagnost
                         title: None,
                         moved_to: None,
                         is_part: false,
+                        not_a_part: None,
                         lines: Vec::new(),
                         span,
                     };
@@ -115,6 +121,12 @@ pub fn read(file: FileId, name: &str, text: &str, diagnostics: &mut Vec<Diagnost
                 "!LDRAW_ORG" => {
                     let org = words.next().unwrap_or("").to_ascii_lowercase();
                     current.is_part = !org.contains("model") && (org.contains("part") || org.contains("primitive"));
+                    if org.contains("primitive") {
+                        current.not_a_part = Some("a primitive, a piece of parts' geometry");
+                    }
+                }
+                "!CATEGORY" if words.next().is_some_and(|w| w.eq_ignore_ascii_case("helper")) => {
+                    current.not_a_part = Some("a helper for renderers and editors");
                 }
                 _ if first_line && !in_data => {
                     let description = rest_after(line, 1);
