@@ -476,9 +476,11 @@ fn compile(file: &Path, output: Option<&Path>, options: &CompileOptions, format:
         1 => ", 1 turnover".to_string(),
         n => format!(", {n} turnovers"),
     };
+    let placements = doc.actions.len() - doc.actions.iter().filter(|a| a.is_turnover()).count();
     err_line!(
-        "planned {} actions{turnovers}, {fallbacks} fallback grasps ({}, {}) in {:.3} s",
-        doc.actions.len() - doc.actions.iter().filter(|a| a.is_turnover()).count(),
+        "planned {placements} action{}{turnovers}, {fallbacks} fallback grasp{} ({}, {}) in {:.3} s",
+        plural(placements),
+        plural(fallbacks),
         stats.sequencer,
         if stats.optimal {
             "proved optimal"

@@ -401,3 +401,22 @@ fn the_objective_order_decides_between_fallbacks_and_cost() {
     assert_eq!(grasps[0], ["dear_pinch", "dear_pinch"]);
     assert_eq!(grasps[1], ["cheap_press", "cheap_press"]);
 }
+
+#[test]
+fn the_summary_line_counts_in_words_that_agree() {
+    // One brick, pressed in from the top (the only grasp, a fallback): "1 action, 1
+    // fallback grasp", not "1 actions, 1 fallback grasps".
+    let dir = tempfile::tempdir().expect("temp dir");
+    let file = dir.path().join("one.asm");
+    std::fs::write(
+        &file,
+        "use std::lego::brick_2x4\nuse std::grasps::top\nuse std::robots::kr5_sixx\n\
+         cell bench {\n    robot kr5_sixx at (0, 0, 0)\n    grasps top\n    feeder at (250 mm, -300 mm, 0)\n}\n\
+         assembly one in bench at (420 mm, 0, 0) {\n    step {\n        a: brick_2x4 at (0, 0, 0)\n    }\n}\n",
+    )
+    .expect("write");
+    let plan = dir.path().join("one.json");
+    let out = asmc(&["compile", "--no-motion", file.to_str().expect("utf-8"), "-o", plan.to_str().expect("utf-8")]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(stderr(&out).contains("planned 1 action, 1 fallback grasp ("), "{}", stderr(&out));
+}
