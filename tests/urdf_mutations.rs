@@ -325,7 +325,7 @@ fn independent_link_shapes(
                     Isometry3::from_parts(Translation3::identity(), UnitQuaternion::new(axis * value(joint)))
                 }
                 urdf_rs::JointType::Prismatic => {
-                    Isometry3::translation(0.0, 0.0, 0.0) * Translation3::from(axis * value(joint))
+                    Isometry3::from_parts(Translation3::from(axis * value(joint)), UnitQuaternion::identity())
                 }
                 _ => Isometry3::identity(),
             };
@@ -444,13 +444,14 @@ fn the_undamaged_arm_plans_the_tower_beside_the_post_and_the_recheck_sees_a_wron
     let (names, points) = plan_tower(&text).unwrap_or_else(|codes| panic!("the KR5 is refused: {codes:?}"));
     let urdf = urdf_rs::read_from_string(&text).expect("parses");
     assert_eq!(first_point_in_the_post(&urdf, &names, &points), None, "the verified plan is clear of the post");
-    let post_direction = POST_CENTRE[1].atan2(POST_CENTRE[0]);
-    let tower_direction = 0.0f64;
+    // The tower stands on the x axis: turning the shoulder by the post's bearing swings
+    // the arm from the tower towards the post.
+    let post_bearing = POST_CENTRE[1].atan2(POST_CENTRE[0]);
     let turned: Vec<Vec<f64>> = points
         .iter()
         .map(|q| {
             let mut q = q.clone();
-            q[0] += post_direction - tower_direction;
+            q[0] += post_bearing;
             q
         })
         .collect();
