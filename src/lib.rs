@@ -21,6 +21,7 @@ pub mod ldraw;
 pub mod mesh;
 pub mod model;
 pub mod motion;
+pub mod moveit;
 pub mod pose;
 pub mod resolve;
 pub mod robot;

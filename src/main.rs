@@ -205,6 +205,39 @@ enum Command {
     },
     /// Explain a diagnostic code, e.g. `asmc explain E0301`.
     Explain { code: String },
+    /// Benchmark the motion planner on MoveIt planning problems (MotionBenchMaker's
+    /// `sceneNNNN.yaml` + `requestNNNN.yaml` pairs): per scene family, how many it solves and
+    /// how fast. Every path is re-checked every 0.01 rad.
+    BenchMotion {
+        /// The robot (a spherized robot for the standard benchmark).
+        robot: PathBuf,
+        /// Folders of problems, `.tar.bz2` archives of them, or scene files.
+        #[arg(required = true)]
+        problems: Vec<PathBuf>,
+        /// The robot's SRDF: its `disable_collisions` pairs are never checked.
+        #[arg(long)]
+        srdf: Option<PathBuf>,
+        /// Milliseconds each problem may take.
+        #[arg(long, default_value_t = 1000)]
+        timeout_ms: u64,
+        /// The most RRT iterations each problem may take (default: no bound but the time).
+        #[arg(long)]
+        iterations: Option<u64>,
+        /// The longest RRT extension, as a fraction of the joint space's extent.
+        #[arg(long, default_value_t = 0.2)]
+        range: f64,
+        /// Edges are checked every this fraction of the extent while planning.
+        #[arg(long, default_value_t = 0.01)]
+        resolution: f64,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Only the first N problems of each family.
+        #[arg(long)]
+        limit: Option<usize>,
+        /// Write every problem's outcome as JSON here.
+        #[arg(long)]
+        json: Option<PathBuf>,
+    },
 }
 
 /// A write past the file-size limit (`ulimit -f`) fails with an error instead of
@@ -270,6 +303,29 @@ fn main() -> ExitCode {
             render(&file, plan.as_deref(), output.as_deref(), assembly.as_deref())
         }
         Command::Explain { code } => explain(&code),
+        Command::BenchMotion {
+            robot,
+            problems,
+            srdf,
+            timeout_ms,
+            iterations,
+            range,
+            resolution,
+            seed,
+            limit,
+            json,
+        } => {
+            let settings = asmc::motion::bench::Settings {
+                range,
+                resolution,
+                timeout: std::time::Duration::from_millis(timeout_ms),
+                max_iterations: iterations.unwrap_or(u64::MAX),
+                seed,
+                ..Default::default()
+            };
+            let run = BenchRun { robot, problems, srdf, limit, json };
+            bench_motion(&run, &settings)
+        }
     };
     ExitCode::from(code)
 }
@@ -759,4 +815,159 @@ fn progress_bar() -> indicatif::ProgressBar {
         bar.set_style(style);
     }
     bar
+}
+
+/// What `asmc bench-motion` was asked to run.
+struct BenchRun {
+    robot: PathBuf,
+    problems: Vec<PathBuf>,
+    srdf: Option<PathBuf>,
+    limit: Option<usize>,
+    json: Option<PathBuf>,
+}
+
+/// The `.yaml` files of a problem argument, as (path, text): a folder's, walked in name
+/// order; an archive's; or a scene or request file with its partner beside it.
+fn problem_files(path: &Path, out: &mut Vec<(String, String)>) -> Result<(), String> {
+    let shown = path.display().to_string();
+    if path.is_dir() {
+        let mut entries: Vec<PathBuf> = std::fs::read_dir(path)
+            .map_err(|e| format!("cannot read {shown}: {e}"))?
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .collect();
+        entries.sort();
+        for entry in entries {
+            if entry.is_dir() || entry.extension().is_some_and(|e| e == "yaml") {
+                problem_files(&entry, out)?;
+            }
+        }
+        return Ok(());
+    }
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    if name.ends_with(".tar.bz2") || name.ends_with(".tbz2") {
+        let bytes = world().read_bytes(path).map_err(|e| format!("cannot read {shown}: {e}"))?;
+        let files = asmc::moveit::archive_yaml_files(&bytes).map_err(|e| format!("{shown}: {e}"))?;
+        out.extend(files.into_iter().map(|(inner, text)| (format!("{shown}/{inner}"), text)));
+        return Ok(());
+    }
+    let mut read = |p: &Path| -> Result<(), String> {
+        let key = p.display().to_string();
+        if out.iter().any(|(k, _)| *k == key) {
+            return Ok(());
+        }
+        let text = world().read(p).map_err(|e| format!("cannot read {key}: {e}"))?;
+        out.push((key, text));
+        Ok(())
+    };
+    read(path)?;
+    let partner = name
+        .strip_prefix("scene")
+        .map(|n| format!("request{n}"))
+        .or_else(|| name.strip_prefix("request").map(|n| format!("scene{n}")));
+    if let Some(partner) = partner.map(|p| path.with_file_name(p)).filter(|p| p.is_file()) {
+        read(&partner)?;
+    }
+    Ok(())
+}
+
+fn bench_motion(run: &BenchRun, settings: &asmc::motion::bench::Settings) -> u8 {
+    use asmc::motion::bench;
+    let fail = |code: Code, message: String, help: &str| {
+        err_line!("error[{}]: {message}", code.as_str());
+        err_line!("  help: {help}");
+    };
+    let world = world();
+    let span = asmc::source::Span::new(asmc::source::FileId(0), 0, 0);
+    let first_link = world
+        .read(&run.robot)
+        .ok()
+        .and_then(|text| urdf_rs::read_from_string(&text).ok())
+        .and_then(|urdf| urdf.links.first().map(|l| l.name.clone()))
+        .unwrap_or_default();
+    let robot = match asmc::robot::Robot::load(world, &run.robot, &first_link, span) {
+        Ok(robot) => robot,
+        Err(problems) => {
+            for d in problems {
+                fail(d.code, d.message, d.help.as_deref().unwrap_or("check the robot file"));
+            }
+            return EXIT_INPUT;
+        }
+    };
+    let mut allowed = Vec::new();
+    if let Some(srdf) = &run.srdf {
+        let pairs = world.read(srdf).map_err(|e| e.to_string()).and_then(|t| asmc::robot::srdf_disabled_pairs(&t));
+        match pairs {
+            Ok(pairs) => allowed.extend(pairs.into_iter().map(|(a, b, _)| (a, b))),
+            Err(e) => {
+                fail(Code::BadUrdf, format!("the SRDF {}: {e}", srdf.display()), "give the robot's MoveIt SRDF file");
+                return EXIT_INPUT;
+            }
+        }
+    }
+    let mut files = Vec::new();
+    for path in &run.problems {
+        if let Err(e) = problem_files(path, &mut files) {
+            fail(
+                Code::Io,
+                e,
+                "give folders of sceneNNNN.yaml and requestNNNN.yaml files, or a .tar.bz2 archive of them",
+            );
+            return EXIT_USAGE;
+        }
+    }
+    let (mut problems, errors) = bench::problems(&files);
+    for e in &errors {
+        fail(
+            Code::BadMotionProblem,
+            e.clone(),
+            "a problem is a MoveIt planning scene and a motion-plan request with a joint goal",
+        );
+    }
+    if let Some(limit) = run.limit {
+        let mut seen: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
+        problems.retain(|p| {
+            let n = seen.entry(p.family.clone()).or_default();
+            *n += 1;
+            *n <= limit
+        });
+    }
+    if problems.is_empty() {
+        fail(
+            Code::BadMotionProblem,
+            "no planning problems found".to_string(),
+            "give folders of sceneNNNN.yaml and requestNNNN.yaml files, or a .tar.bz2 archive of them",
+        );
+        return EXIT_INPUT;
+    }
+    let bench_robot = bench::BenchRobot::new(world, &robot, &allowed, settings.seed);
+    let progress = indicatif::ProgressBar::new(problems.len() as u64);
+    if !std::io::stderr().is_terminal() {
+        progress.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+    }
+    let mut outcomes = Vec::with_capacity(problems.len());
+    let mut exit = if errors.is_empty() { 0 } else { EXIT_INPUT };
+    for problem in &problems {
+        match bench::solve(&bench_robot, problem, settings) {
+            Ok(outcome) => outcomes.push(outcome),
+            Err(e) => {
+                fail(
+                    Code::BadMotionProblem,
+                    format!("{} {}: {e}", problem.family, problem.name),
+                    "the goal must name the robot's movable joints",
+                );
+                exit = EXIT_INPUT;
+            }
+        }
+        progress.inc(1);
+    }
+    progress.finish_and_clear();
+    to_stdout(&bench::table(&bench::summarise(&outcomes)));
+    if let Some(path) = &run.json {
+        let text = bench::outcomes_json(&outcomes);
+        if let Err(e) = asmc::atomic::write(path, text.as_bytes()) {
+            err_line!("error[{}]: cannot write {}: {e}", Code::Io.as_str(), path.display());
+            return EXIT_USAGE;
+        }
+    }
+    exit
 }

@@ -157,7 +157,7 @@ impl Checker<'_> {
             let file = self.string(expr, "an SRDF file path")?;
             let srdf = self.relative_path(item.module, file);
             let text = self.require_file(&srdf, expr.span, "SRDF file")?;
-            match srdf_allowed_pairs(&text) {
+            match crate::robot::srdf_disabled_pairs(&text) {
                 Ok(pairs) => {
                     for (a, b, line) in pairs {
                         let unknown = [&a, &b].into_iter().find(|n| !all_links.contains(n));
@@ -301,24 +301,6 @@ impl Checker<'_> {
 
 /// The joints a configuration gives values for: revolute, continuous and prismatic
 /// joints that do not mimic another.
-/// The link pairs of an SRDF's `<disable_collisions>` elements, each with its line.
-fn srdf_allowed_pairs(text: &str) -> Result<Vec<(String, String, u32)>, String> {
-    let document = roxmltree::Document::parse(text).map_err(|e| e.to_string())?;
-    let root = document.root_element();
-    if !root.has_tag_name("robot") {
-        return Err(format!("its root element is `<{}>`", root.tag_name().name()));
-    }
-    let mut out = Vec::new();
-    for node in root.children().filter(|n| n.has_tag_name("disable_collisions")) {
-        let line = document.text_pos_at(node.range().start).row;
-        match (node.attribute("link1"), node.attribute("link2")) {
-            (Some(a), Some(b)) => out.push((a.to_string(), b.to_string(), line)),
-            _ => return Err(format!("the `disable_collisions` at line {line} does not name `link1` and `link2`")),
-        }
-    }
-    Ok(out)
-}
-
 fn movable_joints(robot: &urdf_rs::Robot) -> Vec<urdf_rs::Joint> {
     robot.joints.iter().filter(|j| crate::robot::is_variable(j)).cloned().collect()
 }

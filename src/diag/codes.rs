@@ -178,6 +178,12 @@ codes! {
          a `lower` above `upper`, a negative velocity or effort limit. A robot's own hand (`hand`, \
          and a tool with `root` at it) must hang from the flange by fixed joints and be mounted \
          where the URDF puts it.";
+    BadMotionProblem = "E0515", Error, "motion problem cannot be read",
+        "A MoveIt planning scene or motion-plan request given to `asmc bench-motion` cannot be \
+         used: it is not YAML, a collision object has a primitive other than a box, cylinder \
+         or sphere or the wrong number of dimensions, an orientation is not a unit quaternion, \
+         the goal is not a joint goal or names a joint the robot does not move, or a scene has \
+         no request beside it (`sceneNNNN.yaml` pairs with `requestNNNN.yaml`).";
     ToolKindMismatch = "E0513", Error, "grasp does not fit its tool",
         "A grasp's kind needs another kind of tool: a `pinch` needs a `parallel_gripper`, a \
          `top` grasp a `press` tool or a gripper.";

@@ -6,6 +6,7 @@
 //! in Cartesian steps through IK. Key configurations are chained action by action; the
 //! free-space queries, each in the world of its own action, are then planned in parallel.
 
+pub mod bench;
 pub mod ik;
 pub mod rng;
 pub use crate::robot;
@@ -43,7 +44,7 @@ const SMOOTHING_PASSES: usize = 4;
 /// well within the step the verifier checks at.
 const DEVIATION: f64 = 0.125;
 /// Random configurations sampled for the allowed-collision matrix.
-const ACM_SAMPLES: usize = 400;
+pub(crate) const ACM_SAMPLES: usize = 400;
 
 /// What the arm carries, and what stands in the cell, from a point of a trajectory on.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]

@@ -584,6 +584,24 @@ fn mesh_pieces(world: &dyn World, path: &Path, scale: [f64; 3]) -> Result<Vec<Sh
     Ok(pieces)
 }
 
+/// The link pairs of an SRDF's `<disable_collisions>` elements, each with its line.
+pub fn srdf_disabled_pairs(text: &str) -> Result<Vec<(String, String, u32)>, String> {
+    let document = roxmltree::Document::parse(text).map_err(|e| e.to_string())?;
+    let root = document.root_element();
+    if !root.has_tag_name("robot") {
+        return Err(format!("its root element is `<{}>`", root.tag_name().name()));
+    }
+    let mut out = Vec::new();
+    for node in root.children().filter(|n| n.has_tag_name("disable_collisions")) {
+        let line = document.text_pos_at(node.range().start).row;
+        match (node.attribute("link1"), node.attribute("link2")) {
+            (Some(a), Some(b)) => out.push((a.to_string(), b.to_string(), line)),
+            _ => return Err(format!("the `disable_collisions` at line {line} does not name `link1` and `link2`")),
+        }
+    }
+    Ok(out)
+}
+
 /// Where a URDF file reference points: `package://NAME/REST`, `file://PATH` or a path
 /// relative to the URDF.
 pub fn resolve_uri(uri: &str, urdf: &Path, package_paths: &[PathBuf]) -> Option<PathBuf> {

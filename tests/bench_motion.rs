@@ -1,0 +1,151 @@
+//! The motion benchmark on MotionBenchMaker's problems (`../shared/data/mbm`, skipped where
+//! that folder is absent — a user's own clone; CI always has it): the scenes and requests
+//! of every family load, both robot models load, a few problems of each family are solved
+//! and every path found is free at the re-check step, and `asmc bench-motion` reports per
+//! family.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use asmc::motion::bench::{self, BenchRobot, Settings, Status};
+use asmc::motion::robot::Robot;
+use asmc::source::{FileId, FsWorld, Span};
+
+fn mbm() -> Option<PathBuf> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/mbm");
+    if path.is_dir() {
+        Some(path)
+    } else {
+        eprintln!("skipped: ../shared/data/mbm is absent");
+        None
+    }
+}
+
+fn problems(mbm: &Path, robot: &str) -> Vec<bench::Problem> {
+    let bytes = std::fs::read(mbm.join(robot).join("problems.tar.bz2")).expect("the archive");
+    let files = asmc::moveit::archive_yaml_files(&bytes).expect("a tar.bz2 archive");
+    let (problems, errors) = bench::problems(&files);
+    assert!(errors.is_empty(), "{errors:?}");
+    problems
+}
+
+fn load(path: &Path, link: &str) -> Robot {
+    Robot::load(&FsWorld, path, link, Span::new(FileId(0), 0, 0))
+        .unwrap_or_else(|d| panic!("{}: {d:?}", path.display()))
+}
+
+fn srdf_pairs(path: &Path) -> Vec<(String, String)> {
+    let text = std::fs::read_to_string(path).expect("the SRDF");
+    asmc::robot::srdf_disabled_pairs(&text).expect("an SRDF").into_iter().map(|(a, b, _)| (a, b)).collect()
+}
+
+#[test]
+fn every_family_of_both_robots_loads_with_its_obstacles_and_goals() {
+    let Some(mbm) = mbm() else { return };
+    for (robot, joints) in [("ur5", 6), ("panda", 7)] {
+        let problems = problems(&mbm, robot);
+        assert_eq!(problems.len(), 700, "{robot}: 7 families of 100");
+        let mut families: Vec<&str> = problems.iter().map(|p| p.family.as_str()).collect();
+        families.dedup();
+        assert_eq!(families.len(), 7, "{families:?}");
+        for p in &problems {
+            assert_eq!(p.request.goal.len(), joints, "{robot} {} {}", p.family, p.name);
+            assert!(!p.scene.objects.is_empty(), "{} {} has obstacles", p.family, p.name);
+            assert!(p.scene.objects.iter().all(|o| !o.primitives.is_empty()));
+        }
+    }
+    // The mesh models too: the UR5's mesh paths are `package://meshes/...`, relative to the
+    // URDF's folder, and some have no scheme at all.
+    let ur5 = load(&mbm.join("ur5/ur5.urdf"), "tool0");
+    let shapes: usize = ur5.links.iter().map(|l| l.shapes.len()).sum();
+    assert!(shapes > 20, "the UR5's meshes are read as hulls: {shapes}");
+    let panda = load(&mbm.join("panda/panda.urdf"), "panda_link8");
+    assert!(panda.links.iter().map(|l| l.shapes.len()).sum::<usize>() > 7);
+}
+
+#[test]
+fn problems_of_every_family_are_solved_and_each_path_is_free_at_the_recheck_step() {
+    let Some(mbm) = mbm() else { return };
+    let robots = [
+        ("ur5/ur5_spherized.urdf", "ur5/ur5.srdf", "base_link"),
+        ("panda/panda_spherized.urdf", "panda/panda.srdf", "panda_link0"),
+    ];
+    for (robot, srdf, link) in robots {
+        let model = load(&mbm.join(robot), link);
+        let bench_robot = BenchRobot::new(&FsWorld, &model, &srdf_pairs(&mbm.join(srdf)), 1);
+        let family_of = robot.split('/').next().expect("a folder");
+        let mut all = problems(&mbm, family_of);
+        // The first two of each family.
+        let mut seen = std::collections::HashMap::<String, usize>::new();
+        all.retain(|p| {
+            let n = seen.entry(p.family.clone()).or_default();
+            *n += 1;
+            *n <= 2
+        });
+        // Bounded by iterations, not time: the same outcome on any machine.
+        let settings =
+            Settings { timeout: std::time::Duration::from_secs(600), max_iterations: 20_000, ..Settings::default() };
+        let (mut valid, mut solved) = (0, 0);
+        for problem in &all {
+            let outcome = bench::solve(&bench_robot, problem, &settings).expect("the goal names the robot's joints");
+            if matches!(outcome.status, Status::Invalid(_)) {
+                continue;
+            }
+            valid += 1;
+            if outcome.status != Status::Solved {
+                continue;
+            }
+            solved += 1;
+            let path = &outcome.path;
+            let goal: Vec<f64> = problem.request.goal.iter().map(|(_, v)| *v).collect();
+            assert_eq!(path.last(), Some(&goal), "{} {} ends at the goal", problem.family, problem.name);
+            assert!(bench::path_is_free(&bench_robot, problem, path, 0.01), "{} {}", problem.family, problem.name);
+            assert!(outcome.checks > 0 && outcome.seconds > 0.0);
+        }
+        eprintln!("{robot}: {solved} of {valid} valid problems solved");
+        assert!(valid >= 12, "{robot}: {valid} of 14 valid");
+        assert!(solved * 10 >= valid * 8, "{robot}: {solved} of {valid} solved within 20,000 iterations each");
+    }
+}
+
+#[test]
+fn the_command_reports_each_family_and_the_whole() {
+    let Some(mbm) = mbm() else { return };
+    let output = Command::new(env!("CARGO_BIN_EXE_asmc"))
+        .arg("bench-motion")
+        .arg(mbm.join("ur5/ur5_spherized.urdf"))
+        .arg(mbm.join("ur5/problems.tar.bz2"))
+        .arg("--srdf")
+        .arg(mbm.join("ur5/ur5.srdf"))
+        .args(["--limit", "1", "--timeout-ms", "200"])
+        .output()
+        .expect("asmc runs");
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(output.status.success(), "{stdout}\n{}", String::from_utf8_lossy(&output.stderr));
+    for family in ["bookshelf_small_ur5", "box_ur5", "cage_ur5", "table_under_pick_ur5", "all"] {
+        let line = stdout.lines().find(|l| l.starts_with(family)).unwrap_or_else(|| panic!("{family}: {stdout}"));
+        assert!(line.contains("/1") || family == "all", "{line}");
+    }
+    assert!(stdout.lines().next().is_some_and(|h| h.contains("median ms") && h.contains("checks/s")), "{stdout}");
+}
+
+#[test]
+fn a_scene_without_its_request_is_an_error_naming_it() {
+    let dir = tempfile::tempdir().expect("a temp dir");
+    let family = dir.path().join("box_test");
+    std::fs::create_dir(&family).expect("a folder");
+    std::fs::write(family.join("scene0001.yaml"), "world:\n  collision_objects: []\n").expect("written");
+    let urdf = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/ui/aux/arm_with_hand.urdf");
+    let output = Command::new(env!("CARGO_BIN_EXE_asmc"))
+        .arg("bench-motion")
+        .arg(&urdf)
+        .arg(&family)
+        .output()
+        .expect("asmc runs");
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("E0515") && stderr.contains("scene0001.yaml") && stderr.contains("request0001"),
+        "{stderr}"
+    );
+}
