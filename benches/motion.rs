@@ -125,5 +125,51 @@ fn motion_bench(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, motion_bench, real_arm_bench);
+/// One state check of MotionBenchMaker's spherized UR5 and Panda in the first cage scene
+/// (the hardest family), over 1,000 random states: the fast sphere path and parry's.
+/// Skipped without ../shared.
+fn mbm_bench(c: &mut Criterion) {
+    use asmc::motion::bench;
+    let mbm = Path::new("../shared/data/mbm");
+    if !mbm.is_dir() {
+        return;
+    }
+    let mut group = c.benchmark_group("motion (MotionBenchMaker, 1000 random states)");
+    for (name, link) in [("ur5", "base_link"), ("panda", "panda_link0")] {
+        let urdf = mbm.join(format!("{name}/{name}_spherized.urdf"));
+        let robot =
+            asmc::robot::Robot::load(&FsWorld, &urdf, link, asmc::source::Span::new(asmc::source::FileId(0), 0, 0))
+                .expect("the robot");
+        let srdf = std::fs::read_to_string(mbm.join(format!("{name}/{name}.srdf"))).expect("the SRDF");
+        let pairs: Vec<(String, String)> =
+            asmc::robot::srdf_disabled_pairs(&srdf).expect("an SRDF").into_iter().map(|(a, b, _)| (a, b)).collect();
+        let bench_robot = bench::BenchRobot::new(&FsWorld, &robot, &pairs, 1);
+        let archive = std::fs::read(mbm.join(format!("{name}/problems.tar.bz2"))).expect("the problems");
+        let files = asmc::moveit::archive_yaml_files(&archive).expect("an archive");
+        let (problems, _) = bench::problems(&files);
+        let problem = problems.iter().find(|p| p.family.starts_with("cage")).expect("a cage problem");
+        let scene = bench::scene_of(&bench_robot, problem);
+        let query = bench::query(&robot, &problem.request).expect("a query");
+        let mut rng = Rng::new(5);
+        let states: Vec<Vec<f64>> = (0..1000)
+            .map(|_| {
+                let mut q = query.full.clone();
+                for &v in &query.planned {
+                    q[v] = rng.range(robot.variables[v].lower, robot.variables[v].upper);
+                }
+                q
+            })
+            .collect();
+        let none = Vec::new();
+        group.bench_function(format!("{name} spheres"), |b| {
+            b.iter(|| states.iter().filter(|q| scene.collision(q, &none, &none).is_some()).count())
+        });
+        group.bench_function(format!("{name} parry"), |b| {
+            b.iter(|| states.iter().filter(|q| scene.collision_exact(q, &none, &none).is_some()).count())
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, motion_bench, real_arm_bench, mbm_bench);
 criterion_main!(benches);

@@ -237,6 +237,10 @@ enum Command {
         /// Write every problem's outcome as JSON here.
         #[arg(long)]
         json: Option<PathBuf>,
+        /// Only write the problems, as plain text for the peer planner of
+        /// `benches/peers/` (a robot of spheres), here; plan nothing.
+        #[arg(long)]
+        export_peer: Option<PathBuf>,
     },
 }
 
@@ -314,6 +318,7 @@ fn main() -> ExitCode {
             seed,
             limit,
             json,
+            export_peer,
         } => {
             let settings = asmc::motion::bench::Settings {
                 range,
@@ -323,7 +328,7 @@ fn main() -> ExitCode {
                 seed,
                 ..Default::default()
             };
-            let run = BenchRun { robot, problems, srdf, limit, json };
+            let run = BenchRun { robot, problems, srdf, limit, json, export_peer };
             bench_motion(&run, &settings)
         }
     };
@@ -824,6 +829,7 @@ struct BenchRun {
     srdf: Option<PathBuf>,
     limit: Option<usize>,
     json: Option<PathBuf>,
+    export_peer: Option<PathBuf>,
 }
 
 /// The `.yaml` files of a problem argument, as (path, text): a folder's, walked in name
@@ -868,6 +874,10 @@ fn problem_files(path: &Path, out: &mut Vec<(String, String)>) -> Result<(), Str
         read(&partner)?;
     }
     Ok(())
+}
+
+fn exit_for(errors: &[String]) -> u8 {
+    if errors.is_empty() { 0 } else { EXIT_INPUT }
 }
 
 fn bench_motion(run: &BenchRun, settings: &asmc::motion::bench::Settings) -> u8 {
@@ -940,6 +950,21 @@ fn bench_motion(run: &BenchRun, settings: &asmc::motion::bench::Settings) -> u8 
         return EXIT_INPUT;
     }
     let bench_robot = bench::BenchRobot::new(world, &robot, &allowed, settings.seed);
+    if let Some(path) = &run.export_peer {
+        let Some(text) = bench::peer_text(&bench_robot, &problems) else {
+            fail(
+                Code::BadUrdf,
+                format!("{} is not made of spheres", run.robot.display()),
+                "the peer planner checks spheres: give a spherized robot",
+            );
+            return EXIT_INPUT;
+        };
+        if let Err(e) = asmc::atomic::write(path, text.as_bytes()) {
+            err_line!("error[{}]: cannot write {}: {e}", Code::Io.as_str(), path.display());
+            return EXIT_USAGE;
+        }
+        return exit_for(&errors);
+    }
     let progress = indicatif::ProgressBar::new(problems.len() as u64);
     if !std::io::stderr().is_terminal() {
         progress.set_draw_target(indicatif::ProgressDrawTarget::hidden());

@@ -109,6 +109,48 @@ fn problems_of_every_family_are_solved_and_each_path_is_free_at_the_recheck_step
 }
 
 #[test]
+fn the_fast_sphere_check_agrees_with_parry_on_100k_random_states_per_robot() {
+    let Some(mbm) = mbm() else { return };
+    let robots = [
+        ("ur5", "ur5/ur5_spherized.urdf", "ur5/ur5.srdf", "base_link"),
+        ("panda", "panda/panda_spherized.urdf", "panda/panda.srdf", "panda_link0"),
+    ];
+    for (name, robot, srdf, link) in robots {
+        let model = load(&mbm.join(robot), link);
+        let bench_robot = BenchRobot::new(&FsWorld, &model, &srdf_pairs(&mbm.join(srdf)), 1);
+        // The first scene of each family.
+        let mut all = problems(&mbm, name);
+        all.dedup_by(|a, b| a.family == b.family);
+        assert_eq!(all.len(), 7);
+        let mut rng = asmc::motion::rng::Rng::new(11);
+        let (mut hits, mut states) = (0, 0);
+        for problem in &all {
+            let scene = bench::scene_of(&bench_robot, problem);
+            let query = bench::query(&model, &problem.request).expect("a query");
+            let mut q = query.full.clone();
+            for _ in 0..100_000 / all.len() {
+                for &v in &query.planned {
+                    let var = &model.variables[v];
+                    q[v] = rng.range(var.lower, var.upper);
+                }
+                let fast = scene.collision(&q, &Vec::new(), &Vec::new());
+                let exact = scene.collision_exact(&q, &Vec::new(), &Vec::new());
+                assert_eq!(
+                    fast.is_some(),
+                    exact.is_some(),
+                    "{name} {} at {q:?}: {fast:?} vs {exact:?}",
+                    problem.family
+                );
+                hits += exact.is_some() as usize;
+                states += 1;
+            }
+        }
+        eprintln!("{name}: {hits} of {states} random states collide");
+        assert!(hits > states / 10 && hits < states, "{name}: both answers are common: {hits} of {states}");
+    }
+}
+
+#[test]
 fn the_command_reports_each_family_and_the_whole() {
     let Some(mbm) = mbm() else { return };
     let output = Command::new(env!("CARGO_BIN_EXE_asmc"))

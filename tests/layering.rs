@@ -17,6 +17,8 @@ const ORDER: &[&str] = &[
     "pose",
     "mesh",
     "robot",
+    // Readers of other tools' files that only the back end uses.
+    "moveit",
     // The front end.
     "syntax",
     "format",

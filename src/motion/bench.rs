@@ -201,17 +201,17 @@ impl<'a> BenchRobot<'a> {
 }
 
 /// The joints a request plans for, and where they start and end.
-struct Query {
+pub struct Query {
     /// The planned joints, as variable indices.
-    planned: Vec<usize>,
+    pub planned: Vec<usize>,
     /// The full configuration the other joints keep (the start state's values, else zero
     /// within the limits).
-    full: Vec<f64>,
-    start: Vec<f64>,
-    goal: Vec<f64>,
+    pub full: Vec<f64>,
+    pub start: Vec<f64>,
+    pub goal: Vec<f64>,
 }
 
-fn query(robot: &Robot, request: &MotionRequest) -> Result<Query, String> {
+pub fn query(robot: &Robot, request: &MotionRequest) -> Result<Query, String> {
     let index = |name: &str| robot.variables.iter().position(|v| v.name == name);
     let mut planned = Vec::with_capacity(request.goal.len());
     let mut goal = Vec::with_capacity(request.goal.len());
@@ -232,7 +232,7 @@ fn query(robot: &Robot, request: &MotionRequest) -> Result<Query, String> {
 
 /// The scene of a problem for the robot: its obstacles, and the robot's allowed pairs
 /// with the scene's own on top.
-fn scene_of<'a>(bench: &BenchRobot<'a>, problem: &Problem) -> Scene<'a> {
+pub fn scene_of<'a>(bench: &BenchRobot<'a>, problem: &Problem) -> Scene<'a> {
     let robot = bench.robot;
     let link = |name: &str| robot.links.iter().position(|l| l.name == name);
     let mut allowed = bench.allowed.clone();
@@ -360,6 +360,62 @@ pub struct Summary {
     pub checks_per_second: f64,
     /// Solved problems whose raw path collided at the re-check step (and was mended).
     pub raw_collides: usize,
+}
+
+/// The problems as plain text for a peer planner (`benches/peers/`), with the same
+/// spheres, link pairs, obstacles, start and goal asmc plans with: the arm
+/// ([`super::spheres::SphereArm::peer_text`]), then per problem `problem FAMILY NAME`,
+/// `planned` variable indices, the full `start` and `goal` configurations, `bounds` of the
+/// planned joints, and its obstacles (`box x y z qw qx qy qz hx hy hz`, `cylinder x y z
+/// qw qx qy qz half_height radius` along its z axis, `sphere x y z r`). `None` unless the
+/// robot is made of spheres.
+pub fn peer_text(bench: &BenchRobot, problems: &[Problem]) -> Option<String> {
+    let robot = bench.robot;
+    let side = robot.links.len() + 1;
+    let mut table = vec![false; side * side];
+    for &(a, b) in &bench.allowed {
+        table[a * side + b] = true;
+        table[b * side + a] = true;
+    }
+    let arm = super::spheres::SphereArm::new(robot, Pose::identity(), &[], &|a, b| table[a * side + b])?;
+    let mut out = format!("asmc-peer 1\nvariables {}\n{}", robot.variables.len(), arm.peer_text());
+    let list = |v: &[f64]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(" ");
+    for problem in problems {
+        let Ok(query) = query(robot, &problem.request) else { continue };
+        let mut goal = query.full.clone();
+        for (k, &v) in query.planned.iter().enumerate() {
+            goal[v] = query.goal[k];
+        }
+        let planned: Vec<String> = query.planned.iter().map(|v| v.to_string()).collect();
+        let bounds: Vec<String> = query
+            .planned
+            .iter()
+            .map(|&v| format!("{} {}", robot.variables[v].lower, robot.variables[v].upper))
+            .collect();
+        out.push_str(&format!(
+            "problem {} {}\nplanned {} {}\nstart {}\ngoal {}\nbounds {}\n",
+            problem.family,
+            problem.name,
+            planned.len(),
+            planned.join(" "),
+            list(&query.full),
+            list(&goal),
+            bounds.join(" ")
+        ));
+        let solids: usize = problem.scene.objects.iter().map(|o| o.primitives.len()).sum();
+        out.push_str(&format!("obstacles {solids}\n"));
+        for (pose, primitive) in problem.scene.objects.iter().flat_map(|o| &o.primitives) {
+            let t = pose.translation.vector;
+            let q = pose.rotation;
+            let at = format!("{} {} {} {} {} {} {}", t.x, t.y, t.z, q.w, q.i, q.j, q.k);
+            out.push_str(&match primitive {
+                Primitive::Box { half } => format!("box {at} {} {} {}\n", half.x, half.y, half.z),
+                Primitive::Cylinder { half_height, radius } => format!("cylinder {at} {half_height} {radius}\n"),
+                Primitive::Sphere { radius } => format!("sphere {} {} {} {radius}\n", t.x, t.y, t.z),
+            });
+        }
+    }
+    Some(out)
 }
 
 /// Every outcome as a JSON array, one object per problem (its path left out).

@@ -12,6 +12,7 @@ pub mod rng;
 pub use crate::robot;
 pub mod rrt;
 pub mod scene;
+pub mod spheres;
 pub mod trajectory;
 
 use std::collections::HashSet;

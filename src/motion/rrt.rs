@@ -130,18 +130,34 @@ pub struct Counts {
 }
 
 /// Whether the straight joint-space segment from `a` to `b` is valid, checked every
-/// `resolution` (both ends included).
+/// `resolution` (the start, a node already known valid, excluded). The end goes first, then the midpoints of ever
+/// shorter halves, as OMPL's motion validator does: an edge that collides is usually found
+/// out in a few checks, and the points checked, so the answer, are the same in any order.
 pub fn edge_valid(a: &[f64], b: &[f64], resolution: f64, valid: &mut dyn FnMut(&[f64]) -> bool) -> bool {
     let steps = (distance(a, b) / resolution).ceil().max(1.0) as usize;
     let mut q = vec![0.0; a.len()];
-    for s in 1..=steps {
+    let at = |s: usize, q: &mut Vec<f64>| {
         let t = s as f64 / steps as f64;
         for k in 0..a.len() {
             q[k] = a[k] + (b[k] - a[k]) * t;
         }
+    };
+    at(steps, &mut q);
+    if !valid(&q) {
+        return false;
+    }
+    let mut halves = std::collections::VecDeque::from([(0, steps)]);
+    while let Some((lo, hi)) = halves.pop_front() {
+        if hi - lo < 2 {
+            continue;
+        }
+        let middle = (lo + hi) / 2;
+        at(middle, &mut q);
         if !valid(&q) {
             return false;
         }
+        halves.push_back((lo, middle));
+        halves.push_back((middle, hi));
     }
     true
 }
@@ -233,6 +249,26 @@ mod tests {
             deadline: Instant::now() + budget,
             max_iterations: 1_000_000,
             cancel: Cancel::new(),
+        }
+    }
+
+    #[test]
+    fn an_edge_is_checked_at_every_step_once_the_end_first() {
+        let a = [0.0, 0.0];
+        let b = [1.0, 0.0];
+        let mut seen = Vec::new();
+        assert!(edge_valid(&a, &b, 0.1, &mut |q| {
+            seen.push((q[0] * 10.0).round() as i64);
+            true
+        }));
+        assert_eq!(seen[0], 10, "the end first");
+        assert_eq!(seen[1], 5, "then the middle");
+        let mut sorted = seen.clone();
+        sorted.sort();
+        assert_eq!(sorted, (1..=10).collect::<Vec<_>>(), "every step once, the start excluded");
+        // One bad point anywhere makes the edge invalid.
+        for bad in 1..=10 {
+            assert!(!edge_valid(&a, &b, 0.1, &mut |q| (q[0] * 10.0).round() as i64 != bad));
         }
     }
 

@@ -278,6 +278,8 @@ pub struct Scene<'a> {
     work: RefCell<Work>,
     /// Each link shape's bounds in its own frame.
     link_bounds: Vec<Vec<Aabb>>,
+    /// For an arm of spheres: the fast check, used while it carries nothing.
+    spheres: Option<(super::spheres::SphereArm, RefCell<super::spheres::Workspace>)>,
 }
 
 #[derive(Default)]
@@ -334,22 +336,22 @@ impl<'a> Scene<'a> {
             *fixed = !moving[l];
         }
         let index = crate::geometry::GridIndex::new(obstacles.iter().map(|o| model_aabb(&o.aabb)).collect());
+        let side = robot.links.len() + 1;
+        let mut table = vec![false; side * side];
+        for &(a, b) in allowed {
+            if a < side && b < side {
+                table[a * side + b] = true;
+                table[b * side + a] = true;
+            }
+        }
+        let spheres = super::spheres::SphereArm::new(robot, base, &obstacles, &|a, b| table[a * side + b])
+            .map(|arm| (arm, RefCell::new(super::spheres::Workspace::default())));
         Scene {
             robot,
             base,
             obstacles,
             index,
-            allowed: {
-                let side = robot.links.len() + 1;
-                let mut table = vec![false; side * side];
-                for &(a, b) in allowed {
-                    if a < side && b < side {
-                        table[a * side + b] = true;
-                        table[b * side + a] = true;
-                    }
-                }
-                table
-            },
+            allowed: table,
             fixed_links,
             joined: Vec::new(),
             checks: Cell::new(0),
@@ -359,6 +361,7 @@ impl<'a> Scene<'a> {
                 .iter()
                 .map(|l| l.shapes.iter().map(|(_, s)| s.compute_local_aabb()).collect())
                 .collect(),
+            spheres,
         }
     }
 
@@ -368,8 +371,23 @@ impl<'a> Scene<'a> {
         self.collision(q, tool, held).is_none()
     }
 
-    /// What the arm at `q` hits first, if anything (see [`Scene::valid`]).
+    /// What the arm at `q` hits first, if anything (see [`Scene::valid`]). An arm of
+    /// spheres that carries nothing is checked by the fast analytic path
+    /// ([`super::spheres`]); the answer is the same.
     pub fn collision(&self, q: &[f64], tool: &Attached, held: &Attached) -> Option<Contact> {
+        if let Some((arm, work)) = &self.spheres
+            && tool.is_empty()
+            && held.is_empty()
+        {
+            self.checks.set(self.checks.get() + 1);
+            return arm.collision(q, &mut work.borrow_mut());
+        }
+        self.collision_exact(q, tool, held)
+    }
+
+    /// [`Scene::collision`] through parry, shape by shape, for any arm: the reference the
+    /// fast path is tested against.
+    pub fn collision_exact(&self, q: &[f64], tool: &Attached, held: &Attached) -> Option<Contact> {
         self.checks.set(self.checks.get() + 1);
         let n = self.robot.links.len();
         if let Some(k) = q

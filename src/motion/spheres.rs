@@ -1,0 +1,487 @@
+//! The fast collision check for an arm made of spheres (a spherized URDF, as motion
+//! benchmarks use) among spheres, boxes and cylinders: forward kinematics specialised at
+//! load (fixed joints folded into the spheres' offsets, rotation matrices, no allocation),
+//! sphere centres kept as structure-of-arrays, and exact analytic tests with no dispatch:
+//! sphere–sphere, sphere–box (the box's closest point), sphere–cylinder (axial and radial
+//! gaps). Each link's bounding sphere is tested before its spheres. Any other obstacle
+//! shape goes through parry, so the answer is always the exact one for the shapes given.
+
+use nalgebra::{Matrix3, Point3, Vector3};
+use parry3d_f64::query::intersection_test;
+use parry3d_f64::shape::{Ball, SharedShape};
+
+use super::robot::{Drive, JointKind, Robot};
+use super::scene::{Body, Contact, Owner};
+use crate::pose::Pose;
+
+/// A rigid transform as a rotation matrix and a translation: composing two costs 36
+/// multiplications, half a quaternion product's work once points are moved by it.
+#[derive(Copy, Clone, Debug)]
+struct Frame {
+    rotation: Matrix3<f64>,
+    translation: Vector3<f64>,
+}
+
+impl Frame {
+    fn of(pose: &Pose) -> Frame {
+        Frame { rotation: *pose.rotation.to_rotation_matrix().matrix(), translation: pose.translation.vector }
+    }
+
+    fn then(&self, other: &Frame) -> Frame {
+        Frame {
+            rotation: self.rotation * other.rotation,
+            translation: self.rotation * other.translation + self.translation,
+        }
+    }
+
+    fn apply(&self, p: &Vector3<f64>) -> Vector3<f64> {
+        self.rotation * p + self.translation
+    }
+}
+
+/// A joint that moves, with the fixed joints between it and its moving parent folded in.
+#[derive(Clone, Debug)]
+struct MovingJoint {
+    /// The frame it hangs from (0 is the base).
+    parent: usize,
+    /// `parent_frame_T_joint` at zero.
+    origin: Frame,
+    axis: Vector3<f64>,
+    prismatic: bool,
+    drive: Drive,
+}
+
+/// An obstacle, in the form its test needs.
+#[derive(Clone, Debug)]
+enum Solid {
+    Sphere {
+        centre: Vector3<f64>,
+        radius: f64,
+    },
+    /// `to_local` maps world points into the box's frame.
+    Box {
+        centre: Vector3<f64>,
+        to_local: Matrix3<f64>,
+        half: Vector3<f64>,
+    },
+    Cylinder {
+        centre: Vector3<f64>,
+        axis: Vector3<f64>,
+        half_height: f64,
+        radius: f64,
+    },
+    /// Any other shape: parry decides.
+    Other(usize),
+}
+
+impl Solid {
+    /// Whether a ball at `c` of radius `r` meets the solid (touching counts).
+    #[inline]
+    fn meets(&self, c: &Vector3<f64>, r: f64, bodies: &[Body]) -> bool {
+        match self {
+            Solid::Sphere { centre, radius } => (c - centre).norm_squared() <= (r + radius) * (r + radius),
+            Solid::Box { centre, to_local, half } => {
+                let local = to_local * (c - centre);
+                let outside = Vector3::new(
+                    (local.x.abs() - half.x).max(0.0),
+                    (local.y.abs() - half.y).max(0.0),
+                    (local.z.abs() - half.z).max(0.0),
+                );
+                outside.norm_squared() <= r * r
+            }
+            Solid::Cylinder { centre, axis, half_height, radius } => {
+                let d = c - centre;
+                let along = d.dot(axis);
+                let radial = (d - axis * along).norm();
+                let gap_axial = (along.abs() - half_height).max(0.0);
+                let gap_radial = (radial - radius).max(0.0);
+                gap_axial * gap_axial + gap_radial * gap_radial <= r * r
+            }
+            Solid::Other(k) => {
+                let body = &bodies[*k];
+                let at = Pose::translation(c.x, c.y, c.z);
+                intersection_test(&at, &Ball::new(r), &body.pose, &*body.shape).unwrap_or(true)
+            }
+        }
+    }
+}
+
+/// One link's spheres: a range of the sphere arrays, and their bounding sphere.
+#[derive(Clone, Debug)]
+struct LinkSpheres {
+    link: usize,
+    frame: usize,
+    start: usize,
+    end: usize,
+    /// The bounding sphere, in the frame.
+    centre: Vector3<f64>,
+    radius: f64,
+    /// Its pose does not depend on the configuration: not checked against the cell.
+    fixed: bool,
+}
+
+impl LinkSpheres {
+    /// Its spheres' indices into the sphere arrays.
+    fn spheres(&self) -> std::ops::Range<usize> {
+        self.start..self.end
+    }
+}
+
+/// An arm of spheres in a cell of solids, ready to check configurations.
+pub struct SphereArm {
+    /// `cell_T_base`.
+    base: Frame,
+    joints: Vec<MovingJoint>,
+    /// Variables' limits, for the limit check.
+    limits: Vec<(f64, f64, bool)>,
+    /// Per sphere: its frame and centre in that frame (structure of arrays), and radius.
+    frame_of: Vec<usize>,
+    local: [Vec<f64>; 3],
+    radius: Vec<f64>,
+    links: Vec<LinkSpheres>,
+    /// Pairs of `links` indices to test against each other.
+    pairs: Vec<(usize, usize)>,
+    solids: Vec<Solid>,
+    bodies: Vec<Body>,
+}
+
+/// Buffers a check writes into: one per thread.
+#[derive(Default, Clone)]
+pub struct Workspace {
+    frames: Vec<Frame>,
+    world: [Vec<f64>; 3],
+    link_centres: Vec<Vector3<f64>>,
+}
+
+impl SphereArm {
+    /// The fast check for `robot` at `base` among `obstacles`, with `allowed` link pairs
+    /// (a dense `(links + 1)²` table, as [`super::scene::Scene`] keeps it) never tested;
+    /// `None` unless every collision shape of the robot is a sphere.
+    pub fn new(
+        robot: &Robot,
+        base: Pose,
+        obstacles: &[Body],
+        allowed: &dyn Fn(usize, usize) -> bool,
+    ) -> Option<SphereArm> {
+        if robot.links.iter().flat_map(|l| &l.shapes).any(|(_, s)| s.as_ball().is_none()) {
+            return None;
+        }
+        // Each link's frame and its fixed offset from it.
+        let identity = Frame::of(&Pose::identity());
+        let mut link_frame: Vec<(usize, Frame)> = vec![(0, identity); robot.links.len()];
+        let mut moved = vec![false; robot.links.len()];
+        let mut joints = Vec::new();
+        for j in &robot.joints {
+            let (parent_frame, parent_offset) = link_frame[j.parent];
+            let origin = parent_offset.then(&Frame::of(&j.origin));
+            if j.kind == JointKind::Fixed || matches!(j.drive, Drive::None) {
+                link_frame[j.child] = (parent_frame, origin);
+                moved[j.child] = moved[j.parent];
+            } else {
+                joints.push(MovingJoint {
+                    parent: parent_frame,
+                    origin,
+                    axis: j.axis.into_inner(),
+                    prismatic: j.kind == JointKind::Prismatic,
+                    drive: j.drive,
+                });
+                link_frame[j.child] = (joints.len(), identity);
+                moved[j.child] = true;
+            }
+        }
+        let mut arm = SphereArm {
+            base: Frame::of(&base),
+            joints,
+            limits: robot.variables.iter().map(|v| (v.lower, v.upper, v.continuous)).collect(),
+            frame_of: Vec::new(),
+            local: Default::default(),
+            radius: Vec::new(),
+            links: Vec::new(),
+            pairs: Vec::new(),
+            solids: Vec::new(),
+            bodies: obstacles.to_vec(),
+        };
+        for (l, link) in robot.links.iter().enumerate() {
+            if link.shapes.is_empty() {
+                continue;
+            }
+            let (frame, offset) = link_frame[l];
+            let start = arm.radius.len();
+            let mut centres = Vec::new();
+            for (pose, shape) in &link.shapes {
+                let ball = shape.as_ball().expect("checked above");
+                let c = offset.apply(&pose.translation.vector);
+                centres.push((c, ball.radius));
+                arm.frame_of.push(frame);
+                for k in 0..3 {
+                    arm.local[k].push(c[k]);
+                }
+                arm.radius.push(ball.radius);
+            }
+            let centre = centres.iter().map(|(c, _)| c).sum::<Vector3<f64>>() / centres.len() as f64;
+            let radius = centres.iter().map(|(c, r)| (c - centre).norm() + r).fold(0.0, f64::max);
+            arm.links.push(LinkSpheres {
+                link: l,
+                frame,
+                start,
+                end: arm.radius.len(),
+                centre,
+                radius,
+                fixed: !moved[l],
+            });
+        }
+        for a in 0..arm.links.len() {
+            for b in a + 1..arm.links.len() {
+                if !allowed(arm.links[a].link, arm.links[b].link) {
+                    arm.pairs.push((a, b));
+                }
+            }
+        }
+        arm.solids = obstacles.iter().enumerate().map(|(k, b)| solid(k, b)).collect();
+        Some(arm)
+    }
+
+    /// What the arm at `q` hits first, if anything: a joint beyond its limits, an
+    /// obstacle (by index), or itself.
+    pub fn collision(&self, q: &[f64], work: &mut Workspace) -> Option<Contact> {
+        if let Some(k) = q
+            .iter()
+            .zip(&self.limits)
+            .position(|(v, &(lo, hi, continuous))| !continuous && (*v < lo - 1e-9 || *v > hi + 1e-9))
+        {
+            return Some(Contact::Limit(k));
+        }
+        self.place(q, work);
+        let Workspace { world, link_centres, .. } = work;
+        for (li, link) in self.links.iter().enumerate() {
+            if link.fixed {
+                continue;
+            }
+            let centre = link_centres[li];
+            for (k, solid) in self.solids.iter().enumerate() {
+                if !solid.meets(&centre, link.radius, &self.bodies) {
+                    continue;
+                }
+                for s in link.spheres() {
+                    let c = Vector3::new(world[0][s], world[1][s], world[2][s]);
+                    if solid.meets(&c, self.radius[s], &self.bodies) {
+                        return Some(Contact::Obstacle { owner: Owner::Link(link.link), obstacle: k });
+                    }
+                }
+            }
+        }
+        for &(a, b) in &self.pairs {
+            let (la, lb) = (&self.links[a], &self.links[b]);
+            let reach = la.radius + lb.radius;
+            if (link_centres[a] - link_centres[b]).norm_squared() > reach * reach {
+                continue;
+            }
+            for i in la.spheres() {
+                let (x, y, z, r) = (world[0][i], world[1][i], world[2][i], self.radius[i]);
+                for j in lb.spheres() {
+                    let (dx, dy, dz) = (world[0][j] - x, world[1][j] - y, world[2][j] - z);
+                    let reach = r + self.radius[j];
+                    if dx * dx + dy * dy + dz * dz <= reach * reach {
+                        return Some(Contact::Itself(Owner::Link(la.link), Owner::Link(lb.link)));
+                    }
+                }
+            }
+        }
+        None
+    }
+
+    /// Forward kinematics into `work`: each frame, each sphere's centre and each link's
+    /// bounding centre in the cell.
+    fn place(&self, q: &[f64], work: &mut Workspace) {
+        let frames = &mut work.frames;
+        frames.clear();
+        frames.push(self.base);
+        for j in &self.joints {
+            let value = match j.drive {
+                Drive::None => 0.0,
+                Drive::Variable(v) => q[v],
+                Drive::Mimic { variable, multiplier, offset } => multiplier * q[variable] + offset,
+            };
+            let at = frames[j.parent].then(&j.origin);
+            let motion = if j.prismatic {
+                Frame { rotation: Matrix3::identity(), translation: j.axis * value }
+            } else {
+                Frame { rotation: rotation_about(&j.axis, value), translation: Vector3::zeros() }
+            };
+            frames.push(at.then(&motion));
+        }
+        let n = self.radius.len();
+        for k in 0..3 {
+            work.world[k].resize(n, 0.0);
+        }
+        let [wx, wy, wz] = &mut work.world;
+        let [lx, ly, lz] = &self.local;
+        for s in 0..n {
+            let f = &frames[self.frame_of[s]];
+            let (r, t) = (&f.rotation, &f.translation);
+            let (x, y, z) = (lx[s], ly[s], lz[s]);
+            wx[s] = r[(0, 0)] * x + r[(0, 1)] * y + r[(0, 2)] * z + t.x;
+            wy[s] = r[(1, 0)] * x + r[(1, 1)] * y + r[(1, 2)] * z + t.y;
+            wz[s] = r[(2, 0)] * x + r[(2, 1)] * y + r[(2, 2)] * z + t.z;
+        }
+        work.link_centres.clear();
+        work.link_centres.extend(self.links.iter().map(|l| frames[l.frame].apply(&l.centre)));
+    }
+
+    /// The arm as plain text for a peer planner to check the same spheres with its own
+    /// kinematics: each moving joint (`joint PARENT_FRAME  x y z  qw qx qy qz  AXIS  KIND
+    /// VARIABLE MULTIPLIER OFFSET`, frame 0 the base, kind 0 revolute and 1 prismatic,
+    /// variable -1 for none), each sphere (`sphere FRAME x y z r LINK MOVES`), each pair of
+    /// links to test against each other (`pair LINK LINK`).
+    pub fn peer_text(&self) -> String {
+        let mut out = format!("joints {}\n", self.joints.len());
+        let quaternion = |r: &Matrix3<f64>| {
+            let q = nalgebra::UnitQuaternion::from_matrix(r);
+            format!("{} {} {} {}", q.w, q.i, q.j, q.k)
+        };
+        for j in &self.joints {
+            let (variable, multiplier, offset) = match j.drive {
+                Drive::None => (-1i64, 0.0, 0.0),
+                Drive::Variable(v) => (v as i64, 1.0, 0.0),
+                Drive::Mimic { variable, multiplier, offset } => (variable as i64, multiplier, offset),
+            };
+            let t = j.origin.translation;
+            out.push_str(&format!(
+                "joint {} {} {} {} {} {} {} {} {} {} {multiplier} {offset}\n",
+                j.parent,
+                t.x,
+                t.y,
+                t.z,
+                quaternion(&j.origin.rotation),
+                j.axis.x,
+                j.axis.y,
+                j.axis.z,
+                j.prismatic as u8,
+                variable
+            ));
+        }
+        out.push_str(&format!("spheres {}\n", self.radius.len()));
+        for link in &self.links {
+            for s in link.start..link.end {
+                out.push_str(&format!(
+                    "sphere {} {} {} {} {} {} {}\n",
+                    self.frame_of[s],
+                    self.local[0][s],
+                    self.local[1][s],
+                    self.local[2][s],
+                    self.radius[s],
+                    link.link,
+                    (!link.fixed) as u8
+                ));
+            }
+        }
+        out.push_str(&format!("pairs {}\n", self.pairs.len()));
+        for &(a, b) in &self.pairs {
+            out.push_str(&format!("pair {} {}\n", self.links[a].link, self.links[b].link));
+        }
+        let b = &self.base;
+        out.push_str(&format!(
+            "base {} {} {} {}\n",
+            b.translation.x,
+            b.translation.y,
+            b.translation.z,
+            quaternion(&b.rotation)
+        ));
+        out
+    }
+
+    /// The centres of the spheres at `q`, in the cell: for tests and for drawing.
+    pub fn sphere_centres(&self, q: &[f64]) -> Vec<Point3<f64>> {
+        let mut work = Workspace::default();
+        self.place(q, &mut work);
+        (0..self.radius.len()).map(|s| Point3::new(work.world[0][s], work.world[1][s], work.world[2][s])).collect()
+    }
+}
+
+/// Rodrigues' formula: the rotation by `angle` about the unit `axis`.
+fn rotation_about(axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
+    let (s, c) = angle.sin_cos();
+    let t = 1.0 - c;
+    let (x, y, z) = (axis.x, axis.y, axis.z);
+    Matrix3::new(
+        t * x * x + c,
+        t * x * y - s * z,
+        t * x * z + s * y,
+        t * x * y + s * z,
+        t * y * y + c,
+        t * y * z - s * x,
+        t * x * z - s * y,
+        t * y * z + s * x,
+        t * z * z + c,
+    )
+}
+
+/// An obstacle as the solid its test needs (parry's cylinders run along their y axis).
+fn solid(index: usize, body: &Body) -> Solid {
+    let shape: &SharedShape = &body.shape;
+    let centre = body.pose.translation.vector;
+    let rotation = *body.pose.rotation.to_rotation_matrix().matrix();
+    if let Some(ball) = shape.as_ball() {
+        Solid::Sphere { centre, radius: ball.radius }
+    } else if let Some(cuboid) = shape.as_cuboid() {
+        Solid::Box { centre, to_local: rotation.transpose(), half: cuboid.half_extents }
+    } else if let Some(cylinder) = shape.as_cylinder() {
+        Solid::Cylinder {
+            centre,
+            axis: rotation.column(1).into_owned(),
+            half_height: cylinder.half_height,
+            radius: cylinder.radius,
+        }
+    } else {
+        Solid::Other(index)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::UnitQuaternion;
+
+    #[test]
+    fn rodrigues_agrees_with_nalgebra() {
+        let axis = Vector3::new(0.3, -0.5, 0.8).normalize();
+        for angle in [-2.0, -0.3, 0.0, 0.7, 3.0] {
+            let ours = rotation_about(&axis, angle);
+            let theirs =
+                UnitQuaternion::from_axis_angle(&nalgebra::Unit::new_normalize(axis), angle).to_rotation_matrix();
+            assert!((ours - theirs.matrix()).norm() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn analytic_tests_agree_with_parry_at_random_points() {
+        let mut rng = super::super::rng::Rng::new(7);
+        let turn = UnitQuaternion::from_euler_angles(0.4, -0.7, 1.1);
+        let pose = Pose::from_parts(nalgebra::Translation3::new(0.1, -0.2, 0.3), turn);
+        let bodies = [
+            Body::new(pose, SharedShape::cuboid(0.2, 0.05, 0.1)),
+            Body::new(pose, SharedShape::cylinder(0.15, 0.07)),
+            Body::new(pose, SharedShape::ball(0.12)),
+        ];
+        let solids: Vec<Solid> = bodies.iter().enumerate().map(|(k, b)| solid(k, b)).collect();
+        let mut hits = 0;
+        for _ in 0..20_000 {
+            let c = Vector3::new(rng.range(-0.4, 0.6), rng.range(-0.6, 0.4), rng.range(-0.2, 0.8));
+            let r = rng.range(0.005, 0.08);
+            for (solid, body) in solids.iter().zip(&bodies) {
+                let ours = solid.meets(&c, r, &bodies);
+                let at = Pose::translation(c.x, c.y, c.z);
+                let exact = intersection_test(&at, &Ball::new(r), &body.pose, &*body.shape).expect("supported");
+                // Off the boundary by more than rounding, the two agree.
+                let grown = intersection_test(&at, &Ball::new(r * 1.001 + 1e-9), &body.pose, &*body.shape);
+                let shrunk = intersection_test(&at, &Ball::new(r * 0.999), &body.pose, &*body.shape);
+                let near = grown != shrunk;
+                if !near {
+                    assert_eq!(ours, exact, "{c:?} r {r} against {:?}", body.shape.shape_type());
+                }
+                hits += exact as usize;
+            }
+        }
+        assert!(hits > 1000, "the points meet the solids often enough to test: {hits}");
+    }
+}
