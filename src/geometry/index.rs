@@ -48,6 +48,9 @@ pub struct GridIndex {
     /// Boxes much larger than a cell (a base plate), checked one by one.
     large: Vec<u32>,
     boxes: Vec<Aabb>,
+    /// The bounds of all ordinary boxes: a query outside them walks no cells (an arm's
+    /// links high above a build are most queries of the motion planner).
+    ordinary_bounds: Option<Aabb>,
 }
 
 impl GridIndex {
@@ -60,6 +63,7 @@ impl GridIndex {
         let mut large = Vec::new();
         let mut reach = nalgebra::Vector3::zeros();
         let mut ordinary: Vec<((i64, i64, i64), u32)> = Vec::with_capacity(boxes.len());
+        let mut ordinary_bounds: Option<Aabb> = None;
         for (i, b) in boxes.iter().enumerate() {
             let extent = b.extent();
             if !extent.iter().all(|e| e.is_finite()) || extent.max() > 4.0 * cell {
@@ -68,9 +72,13 @@ impl GridIndex {
             }
             reach = reach.sup(&extent);
             ordinary.push((key(cell, &b.min), i as u32));
+            ordinary_bounds = Some(match ordinary_bounds {
+                None => *b,
+                Some(all) => Aabb { min: all.min.inf(&b.min), max: all.max.sup(&b.max) },
+            });
         }
         let cells = Self::cells(ordinary);
-        GridIndex { cell, cells, reach, large, boxes }
+        GridIndex { cell, cells, reach, large, boxes, ordinary_bounds }
     }
 
     fn cells(ordinary: Vec<((i64, i64, i64), u32)>) -> Cells {
@@ -136,6 +144,9 @@ impl GridIndex {
     /// Visits the boxes of every cell a query may find something in, a slice at a time,
     /// in a deterministic order, until `visit` returns true (the result).
     fn cell_slices(&self, query: &Aabb, visit: &mut dyn FnMut(&[u32]) -> bool) -> bool {
+        if !self.ordinary_bounds.is_some_and(|all| overlaps(&all, query)) {
+            return false;
+        }
         let lo = key(self.cell, &(query.min - self.reach));
         let hi = key(self.cell, &query.max);
         match &self.cells {

@@ -10,64 +10,77 @@ use crate::cancel::Cancel;
 use super::ik::distance;
 use super::rng::Rng;
 
-/// Nodes of one tree: configurations and parents, with a k-d tree over them.
+/// Nodes of one tree: configurations (flat, one after another: a nearest-neighbour query
+/// reads them in order, not through a pointer each) and parents, with a k-d tree over them.
 struct Tree {
-    nodes: Vec<Vec<f64>>,
+    coords: Vec<f64>,
+    dims: usize,
     parents: Vec<usize>,
     kd: KdTree,
 }
 
 impl Tree {
     fn new(root: Vec<f64>) -> Tree {
-        let mut kd = KdTree::default();
-        kd.insert(&root, 0, &[]);
-        Tree { nodes: vec![root], parents: vec![0], kd }
+        let mut tree = Tree { coords: Vec::new(), dims: root.len(), parents: Vec::new(), kd: KdTree::default() };
+        tree.add(root, 0);
+        tree
+    }
+
+    fn len(&self) -> usize {
+        self.parents.len()
+    }
+
+    fn node(&self, id: usize) -> &[f64] {
+        &self.coords[id * self.dims..(id + 1) * self.dims]
     }
 
     fn add(&mut self, q: Vec<f64>, parent: usize) -> usize {
-        let id = self.nodes.len();
-        self.kd.insert(&q, id, &self.nodes);
-        self.nodes.push(q);
+        let id = self.len();
+        self.kd.insert(&q, &self.coords, self.dims);
+        self.coords.extend_from_slice(&q);
         self.parents.push(parent);
         id
     }
 
     fn nearest(&self, q: &[f64]) -> usize {
-        self.kd.nearest(q, &self.nodes)
+        self.kd.nearest(q, &self.coords)
     }
 
     fn path_to_root(&self, mut id: usize) -> Vec<Vec<f64>> {
-        let mut out = vec![self.nodes[id].clone()];
+        let mut out = vec![self.node(id).to_vec()];
         while id != 0 {
             id = self.parents[id];
-            out.push(self.nodes[id].clone());
+            out.push(self.node(id).to_vec());
         }
         out
     }
 }
 
-/// An incremental k-d tree: each node splits on the axis of its depth. Random samples
-/// keep it balanced enough; queries prune by the splitting planes.
+/// An incremental k-d tree over a tree's nodes (node `k` of the k-d tree is the tree's
+/// node `k`): each node splits on the axis of its depth. Random samples keep it balanced
+/// enough; queries prune by the splitting planes.
 #[derive(Default)]
 struct KdTree {
-    /// Per node: the configuration's id, the left and right children.
-    nodes: Vec<(usize, Option<usize>, Option<usize>)>,
+    /// Per node: the left and right children.
+    children: Vec<(Option<usize>, Option<usize>)>,
+    /// The search stack, kept between queries so that a query allocates nothing.
+    stack: std::cell::Cell<Vec<(usize, usize)>>,
 }
 
 impl KdTree {
-    fn insert(&mut self, q: &[f64], id: usize, points: &[Vec<f64>]) {
-        let index = self.nodes.len();
-        self.nodes.push((id, None, None));
+    /// Inserts `q`, the node after those in `coords`.
+    fn insert(&mut self, q: &[f64], coords: &[f64], dims: usize) {
+        let index = self.children.len();
+        self.children.push((None, None));
         if index == 0 {
             return;
         }
-        let dims = q.len();
         let mut at = 0;
         let mut depth = 0;
         loop {
-            let (pid, left, right) = self.nodes[at];
+            let (left, right) = self.children[at];
             let axis = depth % dims;
-            let go_left = q[axis] < points[pid][axis];
+            let go_left = q[axis] < coords[at * dims + axis];
             let next = if go_left { left } else { right };
             match next {
                 Some(n) => {
@@ -76,9 +89,9 @@ impl KdTree {
                 }
                 None => {
                     if go_left {
-                        self.nodes[at].1 = Some(index);
+                        self.children[at].0 = Some(index);
                     } else {
-                        self.nodes[at].2 = Some(index);
+                        self.children[at].1 = Some(index);
                     }
                     return;
                 }
@@ -86,22 +99,26 @@ impl KdTree {
         }
     }
 
-    fn nearest(&self, q: &[f64], points: &[Vec<f64>]) -> usize {
+    fn nearest(&self, q: &[f64], coords: &[f64]) -> usize {
+        let dims = q.len();
+        // Squared distances: the order is the same, and no root is taken per node.
         let mut best = (f64::INFINITY, 0usize);
-        let mut stack = vec![(0usize, 0usize)];
+        let mut stack = self.stack.take();
+        stack.clear();
+        stack.push((0usize, 0usize));
         while let Some((at, depth)) = stack.pop() {
-            let (id, left, right) = self.nodes[at];
-            let p = &points[id];
-            let d = distance(p, q);
-            if d < best.0 || (d == best.0 && id < best.1) {
-                best = (d, id);
+            let (left, right) = self.children[at];
+            let p = &coords[at * dims..(at + 1) * dims];
+            let d: f64 = p.iter().zip(q).map(|(x, y)| (x - y) * (x - y)).sum();
+            if d < best.0 || (d == best.0 && at < best.1) {
+                best = (d, at);
             }
-            let axis = depth % q.len();
+            let axis = depth % dims;
             let diff = q[axis] - p[axis];
             let (near, far) = if diff < 0.0 { (left, right) } else { (right, left) };
             // The far side only if the splitting plane is closer than the best so far.
             if let Some(f) = far
-                && diff.abs() <= best.0
+                && diff * diff <= best.0
             {
                 stack.push((f, depth + 1));
             }
@@ -109,6 +126,7 @@ impl KdTree {
                 stack.push((n, depth + 1));
             }
         }
+        self.stack.set(stack);
         best.1
     }
 }
@@ -130,34 +148,35 @@ pub struct Counts {
 }
 
 /// Whether the straight joint-space segment from `a` to `b` is valid, checked every
-/// `resolution` (the start, a node already known valid, excluded). The end goes first, then the midpoints of ever
-/// shorter halves, as OMPL's motion validator does: an edge that collides is usually found
-/// out in a few checks, and the points checked, so the answer, are the same in any order.
+/// `resolution` (the start, a node already known valid, excluded). The end goes first,
+/// then the points coarse to fine (every other point of the halved stride each round),
+/// as OMPL's motion validator bisects: an edge that collides is usually found out in a
+/// few checks, and the points checked, so the answer, are the same in any order.
 pub fn edge_valid(a: &[f64], b: &[f64], resolution: f64, valid: &mut dyn FnMut(&[f64]) -> bool) -> bool {
     let steps = (distance(a, b) / resolution).ceil().max(1.0) as usize;
     let mut q = vec![0.0; a.len()];
-    let at = |s: usize, q: &mut Vec<f64>| {
+    let mut check = |s: usize| {
         let t = s as f64 / steps as f64;
         for k in 0..a.len() {
             q[k] = a[k] + (b[k] - a[k]) * t;
         }
+        valid(&q)
     };
-    at(steps, &mut q);
-    if !valid(&q) {
+    if !check(steps) {
         return false;
     }
-    let mut halves = std::collections::VecDeque::from([(0, steps)]);
-    while let Some((lo, hi)) = halves.pop_front() {
-        if hi - lo < 2 {
-            continue;
+    // Each point 1..steps has one largest power of two dividing it: the round it is
+    // checked in.
+    let mut stride = steps.next_power_of_two() / 2;
+    while stride >= 1 {
+        let mut s = stride;
+        while s < steps {
+            if !check(s) {
+                return false;
+            }
+            s += 2 * stride;
         }
-        let middle = (lo + hi) / 2;
-        at(middle, &mut q);
-        if !valid(&q) {
-            return false;
-        }
-        halves.push_back((lo, middle));
-        halves.push_back((middle, hi));
+        stride /= 2;
     }
     true
 }
@@ -170,7 +189,7 @@ enum Extend {
 
 fn extend(tree: &mut Tree, target: &[f64], settings: &Settings, valid: &mut dyn FnMut(&[f64]) -> bool) -> Extend {
     let near = tree.nearest(target);
-    let from = tree.nodes[near].clone();
+    let from = tree.node(near).to_vec();
     let d = distance(&from, target);
     let (to, reached) = if d <= settings.range {
         (target.to_vec(), true)
@@ -213,7 +232,7 @@ pub fn plan(
         }
         let sample: Vec<f64> = bounds.iter().map(|&(lo, hi)| rng.range(lo, hi)).collect();
         if let Extend::Advanced(new) | Extend::Reached(new) = extend(&mut a, &sample, settings, valid) {
-            let target = a.nodes[new].clone();
+            let target = a.node(new).to_vec();
             // Connect: extend the other tree towards the new node until it gets there or stops.
             loop {
                 match extend(&mut b, &target, settings, valid) {
@@ -262,7 +281,7 @@ mod tests {
             true
         }));
         assert_eq!(seen[0], 10, "the end first");
-        assert_eq!(seen[1], 5, "then the middle");
+        assert_eq!(&seen[1..3], &[8, 4], "then coarse to fine");
         let mut sorted = seen.clone();
         sorted.sort();
         assert_eq!(sorted, (1..=10).collect::<Vec<_>>(), "every step once, the start excluded");
@@ -282,10 +301,10 @@ mod tests {
         }
         for _ in 0..100 {
             let q = vec![rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)];
-            let brute = (0..tree.nodes.len())
-                .min_by(|&x, &y| distance(&tree.nodes[x], &q).total_cmp(&distance(&tree.nodes[y], &q)))
+            let brute = (0..tree.len())
+                .min_by(|&x, &y| distance(tree.node(x), &q).total_cmp(&distance(tree.node(y), &q)))
                 .expect("nodes");
-            assert_eq!(distance(&tree.nodes[tree.nearest(&q)], &q), distance(&tree.nodes[brute], &q));
+            assert_eq!(distance(tree.node(tree.nearest(&q)), &q), distance(tree.node(brute), &q));
         }
     }
 

@@ -19,6 +19,9 @@ pub struct Body {
     pub pose: Pose,
     pub shape: SharedShape,
     pub aabb: Aabb,
+    /// The shape's bounds in its own frame: with `pose`, a box around it for the
+    /// separating-axis test before the exact one.
+    pub local: Aabb,
     /// The part instance it belongs to, if any.
     pub instance: Option<usize>,
     /// The cell obstacle it belongs to (`table`, a fixture's name), if any.
@@ -28,7 +31,8 @@ pub struct Body {
 impl Body {
     pub fn new(pose: Pose, shape: SharedShape) -> Body {
         let aabb = shape.compute_aabb(&pose);
-        Body { pose, shape, aabb, instance: None, obstacle: None }
+        let local = shape.compute_local_aabb();
+        Body { pose, shape, aabb, local, instance: None, obstacle: None }
     }
 
     pub fn of_obstacle(mut self, name: std::sync::Arc<str>) -> Body {
@@ -264,9 +268,6 @@ pub struct Scene<'a> {
     pub obstacles: Vec<Body>,
     /// The obstacles' bounds, for the broad phase.
     index: crate::geometry::GridIndex,
-    /// Pairs never checked, as a dense `(links + 1)²` table: a lookup per pair of shapes
-    /// in the hot path costs no hashing.
-    allowed: Vec<bool>,
     /// Links whose pose does not depend on the configuration (the base, bolted to the
     /// cell): they stand on the table by design and are not checked against the cell.
     pub fixed_links: Vec<bool>,
@@ -278,6 +279,10 @@ pub struct Scene<'a> {
     work: RefCell<Work>,
     /// Each link shape's bounds in its own frame.
     link_bounds: Vec<Vec<Aabb>>,
+    /// Per link shape, in the order they are placed: the later link shapes it is tested
+    /// against (another link, not allowed to touch it), and whether it is tested against
+    /// the carried shapes (its link may not touch the tool).
+    pairs: Vec<(Vec<usize>, bool)>,
     /// For an arm of spheres: the fast check, used while it carries nothing.
     spheres: Option<(super::spheres::SphereArm, RefCell<super::spheres::Workspace>)>,
 }
@@ -286,8 +291,9 @@ pub struct Scene<'a> {
 struct Work {
     poses: Vec<Pose>,
     /// Each shape placed at the configuration: owner (a link, `links.len()` for the tool,
-    /// `links.len() + 1` for the held part), which shape, where, and its bounds.
-    placed: Vec<(usize, usize, Pose, Aabb)>,
+    /// `links.len() + 1` for the held part), which shape, where, its bounds, and its bounds
+    /// in its own frame.
+    placed: Vec<(usize, usize, Pose, Aabb, Aabb)>,
     /// Local bounds of the carried hulls seen lately. Each entry holds its shape, so the
     /// shape cannot be freed and another take its place while the entry lives.
     carried_bounds: Vec<(SharedShape, Aabb)>,
@@ -310,13 +316,62 @@ fn carried_local_bounds(seen: &mut Vec<(SharedShape, Aabb)>, shape: &SharedShape
     local
 }
 
-/// The bounds of `shape` at `pose`. A hull's exact bounds cost a pass over its vertices,
-/// so hulls use their local bounds (`local`), turned with the pose: looser, never smaller.
-fn placed_bounds(shape: &SharedShape, pose: &Pose, local: Option<&Aabb>) -> Aabb {
-    match local {
-        Some(local) if shape.as_convex_polyhedron().is_some() => local.transform_by(pose),
-        _ => shape.compute_aabb(pose),
+/// The bounds of `shape` at `pose`: its local bounds turned with the pose, looser, never
+/// smaller. Exact bounds cost a pass over a hull's vertices, and six support points of a
+/// cylinder (most of a check's time on the stdlib arm); a ball's and a box's are exact
+/// and cheap.
+fn placed_bounds(shape: &SharedShape, pose: &Pose, local: &Aabb) -> Aabb {
+    if shape.as_ball().is_some() || shape.as_cuboid().is_some() {
+        shape.compute_aabb(pose)
+    } else {
+        local.transform_by(pose)
     }
+}
+
+/// Whether the boxes `local_a` at `pose_a` and `local_b` at `pose_b` (each shape's bounds
+/// in its own frame, turned with it) are apart: the separating-axis test of two oriented
+/// boxes (Gottschalk et al., 1996), 15 axes. The shapes lie inside their boxes, so boxes
+/// apart means shapes apart; boxes within `SLACK` of touching are left to the exact test,
+/// as are nearly parallel edges (their cross product is padded), so rounding never
+/// decides.
+fn boxes_apart(pose_a: &Pose, local_a: &Aabb, pose_b: &Pose, local_b: &Aabb) -> bool {
+    const SLACK: f64 = 1e-9;
+    let ha = local_a.half_extents();
+    let hb = local_b.half_extents();
+    let ca = pose_a * local_a.center();
+    let cb = pose_b * local_b.center();
+    let ra = pose_a.rotation.to_rotation_matrix();
+    let rb = pose_b.rotation.to_rotation_matrix();
+    let (ra, rb) = (ra.matrix(), rb.matrix());
+    // B's axes in A's frame, and the centres' offset in A's frame.
+    let r = ra.transpose() * rb;
+    let t = ra.transpose() * (cb - ca);
+    let abs = r.map(|x| x.abs() + 1e-12);
+    for i in 0..3 {
+        let reach = ha[i] + hb[0] * abs[(i, 0)] + hb[1] * abs[(i, 1)] + hb[2] * abs[(i, 2)];
+        if t[i].abs() > reach + SLACK {
+            return true;
+        }
+    }
+    for j in 0..3 {
+        let reach = ha[0] * abs[(0, j)] + ha[1] * abs[(1, j)] + ha[2] * abs[(2, j)] + hb[j];
+        let along = t[0] * r[(0, j)] + t[1] * r[(1, j)] + t[2] * r[(2, j)];
+        if along.abs() > reach + SLACK {
+            return true;
+        }
+    }
+    for i in 0..3 {
+        let (i1, i2) = ((i + 1) % 3, (i + 2) % 3);
+        for j in 0..3 {
+            let (j1, j2) = ((j + 1) % 3, (j + 2) % 3);
+            let reach = ha[i1] * abs[(i2, j)] + ha[i2] * abs[(i1, j)] + hb[j1] * abs[(i, j2)] + hb[j2] * abs[(i, j1)];
+            let along = t[i2] * r[(i1, j)] - t[i1] * r[(i2, j)];
+            if along.abs() > reach + SLACK {
+                return true;
+            }
+        }
+    }
+    false
 }
 
 /// A parry bounding box as the model's, for the grid index.
@@ -344,6 +399,17 @@ impl<'a> Scene<'a> {
                 table[b * side + a] = true;
             }
         }
+        let owners: Vec<usize> =
+            robot.links.iter().enumerate().flat_map(|(l, link)| std::iter::repeat_n(l, link.shapes.len())).collect();
+        let n = robot.links.len();
+        let pairs = (0..owners.len())
+            .map(|a| {
+                let later = (a + 1..owners.len())
+                    .filter(|&b| owners[a] != owners[b] && !table[owners[a] * side + owners[b]])
+                    .collect();
+                (later, !table[owners[a] * side + n])
+            })
+            .collect();
         let spheres = super::spheres::SphereArm::new(robot, base, &obstacles, &|a, b| table[a * side + b])
             .map(|arm| (arm, RefCell::new(super::spheres::Workspace::default())));
         Scene {
@@ -351,7 +417,8 @@ impl<'a> Scene<'a> {
             base,
             obstacles,
             index,
-            allowed: table,
+
+            pairs,
             fixed_links,
             joined: Vec::new(),
             checks: Cell::new(0),
@@ -405,16 +472,17 @@ impl<'a> Scene<'a> {
             let at = self.base * poses[l];
             for (k, (pose, shape)) in link.shapes.iter().enumerate() {
                 let p = at * pose;
-                placed.push((l, k, p, placed_bounds(shape, &p, Some(&self.link_bounds[l][k]))));
+                let local = self.link_bounds[l][k];
+                placed.push((l, k, p, placed_bounds(shape, &p, &local), local));
             }
         }
         let flange = self.base * poses[self.robot.flange];
         for (owner, carried) in [(n, tool), (n + 1, held)] {
             for (k, (pose, shape)) in carried.iter().enumerate() {
                 let p = flange * pose;
-                let local = shape.as_convex_polyhedron().map(|_| carried_local_bounds(carried_bounds, shape));
-                let bounds = placed_bounds(shape, &p, local.as_ref());
-                placed.push((owner, k, p, bounds));
+                let local = carried_local_bounds(carried_bounds, shape);
+                let bounds = placed_bounds(shape, &p, &local);
+                placed.push((owner, k, p, bounds, local));
             }
         }
         let shape_of = |owner: usize, k: usize| -> &SharedShape {
@@ -427,7 +495,7 @@ impl<'a> Scene<'a> {
             }
         };
         // The cell and the placed parts: broad phase through the grid, then the shapes.
-        for &(owner, k, pose, aabb) in placed.iter() {
+        for &(owner, k, pose, aabb, local) in placed.iter() {
             if owner < n && self.fixed_links[owner] {
                 continue;
             }
@@ -440,6 +508,7 @@ impl<'a> Scene<'a> {
                 obstacle = i;
                 !exempt
                     && o.aabb.intersects(&aabb)
+                    && !boxes_apart(&pose, &local, &o.pose, &o.local)
                     && intersection_test(&pose, &**shape, &o.pose, &*o.shape).unwrap_or(true)
             });
             if hit {
@@ -448,16 +517,23 @@ impl<'a> Scene<'a> {
         }
         // The arm against itself, and the tool and the held part against the arm; the held
         // part is in the tool's fingers and otherwise counts as the tool.
-        for a in 0..placed.len() {
-            for b in a + 1..placed.len() {
-                let (la, lb) = (placed[a].0.min(n), placed[b].0.min(n));
-                if la == lb || self.allowed[la * (n + 1) + lb] || !placed[a].3.intersects(&placed[b].3) {
-                    continue;
-                }
-                let (sa, sb) = (shape_of(placed[a].0, placed[a].1), shape_of(placed[b].0, placed[b].1));
-                if intersection_test(&placed[a].2, &**sa, &placed[b].2, &**sb).unwrap_or(true) {
-                    return Some(Contact::Itself(self.owner(placed[a].0), self.owner(placed[b].0)));
-                }
+        // The pairs come from `pairs`, fixed for the arm's own shapes; the carried shapes
+        // (placed after them) meet every link shape not allowed to touch the tool. The
+        // order is that of all pairs `a < b`, so the first contact found is the same.
+        let links_end = self.pairs.len();
+        let test = |a: usize, b: usize| {
+            let (pa, pb) = (&placed[a], &placed[b]);
+            if !pa.3.intersects(&pb.3) || boxes_apart(&pa.2, &pa.4, &pb.2, &pb.4) {
+                return false;
+            }
+            let (sa, sb) = (shape_of(pa.0, pa.1), shape_of(pb.0, pb.1));
+            intersection_test(&pa.2, &**sa, &pb.2, &**sb).unwrap_or(true)
+        };
+        for a in 0..links_end {
+            let (partners, meets_tool) = &self.pairs[a];
+            let carried = if *meets_tool { links_end..placed.len() } else { 0..0 };
+            if let Some(b) = partners.iter().copied().chain(carried).find(|&b| test(a, b)) {
+                return Some(Contact::Itself(self.owner(placed[a].0), self.owner(placed[b].0)));
             }
         }
         None
@@ -527,4 +603,38 @@ pub enum Owner {
     Link(usize),
     Tool,
     Held,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{Translation3, UnitQuaternion};
+    use parry3d_f64::shape::Cuboid;
+
+    #[test]
+    fn boxes_apart_only_where_parry_finds_them_apart() {
+        let mut rng = Rng::new(3);
+        let mut apart = 0;
+        for _ in 0..20_000 {
+            let mut pose = || {
+                Pose::from_parts(
+                    Translation3::new(rng.range(-0.3, 0.3), rng.range(-0.3, 0.3), rng.range(-0.3, 0.3)),
+                    UnitQuaternion::from_euler_angles(rng.range(-3.0, 3.0), rng.range(-3.0, 3.0), rng.range(-3.0, 3.0)),
+                )
+            };
+            let (pa, pb) = (pose(), pose());
+            let a = SharedShape::cuboid(rng.range(0.01, 0.2), rng.range(0.01, 0.2), rng.range(0.01, 0.2));
+            let b = SharedShape::cylinder(rng.range(0.01, 0.2), rng.range(0.01, 0.2));
+            let (la, lb) = (a.compute_local_aabb(), b.compute_local_aabb());
+            let hit = intersection_test(&pa, &*a, &pb, &*b).expect("supported");
+            let boxes_hit =
+                intersection_test(&pa, &Cuboid::new(la.half_extents()), &pb, &Cuboid::new(lb.half_extents()))
+                    .expect("supported");
+            let said = boxes_apart(&pa, &la, &pb, &lb);
+            assert!(!(said && hit), "apart, yet parry finds the shapes touching");
+            assert_eq!(said, !boxes_hit, "the boxes' own test");
+            apart += said as usize;
+        }
+        assert!(apart > 5_000 && apart < 19_000, "{apart}");
+    }
 }

@@ -142,6 +142,9 @@ pub struct SphereArm {
     /// Pairs of `links` indices to test against each other.
     pairs: Vec<(usize, usize)>,
     solids: Vec<Solid>,
+    /// Each solid's bounding sphere (centre x, y, z and radius), flat: the first test
+    /// of a link against the cell.
+    solid_bounds: [Vec<f64>; 4],
     bodies: Vec<Body>,
 }
 
@@ -199,6 +202,7 @@ impl SphereArm {
             links: Vec::new(),
             pairs: Vec::new(),
             solids: Vec::new(),
+            solid_bounds: Default::default(),
             bodies: obstacles.to_vec(),
         };
         for (l, link) in robot.links.iter().enumerate() {
@@ -238,6 +242,21 @@ impl SphereArm {
             }
         }
         arm.solids = obstacles.iter().enumerate().map(|(k, b)| solid(k, b)).collect();
+        for (solid, body) in arm.solids.iter().zip(obstacles) {
+            let (centre, radius) = match solid {
+                Solid::Sphere { centre, radius } => (*centre, *radius),
+                Solid::Box { centre, half, .. } => (*centre, half.norm()),
+                Solid::Cylinder { centre, half_height, radius, .. } => (*centre, half_height.hypot(*radius)),
+                Solid::Other(_) => {
+                    let (min, max) = (body.aabb.mins.coords, body.aabb.maxs.coords);
+                    ((min + max) / 2.0, (max - min).norm() / 2.0)
+                }
+            };
+            for k in 0..3 {
+                arm.solid_bounds[k].push(centre[k]);
+            }
+            arm.solid_bounds[3].push(radius);
+        }
         Some(arm)
     }
 
@@ -258,8 +277,11 @@ impl SphereArm {
                 continue;
             }
             let centre = link_centres[li];
+            let [bx, by, bz, br] = &self.solid_bounds;
             for (k, solid) in self.solids.iter().enumerate() {
-                if !solid.meets(&centre, link.radius, &self.bodies) {
+                let (dx, dy, dz) = (bx[k] - centre.x, by[k] - centre.y, bz[k] - centre.z);
+                let reach = br[k] + link.radius;
+                if dx * dx + dy * dy + dz * dz > reach * reach || !solid.meets(&centre, link.radius, &self.bodies) {
                     continue;
                 }
                 for s in link.spheres() {
