@@ -98,6 +98,11 @@ pub enum Shape {
         /// Half its size along x, y and z, metres.
         half_extents: Vector3<f64>,
     },
+    /// A ball centred on its frame's origin (a MoveIt scene's sphere).
+    Sphere {
+        /// Metres.
+        radius: f64,
+    },
     /// A cylinder along its frame's z axis, centred on the origin.
     Cylinder {
         /// Metres.

@@ -191,3 +191,47 @@ fn a_scene_without_its_request_is_an_error_naming_it() {
         "{stderr}"
     );
 }
+
+/// A cell whose obstacles come from a MoveIt planning scene: the tower builds around the
+/// scene's objects where they leave the arm room, and the scene put on the feeder stops
+/// it, the object in the way named.
+#[test]
+fn a_cells_scene_supplies_obstacles_the_arm_must_not_hit() {
+    let dir = tempfile::tempdir().expect("a temp dir");
+    let scene = "world:\n  collision_objects:\n    - id: crate\n      primitives:\n        - type: box\n          dimensions: [0.2, 0.2, 0.2]\n      primitive_poses:\n        - position: [0, 0, 0.1]\n          orientation: [0, 0, 0, 1]\n    - id: post\n      primitives:\n        - type: cylinder\n          dimensions: [0.3, 0.02]\n        - type: sphere\n          dimensions: [0.03]\n      primitive_poses:\n        - position: [0, 0, 0.15]\n        - position: [0, 0, 0.33]\n";
+    std::fs::write(dir.path().join("scene.yaml"), scene).expect("written");
+    let cell = |at: &str| {
+        format!(
+            "use std::lego::brick_2x4\nuse std::robots::kr5_sixx\nuse std::grasps::{{pinch_x, pinch_y, top}}\n\n\
+             cell bay {{\n    robot kr5_sixx at (0, 0, 0)\n    grasps pinch_x, pinch_y, top\n    scene \"scene.yaml\" at {at}\n    feeder at (300 mm, -250 mm, 0)\n}}\n\n\
+             assembly tower in bay at (450 mm, 0, 0) {{\n    step {{ a: brick_2x4 at (0, 0, 0) }}\n    step {{ b: brick_2x4 at (0, 0, 9.6 mm) }}\n}}\n"
+        )
+    };
+    let run = |text: String, emit: &str| {
+        let file = dir.path().join("main.asm");
+        std::fs::write(&file, text).expect("written");
+        Command::new(env!("CARGO_BIN_EXE_asmc"))
+            .args(["compile", "--emit", emit])
+            .arg(&file)
+            .output()
+            .expect("asmc runs")
+    };
+    // Out of the way, behind the robot: the model lists the scene's solids as fixtures,
+    // and the tower plans.
+    let model = run(cell("(-400 mm, 300 mm, 0)"), "model");
+    let text = String::from_utf8_lossy(&model.stdout);
+    assert!(model.status.success(), "{}", String::from_utf8_lossy(&model.stderr));
+    for name in ["\"crate\"", "\"post#1\"", "\"post#2\""] {
+        assert!(text.contains(name), "{name} in {text}");
+    }
+    let plan = run(cell("(-400 mm, 300 mm, 0)"), "plan");
+    assert!(plan.status.success(), "{}", String::from_utf8_lossy(&plan.stderr));
+    // On the feeder: every pick is inside the crate.
+    let blocked = run(cell("(300 mm, -250 mm, 0)"), "plan");
+    let stderr = String::from_utf8_lossy(&blocked.stderr);
+    assert!(!blocked.status.success(), "a crate on the feeder stops the build");
+    assert!(
+        ["`crate` of the cell", "`post#1` of the cell", "`post#2` of the cell"].iter().any(|n| stderr.contains(n)),
+        "what stops the arm is named by its scene object: {stderr}"
+    );
+}

@@ -173,9 +173,8 @@ fn ui_snapshots() {
         failures.join("\n")
     );
     assert!(inputs.len() >= 25, "only {} UI inputs", inputs.len());
-    // Every code the checker can produce has a UI test; E0601 and E0515 are the CLI's own
-    // (tests/cli.rs; `asmc bench-motion`'s problem files, tests/bench_motion.rs).
-    let cli_only = [Code::Io, Code::BadMotionProblem];
+    // Every code the checker can produce has a UI test; E0601 is the CLI's own (tests/cli.rs).
+    let cli_only = [Code::Io];
     let missing: Vec<&str> =
         Code::ALL.iter().filter(|c| !cli_only.contains(c) && !seen.contains(c)).map(|c| c.as_str()).collect();
     assert!(missing.is_empty(), "no UI test produces {missing:?}");

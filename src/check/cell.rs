@@ -14,7 +14,7 @@ impl Checker<'_> {
             return *id;
         }
         self.cells.insert(item, None);
-        const PROPS: &[&str] = &["robot", "home", "grasps", "table", "fixture", "feeder", "turnover"];
+        const PROPS: &[&str] = &["robot", "home", "grasps", "table", "fixture", "scene", "feeder", "turnover"];
         let decl = self.decl(item);
         let env = Env::module(item.module);
         let span = decl.name.as_ref().map_or(decl.span, |n| n.span);
@@ -76,6 +76,12 @@ impl Checker<'_> {
         for (i, p) in props.all("fixture").enumerate() {
             match self.obstacle(env, &p, &format!("fixture{}", i + 1)) {
                 Some(o) => fixtures.push(o),
+                None => fixtures_ok = false,
+            }
+        }
+        for p in props.all("scene").collect::<Vec<_>>() {
+            match self.scene_obstacles(env, &p, item.module) {
+                Some(list) => fixtures.extend(list),
                 None => fixtures_ok = false,
             }
         }
@@ -187,6 +193,45 @@ impl Checker<'_> {
                 self.type_error(&expr, &format!("one {what}"), &format!("{} values", prop.values.len()))
             }
         }
+    }
+
+    /// `scene "FILE.yaml" [at (...)]`: the collision objects of a MoveIt planning scene,
+    /// each solid a fixture named by its object, the scene's world frame at the pose.
+    fn scene_obstacles(&mut self, env: Env, prop: &Prop, module: crate::resolve::ModuleId) -> Option<Vec<Obstacle>> {
+        let expr = self.single_value(prop, "a scene file path", true)?;
+        let file = self.string(expr, "a MoveIt planning scene file path")?;
+        let path = self.relative_path(module, file);
+        let text = self.require_file(&path, expr.span, "planning scene")?;
+        let at = self.pose(env, prop.pose, None)?;
+        let scene = match crate::moveit::read_scene(&text) {
+            Ok(scene) => scene,
+            Err(error) => {
+                self.report(
+                    Diagnostic::new(Code::BadMotionProblem, expr.span, format!("`{}`: {error}", path.display()))
+                        .label("this planning scene")
+                        .help(
+                            "a MoveIt planning scene (YAML) whose collision objects are boxes, cylinders and spheres",
+                        ),
+                );
+                return None;
+            }
+        };
+        let mut out = Vec::new();
+        for object in &scene.objects {
+            for (k, (pose, primitive)) in object.primitives.iter().enumerate() {
+                let shape = match *primitive {
+                    crate::moveit::Primitive::Box { half } => Shape::Cuboid { half_extents: half },
+                    crate::moveit::Primitive::Cylinder { half_height, radius } => {
+                        Shape::Cylinder { radius, half_height }
+                    }
+                    crate::moveit::Primitive::Sphere { radius } => Shape::Sphere { radius },
+                };
+                let name =
+                    if object.primitives.len() == 1 { object.id.clone() } else { format!("{}#{}", object.id, k + 1) };
+                out.push(Obstacle { name, solid: Solid { shape, pose: at * pose }, span: prop.span });
+            }
+        }
+        Some(out)
     }
 
     /// `table box(...) at (...)`, `fixture "fence", box(...) at (...)`.

@@ -381,6 +381,7 @@ pub fn bounds_of(solids: &[Solid]) -> Aabb {
         let half = match &solid.shape {
             Shape::Cuboid { half_extents } => *half_extents,
             Shape::Cylinder { radius, half_height } => Vector3::new(*radius, *radius, *half_height),
+            Shape::Sphere { radius } => Vector3::repeat(*radius),
             Shape::Mesh { .. } => continue,
             Shape::Hull { points } => {
                 for p in points {

@@ -179,8 +179,8 @@ codes! {
          and a tool with `root` at it) must hang from the flange by fixed joints and be mounted \
          where the URDF puts it.";
     BadMotionProblem = "E0515", Error, "motion problem cannot be read",
-        "A MoveIt planning scene or motion-plan request given to `asmc bench-motion` cannot be \
-         used: it is not YAML, a collision object has a primitive other than a box, cylinder \
+        "A MoveIt planning scene (a cell's `scene`, or given to `asmc bench-motion`) or a \
+         motion-plan request cannot be used: it is not YAML, a collision object has a primitive other than a box, cylinder \
          or sphere or the wrong number of dimensions, an orientation is not a unit quaternion, \
          the goal is not a joint goal or names a joint the robot does not move, or a scene has \
          no request beside it (`sceneNNNN.yaml` pairs with `requestNNNN.yaml`).";

@@ -51,6 +51,7 @@ fn round3(v: &Vector3<f64>) -> [f64; 3] {
 pub enum ShapeDoc {
     Box { size: [f64; 3] },
     Cylinder { radius: f64, height: f64 },
+    Sphere { radius: f64 },
     Mesh { file: String, scale: f64 },
     Hull { points: Vec<[f64; 3]> },
 }
@@ -68,6 +69,7 @@ impl SolidDoc {
             m::Shape::Cylinder { radius, half_height } => {
                 ShapeDoc::Cylinder { radius: round(*radius), height: round(half_height * 2.0) }
             }
+            m::Shape::Sphere { radius } => ShapeDoc::Sphere { radius: round(*radius) },
             m::Shape::Mesh { path, scale } => ShapeDoc::Mesh { file: path.display().to_string(), scale: *scale },
             m::Shape::Hull { points } => ShapeDoc::Hull { points: points.iter().map(|p| round3(&p.coords)).collect() },
         };

@@ -315,6 +315,7 @@ impl Builder<'_> {
             Shape::Cuboid { half_extents } => {
                 SharedShape::cuboid(shrink(half_extents.x), shrink(half_extents.y), shrink(half_extents.z))
             }
+            Shape::Sphere { radius } => SharedShape::ball(shrink(*radius)),
             Shape::Cylinder { radius, half_height } => {
                 // parry's cylinders run along y; ours along z.
                 let along_z = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2);
