@@ -106,16 +106,12 @@ impl Solid {
     }
 }
 
-/// One link's spheres: a range of the sphere arrays, and their bounding sphere.
+/// One link's spheres: a range of the sphere arrays.
 #[derive(Clone, Debug)]
 struct LinkSpheres {
     link: usize,
-    frame: usize,
     start: usize,
     end: usize,
-    /// The bounding sphere, in the frame.
-    centre: Vector3<f64>,
-    radius: f64,
     /// Its pose does not depend on the configuration: not checked against the cell.
     fixed: bool,
 }
@@ -125,6 +121,23 @@ impl LinkSpheres {
     fn spheres(&self) -> std::ops::Range<usize> {
         self.start..self.end
     }
+}
+
+/// Two rigid bodies of the arm to test against each other (see `SphereArm::body_pairs`).
+type BodyPair = (usize, usize, Vec<SphereToBody>);
+
+/// A sphere of one body, the reach squared from it to the other body's bounding sphere,
+/// and the other's spheres it may not touch, each with the pair's reach squared.
+type SphereToBody = (usize, f64, Vec<(usize, f64)>);
+
+/// The spheres of one frame: a rigid body of the arm.
+#[derive(Clone, Debug)]
+struct RigidBody {
+    frame: usize,
+    members: Vec<usize>,
+    centre: Vector3<f64>,
+    radius: f64,
+    fixed: bool,
 }
 
 /// An arm of spheres in a cell of solids, ready to check configurations.
@@ -139,8 +152,20 @@ pub struct SphereArm {
     local: [Vec<f64>; 3],
     radius: Vec<f64>,
     links: Vec<LinkSpheres>,
-    /// Pairs of `links` indices to test against each other.
+    /// Pairs of `links` indices to test against each other (for the peer's export).
     pairs: Vec<(usize, usize)>,
+    /// Per sphere: its link.
+    link_of: Vec<usize>,
+    /// The rigid bodies: the spheres of each frame, with their bounding sphere. A check
+    /// tests bodies, not links: a gripper of ten links bolted together is one body.
+    bodies_of_arm: Vec<RigidBody>,
+    /// Pairs of `bodies_of_arm` indices, each with what to test when their bounding
+    /// spheres meet: per sphere of the first, the reach squared from it to the second's
+    /// bounding sphere, and the spheres of the second it may not touch, each with the
+    /// pair's reach squared.
+    body_pairs: Vec<BodyPair>,
+    /// Spheres of one body that always meet and may not: every configuration collides.
+    always: Option<Contact>,
     solids: Vec<Solid>,
     /// Each solid's bounding sphere (centre x, y, z and radius), flat: the first test
     /// of a link against the cell.
@@ -201,6 +226,10 @@ impl SphereArm {
             radius: Vec::new(),
             links: Vec::new(),
             pairs: Vec::new(),
+            link_of: Vec::new(),
+            bodies_of_arm: Vec::new(),
+            body_pairs: Vec::new(),
+            always: None,
             solids: Vec::new(),
             solid_bounds: Default::default(),
             bodies: obstacles.to_vec(),
@@ -222,17 +251,7 @@ impl SphereArm {
                 }
                 arm.radius.push(ball.radius);
             }
-            let centre = centres.iter().map(|(c, _)| c).sum::<Vector3<f64>>() / centres.len() as f64;
-            let radius = centres.iter().map(|(c, r)| (c - centre).norm() + r).fold(0.0, f64::max);
-            arm.links.push(LinkSpheres {
-                link: l,
-                frame,
-                start,
-                end: arm.radius.len(),
-                centre,
-                radius,
-                fixed: !moved[l],
-            });
+            arm.links.push(LinkSpheres { link: l, start, end: arm.radius.len(), fixed: !moved[l] });
         }
         for a in 0..arm.links.len() {
             for b in a + 1..arm.links.len() {
@@ -241,6 +260,7 @@ impl SphereArm {
                 }
             }
         }
+        arm.group_bodies(allowed, &moved);
         arm.solids = obstacles.iter().enumerate().map(|(k, b)| solid(k, b)).collect();
         for (solid, body) in arm.solids.iter().zip(obstacles) {
             let (centre, radius) = match solid {
@@ -260,6 +280,61 @@ impl SphereArm {
         Some(arm)
     }
 
+    /// Groups the spheres by frame into rigid bodies, and lists the sphere pairs to test
+    /// between bodies and within each (links not allowed to touch).
+    fn group_bodies(&mut self, allowed: &dyn Fn(usize, usize) -> bool, moved: &[bool]) {
+        self.link_of = vec![0; self.radius.len()];
+        for link in &self.links {
+            for s in link.spheres() {
+                self.link_of[s] = link.link;
+            }
+        }
+        let mut frames: Vec<usize> = self.frame_of.clone();
+        frames.sort_unstable();
+        frames.dedup();
+        for frame in frames {
+            let members: Vec<usize> = (0..self.radius.len()).filter(|&s| self.frame_of[s] == frame).collect();
+            let centre_of = |s: usize| Vector3::new(self.local[0][s], self.local[1][s], self.local[2][s]);
+            let centre = members.iter().map(|&s| centre_of(s)).sum::<Vector3<f64>>() / members.len() as f64;
+            let radius = members.iter().map(|&s| (centre_of(s) - centre).norm() + self.radius[s]).fold(0.0, f64::max);
+            let fixed = members.iter().all(|&s| !moved[self.link_of[s]]);
+            self.bodies_of_arm.push(RigidBody { frame, members, centre, radius, fixed });
+        }
+        let tested =
+            |i: usize, j: usize| self.link_of[i] != self.link_of[j] && !allowed(self.link_of[i], self.link_of[j]);
+        for a in 0..self.bodies_of_arm.len() {
+            // Within one body nothing moves: a pair that meets meets everywhere.
+            let ma = &self.bodies_of_arm[a].members;
+            for (x, &i) in ma.iter().enumerate() {
+                for &j in &ma[x + 1..] {
+                    let reach = self.radius[i] + self.radius[j];
+                    let local = |s: usize| Vector3::new(self.local[0][s], self.local[1][s], self.local[2][s]);
+                    if tested(i, j) && (local(i) - local(j)).norm_squared() <= reach * reach && self.always.is_none() {
+                        self.always = Some(Contact::Itself(Owner::Link(self.link_of[i]), Owner::Link(self.link_of[j])));
+                    }
+                }
+            }
+            for b in a + 1..self.bodies_of_arm.len() {
+                let (mb, radius_b) = (&self.bodies_of_arm[b].members, self.bodies_of_arm[b].radius);
+                let spheres: Vec<SphereToBody> = ma
+                    .iter()
+                    .map(|&i| {
+                        let partners: Vec<(usize, f64)> = mb
+                            .iter()
+                            .filter(|&&j| tested(i, j))
+                            .map(|&j| (j, (self.radius[i] + self.radius[j]).powi(2)))
+                            .collect();
+                        (i, (self.radius[i] + radius_b).powi(2), partners)
+                    })
+                    .filter(|(_, _, partners)| !partners.is_empty())
+                    .collect();
+                if !spheres.is_empty() {
+                    self.body_pairs.push((a, b, spheres));
+                }
+            }
+        }
+    }
+
     /// What the arm at `q` hits first, if anything: a joint beyond its limits, an
     /// obstacle (by index), or itself.
     pub fn collision(&self, q: &[f64], work: &mut Workspace) -> Option<Contact> {
@@ -270,42 +345,51 @@ impl SphereArm {
         {
             return Some(Contact::Limit(k));
         }
+        if let Some(contact) = self.always {
+            return Some(contact);
+        }
         self.place(q, work);
         let Workspace { world, link_centres, .. } = work;
-        for (li, link) in self.links.iter().enumerate() {
-            if link.fixed {
+        let [wx, wy, wz] = &*world;
+        let [bx, by, bz, br] = &self.solid_bounds;
+        for (bi, body) in self.bodies_of_arm.iter().enumerate() {
+            if body.fixed {
                 continue;
             }
-            let centre = link_centres[li];
-            let [bx, by, bz, br] = &self.solid_bounds;
+            let centre = link_centres[bi];
             for (k, solid) in self.solids.iter().enumerate() {
                 let (dx, dy, dz) = (bx[k] - centre.x, by[k] - centre.y, bz[k] - centre.z);
-                let reach = br[k] + link.radius;
-                if dx * dx + dy * dy + dz * dz > reach * reach || !solid.meets(&centre, link.radius, &self.bodies) {
+                let reach = br[k] + body.radius;
+                if dx * dx + dy * dy + dz * dz > reach * reach || !solid.meets(&centre, body.radius, &self.bodies) {
                     continue;
                 }
-                for s in link.spheres() {
-                    let c = Vector3::new(world[0][s], world[1][s], world[2][s]);
+                for &s in &body.members {
+                    let c = Vector3::new(wx[s], wy[s], wz[s]);
                     if solid.meets(&c, self.radius[s], &self.bodies) {
-                        return Some(Contact::Obstacle { owner: Owner::Link(link.link), obstacle: k });
+                        return Some(Contact::Obstacle { owner: Owner::Link(self.link_of[s]), obstacle: k });
                     }
                 }
             }
         }
-        for &(a, b) in &self.pairs {
-            let (la, lb) = (&self.links[a], &self.links[b]);
-            let reach = la.radius + lb.radius;
-            if (link_centres[a] - link_centres[b]).norm_squared() > reach * reach {
+        for (a, b, spheres) in &self.body_pairs {
+            let (ba, bb) = (&self.bodies_of_arm[*a], &self.bodies_of_arm[*b]);
+            let reach = ba.radius + bb.radius;
+            if (link_centres[*a] - link_centres[*b]).norm_squared() > reach * reach {
                 continue;
             }
-            for i in la.spheres() {
-                let (x, y, z, r) = (world[0][i], world[1][i], world[2][i], self.radius[i]);
-                for j in lb.spheres() {
-                    let (dx, dy, dz) = (world[0][j] - x, world[1][j] - y, world[2][j] - z);
-                    let reach = r + self.radius[j];
-                    if dx * dx + dy * dy + dz * dz <= reach * reach {
-                        return Some(Contact::Itself(Owner::Link(la.link), Owner::Link(lb.link)));
-                    }
+            let far = link_centres[*b];
+            for (i, to_body, partners) in spheres {
+                let (x, y, z) = (wx[*i], wy[*i], wz[*i]);
+                let (dx, dy, dz) = (far.x - x, far.y - y, far.z - z);
+                if dx * dx + dy * dy + dz * dz > *to_body {
+                    continue;
+                }
+                let hit = partners.iter().find(|&&(j, reach2)| {
+                    let (dx, dy, dz) = (wx[j] - x, wy[j] - y, wz[j] - z);
+                    dx * dx + dy * dy + dz * dz <= reach2
+                });
+                if let Some(&(j, _)) = hit {
+                    return Some(Contact::Itself(Owner::Link(self.link_of[*i]), Owner::Link(self.link_of[j])));
                 }
             }
         }
@@ -347,7 +431,7 @@ impl SphereArm {
             wz[s] = r[(2, 0)] * x + r[(2, 1)] * y + r[(2, 2)] * z + t.z;
         }
         work.link_centres.clear();
-        work.link_centres.extend(self.links.iter().map(|l| frames[l.frame].apply(&l.centre)));
+        work.link_centres.extend(self.bodies_of_arm.iter().map(|b| frames[b.frame].apply(&b.centre)));
     }
 
     /// The arm as plain text for a peer planner to check the same spheres with its own
