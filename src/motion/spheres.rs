@@ -178,7 +178,7 @@ pub struct SphereArm {
 pub struct Workspace {
     frames: Vec<Frame>,
     world: [Vec<f64>; 3],
-    link_centres: Vec<Vector3<f64>>,
+    body_centres: Vec<Vector3<f64>>,
 }
 
 impl SphereArm {
@@ -240,11 +240,9 @@ impl SphereArm {
             }
             let (frame, offset) = link_frame[l];
             let start = arm.radius.len();
-            let mut centres = Vec::new();
             for (pose, shape) in &link.shapes {
                 let ball = shape.as_ball().expect("checked above");
                 let c = offset.apply(&pose.translation.vector);
-                centres.push((c, ball.radius));
                 arm.frame_of.push(frame);
                 for k in 0..3 {
                     arm.local[k].push(c[k]);
@@ -349,14 +347,14 @@ impl SphereArm {
             return Some(contact);
         }
         self.place(q, work);
-        let Workspace { world, link_centres, .. } = work;
+        let Workspace { world, body_centres, .. } = work;
         let [wx, wy, wz] = &*world;
         let [bx, by, bz, br] = &self.solid_bounds;
         for (bi, body) in self.bodies_of_arm.iter().enumerate() {
             if body.fixed {
                 continue;
             }
-            let centre = link_centres[bi];
+            let centre = body_centres[bi];
             for (k, solid) in self.solids.iter().enumerate() {
                 let (dx, dy, dz) = (bx[k] - centre.x, by[k] - centre.y, bz[k] - centre.z);
                 let reach = br[k] + body.radius;
@@ -374,10 +372,10 @@ impl SphereArm {
         for (a, b, spheres) in &self.body_pairs {
             let (ba, bb) = (&self.bodies_of_arm[*a], &self.bodies_of_arm[*b]);
             let reach = ba.radius + bb.radius;
-            if (link_centres[*a] - link_centres[*b]).norm_squared() > reach * reach {
+            if (body_centres[*a] - body_centres[*b]).norm_squared() > reach * reach {
                 continue;
             }
-            let far = link_centres[*b];
+            let far = body_centres[*b];
             for (i, to_body, partners) in spheres {
                 let (x, y, z) = (wx[*i], wy[*i], wz[*i]);
                 let (dx, dy, dz) = (far.x - x, far.y - y, far.z - z);
@@ -430,8 +428,8 @@ impl SphereArm {
             wy[s] = r[(1, 0)] * x + r[(1, 1)] * y + r[(1, 2)] * z + t.y;
             wz[s] = r[(2, 0)] * x + r[(2, 1)] * y + r[(2, 2)] * z + t.z;
         }
-        work.link_centres.clear();
-        work.link_centres.extend(self.bodies_of_arm.iter().map(|b| frames[b.frame].apply(&b.centre)));
+        work.body_centres.clear();
+        work.body_centres.extend(self.bodies_of_arm.iter().map(|b| frames[b.frame].apply(&b.centre)));
     }
 
     /// The arm as plain text for a peer planner to check the same spheres with its own
