@@ -211,6 +211,30 @@ pub struct Query {
     pub goal: Vec<f64>,
 }
 
+impl Query {
+    /// A validity test of planned-joint configurations in `scene`: the other joints keep
+    /// their values.
+    fn validity<'s>(&self, scene: &'s Scene<'_>) -> impl FnMut(&[f64]) -> bool + 's {
+        let mut work = self.full.clone();
+        let planned = self.planned.clone();
+        move |q: &[f64]| {
+            for (k, &v) in planned.iter().enumerate() {
+                work[v] = q[k];
+            }
+            scene.valid(&work, &Vec::new(), &Vec::new())
+        }
+    }
+
+    /// The full configuration at `q` of the planned joints.
+    fn full_at(&self, q: &[f64]) -> Vec<f64> {
+        let mut state = self.full.clone();
+        for (k, &v) in self.planned.iter().enumerate() {
+            state[v] = q[k];
+        }
+        state
+    }
+}
+
 pub fn query(robot: &Robot, request: &MotionRequest) -> Result<Query, String> {
     let index = |name: &str| robot.variables.iter().position(|v| v.name == name);
     let mut planned = Vec::with_capacity(request.goal.len());
@@ -246,26 +270,21 @@ pub fn scene_of<'a>(bench: &BenchRobot<'a>, problem: &Problem) -> Scene<'a> {
 /// goal within the limits and free of collisions, checked every `step` along each edge:
 /// the check a path reported solved must pass.
 pub fn path_is_free(bench: &BenchRobot, problem: &Problem, path: &[Vec<f64>], step: f64) -> bool {
-    let Ok(Query { planned, full, start, goal }) = query(bench.robot, &problem.request) else { return false };
+    let Ok(query) = query(bench.robot, &problem.request) else { return false };
     let scene = scene_of(bench, problem);
-    let mut work = full;
-    let no_tool = Vec::new();
-    let mut valid = |q: &[f64]| {
-        for (k, &v) in planned.iter().enumerate() {
-            work[v] = q[k];
-        }
-        scene.valid(&work, &no_tool, &no_tool)
-    };
-    path.first() == Some(&start)
-        && path.last() == Some(&goal)
-        && valid(&start)
+    let mut valid = query.validity(&scene);
+    let (start, goal) = (&query.start, &query.goal);
+    path.first() == Some(start)
+        && path.last() == Some(goal)
+        && valid(start)
         && path.windows(2).all(|pair| rrt::edge_valid(&pair[0], &pair[1], step, &mut valid))
 }
 
 /// Solves one problem.
 pub fn solve(bench: &BenchRobot, problem: &Problem, settings: &Settings) -> Result<Outcome, String> {
     let robot = bench.robot;
-    let Query { planned, full, start, goal } = query(robot, &problem.request)?;
+    let query = query(robot, &problem.request)?;
+    let (planned, start, goal) = (&query.planned, &query.start, &query.goal);
     let scene = scene_of(bench, problem);
     let mut outcome = Outcome {
         family: problem.family.clone(),
@@ -277,22 +296,11 @@ pub fn solve(bench: &BenchRobot, problem: &Problem, settings: &Settings) -> Resu
         mend_seconds: 0.0,
         path: Vec::new(),
     };
-    let mut work = full.clone();
-    let no_tool = Vec::new();
-    let mut valid = |q: &[f64]| {
-        for (k, &v) in planned.iter().enumerate() {
-            work[v] = q[k];
-        }
-        scene.valid(&work, &no_tool, &no_tool)
-    };
+    let mut valid = query.validity(&scene);
     let names = |_: usize| String::new();
-    for (which, q) in [("start", &start), ("goal", &goal)] {
+    for (which, q) in [("start", start), ("goal", goal)] {
         if !valid(q) {
-            let mut state = full.clone();
-            for (k, &v) in planned.iter().enumerate() {
-                state[v] = q[k];
-            }
-            let why = scene.explain(&state, &no_tool, &no_tool, &names).unwrap_or_default();
+            let why = scene.explain(&query.full_at(q), &Vec::new(), &Vec::new(), &names).unwrap_or_default();
             outcome.status = Status::Invalid(format!("the {which} is not valid: {why}"));
             return Ok(outcome);
         }
@@ -310,7 +318,7 @@ pub fn solve(bench: &BenchRobot, problem: &Problem, settings: &Settings) -> Resu
         cancel: Cancel::new(),
     };
     let mut rng = Rng::new(settings.seed);
-    let found = rrt::plan(&start, &goal, &bounds, &rrt_settings, &mut rng, &mut valid, &mut rrt::Counts::default());
+    let found = rrt::plan(start, goal, &bounds, &rrt_settings, &mut rng, &mut valid, &mut rrt::Counts::default());
     outcome.seconds = began.elapsed().as_secs_f64();
     outcome.checks = scene.checks.get() - checks_before;
     let Some(raw) = found else { return Ok(outcome) };
