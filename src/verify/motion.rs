@@ -6,6 +6,8 @@
 //! resolution, or of the default one when that is finer), with what it carries and what
 //! stands in the cell at that moment.
 
+use rayon::prelude::*;
+
 use crate::diag::{Code, Diagnostic};
 use crate::motion::robot::Variable;
 use crate::motion::trajectory::Point;
@@ -18,79 +20,85 @@ const PLACE_TOLERANCE: f64 = 1e-3;
 
 /// The problems of `motions`, collisions checked every `step` of joint-space distance,
 /// which also bounds how far the velocities may carry the arm off the next point.
+/// The actions are checked in parallel, each on its own; their problems come in the
+/// actions' order.
 pub fn verify(arm: &Arm, tasks: &[Task], motions: &Motions, step: f64) -> Vec<Diagnostic> {
+    let ends: Vec<Vec<f64>> = std::iter::once(arm.home.clone())
+        .chain(motions.actions.iter().map(|m| m.points.last().map(|p| p.positions.clone()).unwrap_or_default()))
+        .collect();
+    let actions: Vec<(usize, (&Task, &ActionMotion))> = tasks.iter().zip(&motions.actions).enumerate().collect();
+    actions
+        .par_iter()
+        .map(|&(k, (task, motion))| verify_action(arm, task, motion, &ends[k], step))
+        .collect::<Vec<_>>()
+        .concat()
+}
+
+/// The problems of one action's trajectory, which must start at `previous_end`.
+fn verify_action(arm: &Arm, task: &Task, motion: &ActionMotion, previous_end: &[f64], step: f64) -> Vec<Diagnostic> {
     let robot = &arm.robot;
     let mut out = Vec::new();
-    let mut previous_end: Vec<f64> = arm.home.clone();
-    for (task, motion) in tasks.iter().zip(&motions.actions) {
-        let fail = |message: String| {
-            Diagnostic::new(Code::PlanInvalid, task.span, message)
-                .label("this action's trajectory")
-                .help("asmc never writes such a trajectory; please report this")
-        };
-        let Some(first) = motion.points.first() else {
-            out.push(fail(format!("`{}` has an empty trajectory", task.name)));
-            continue;
-        };
-        if crate::motion::ik::distance(&first.positions, &previous_end) > 1e-9 {
-            out.push(fail(format!("the trajectory of `{}` does not start where the last one ended", task.name)));
+    let fail = |message: String| {
+        Diagnostic::new(Code::PlanInvalid, task.span, message)
+            .label("this action's trajectory")
+            .help("asmc never writes such a trajectory; please report this")
+    };
+    let Some(first) = motion.points.first() else {
+        out.push(fail(format!("`{}` has an empty trajectory", task.name)));
+        return out;
+    };
+    if crate::motion::ik::distance(&first.positions, previous_end) > 1e-9 {
+        out.push(fail(format!("the trajectory of `{}` does not start where the last one ended", task.name)));
+    }
+    for pair in motion.points.windows(2) {
+        if pair[1].time <= pair[0].time {
+            out.push(fail(format!("the trajectory of `{}` goes back in time", task.name)));
+            break;
         }
-        previous_end = motion.points.last().map(|p| p.positions.clone()).unwrap_or_default();
-        for pair in motion.points.windows(2) {
-            if pair[1].time <= pair[0].time {
-                out.push(fail(format!("the trajectory of `{}` goes back in time", task.name)));
-                break;
+    }
+    for p in &motion.points {
+        for (k, v) in robot.variables.iter().enumerate() {
+            let outside = !v.continuous && (p.positions[k] < v.lower - SLACK || p.positions[k] > v.upper + SLACK);
+            if outside || p.velocities[k].abs() > v.velocity * (1.0 + SLACK) + SLACK {
+                out.push(fail(format!("the trajectory of `{}` exceeds the limits of joint `{}`", task.name, v.name)));
             }
         }
-        for p in &motion.points {
-            for (k, v) in robot.variables.iter().enumerate() {
-                let outside = !v.continuous && (p.positions[k] < v.lower - SLACK || p.positions[k] > v.upper + SLACK);
-                if outside || p.velocities[k].abs() > v.velocity * (1.0 + SLACK) + SLACK {
-                    out.push(fail(format!(
-                        "the trajectory of `{}` exceeds the limits of joint `{}`",
-                        task.name, v.name
-                    )));
-                }
+    }
+    for problem in dynamics(&motion.points, &robot.variables, step) {
+        out.push(fail(match problem {
+            Dynamics::Acceleration(k) => format!(
+                "the trajectory of `{}` exceeds the acceleration limit of joint `{}`",
+                task.name, robot.variables[k].name
+            ),
+            Dynamics::Drift => {
+                format!("the velocities of `{}`'s trajectory do not lead from one point to the next", task.name)
             }
-        }
-        for problem in dynamics(&motion.points, &robot.variables, step) {
-            out.push(fail(match problem {
-                Dynamics::Acceleration(k) => format!(
-                    "the trajectory of `{}` exceeds the acceleration limit of joint `{}`",
-                    task.name, robot.variables[k].name
-                ),
-                Dynamics::Drift => {
-                    format!("the velocities of `{}`'s trajectory do not lead from one point to the next", task.name)
-                }
-            }));
-        }
-        let at_place = motion
-            .points
-            .get(motion.place_index)
-            .map(|p| arm.base * robot.flange_pose(&p.positions) * task.flange_t_tcp);
-        let reached = at_place
-            .is_some_and(|tcp| (tcp.translation.vector - task.place.translation.vector).norm() < PLACE_TOLERANCE);
-        if !reached {
-            out.push(fail(format!("the trajectory of `{}` does not bring the tool to its place", task.name)));
-        }
-        // The gripper closes at rest at the pick, and opens at rest at the place.
-        let starts = |phase: Phase| motion.phases.iter().find(|(_, p)| *p == phase).map(|(at, _)| *at);
-        let at_rest_at = |index: Option<usize>, target: &crate::model::Pose| {
-            index.and_then(|i| motion.points.get(i)).is_some_and(|p| {
-                let tcp = arm.base * robot.flange_pose(&p.positions) * task.flange_t_tcp;
-                p.velocities.iter().all(|v| v.abs() <= SLACK)
-                    && (tcp.translation.vector - target.translation.vector).norm() < PLACE_TOLERANCE
-            })
-        };
-        if !at_rest_at(starts(Phase::Holding), &task.pick) {
-            out.push(fail(format!("the gripper of `{}` does not close at rest at the pick", task.name)));
-        }
-        if starts(Phase::Released) != Some(motion.place_index) || !at_rest_at(starts(Phase::Released), &task.place) {
-            out.push(fail(format!("the gripper of `{}` does not open at rest at the place", task.name)));
-        }
-        if let Some(contact) = first_collision(arm, task, motion, step) {
-            out.push(fail(format!("the arm collides during the action of `{}`: {contact}", task.name)));
-        }
+        }));
+    }
+    let at_place =
+        motion.points.get(motion.place_index).map(|p| arm.base * robot.flange_pose(&p.positions) * task.flange_t_tcp);
+    let reached =
+        at_place.is_some_and(|tcp| (tcp.translation.vector - task.place.translation.vector).norm() < PLACE_TOLERANCE);
+    if !reached {
+        out.push(fail(format!("the trajectory of `{}` does not bring the tool to its place", task.name)));
+    }
+    // The gripper closes at rest at the pick, and opens at rest at the place.
+    let starts = |phase: Phase| motion.phases.iter().find(|(_, p)| *p == phase).map(|(at, _)| *at);
+    let at_rest_at = |index: Option<usize>, target: &crate::model::Pose| {
+        index.and_then(|i| motion.points.get(i)).is_some_and(|p| {
+            let tcp = arm.base * robot.flange_pose(&p.positions) * task.flange_t_tcp;
+            p.velocities.iter().all(|v| v.abs() <= SLACK)
+                && (tcp.translation.vector - target.translation.vector).norm() < PLACE_TOLERANCE
+        })
+    };
+    if !at_rest_at(starts(Phase::Holding), &task.pick) {
+        out.push(fail(format!("the gripper of `{}` does not close at rest at the pick", task.name)));
+    }
+    if starts(Phase::Released) != Some(motion.place_index) || !at_rest_at(starts(Phase::Released), &task.place) {
+        out.push(fail(format!("the gripper of `{}` does not open at rest at the place", task.name)));
+    }
+    if let Some(contact) = first_collision(arm, task, motion, step) {
+        out.push(fail(format!("the arm collides during the action of `{}`: {contact}", task.name)));
     }
     out
 }
