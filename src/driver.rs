@@ -446,7 +446,11 @@ pub fn plan_motion(
 ) -> Option<crate::motion::Motions> {
     let model = &checked.model;
     let geometry = &planned.analyzed.geometry;
-    let motions = match crate::motion::plan(model, geometry, &planned.sequence, arm, cancel, progress) {
+    let step = crate::motion::verification_step(&arm.robot, &model.plan.motion);
+    let screen = |task: &crate::motion::Task, motion: &crate::motion::ActionMotion| {
+        crate::verify::motion::collision(arm, task, motion, step)
+    };
+    let motions = match crate::motion::plan(model, geometry, &planned.sequence, arm, cancel, progress, &screen) {
         Ok(m) => m,
         Err(_) if cancel.is_cancelled() => return None,
         Err(diagnostics) => {
@@ -455,8 +459,8 @@ pub fn plan_motion(
         }
     };
     let tasks = crate::motion::tasks(model, geometry, &planned.sequence);
-    let step = crate::motion::verification_step(&arm.robot, &model.plan.motion);
-    let problems = crate::verify::motion::verify(arm, &tasks, &motions, step);
+    // Each trajectory passed the verifier's collision check as it was planned.
+    let problems = crate::verify::motion::verify_screened(arm, &tasks, &motions, step);
     if !problems.is_empty() {
         checked.diagnostics.extend(problems);
         return None;

@@ -370,41 +370,6 @@ struct Keys {
 }
 
 /// Plans every action's motion. `progress` is called after each action is planned.
-/// The planner's own look at a trajectory at the verifier's step, so that an action whose
-/// edges graze something at that step is planned again, finer, before the (independent)
-/// verifier sees it: what the arm hits first, in words.
-fn collision_between_points(arm: &Arm, task: &Task, motion: &ActionMotion, step: f64) -> Option<String> {
-    let worlds = [task.scene(arm, false), task.scene(arm, true)];
-    let no_held: Attached = Vec::new();
-    let mut phase = Phase::Empty;
-    let mut phases = motion.phases.iter().peekable();
-    for (i, pair) in motion.points.windows(2).enumerate() {
-        while let Some(&&(from, next)) = phases.peek() {
-            if from > i {
-                break;
-            }
-            phase = next;
-            phases.next();
-        }
-        let (world, held) = match phase {
-            Phase::Empty => (&worlds[0], &no_held),
-            Phase::Holding => (&worlds[0], &task.held),
-            Phase::Released => (&worlds[1], &no_held),
-        };
-        let (a, b) = (&pair[0].positions, &pair[1].positions);
-        let steps = (ik::distance(a, b) / step).ceil().max(1.0) as usize;
-        let found = (0..=steps).find_map(|s| {
-            let t = s as f64 / steps as f64;
-            let q: Vec<f64> = a.iter().zip(b).map(|(x, y)| x + (y - x) * t).collect();
-            world.explain(&q, &task.tool, held, &|i| task.part_name(i))
-        });
-        if found.is_some() {
-            return found;
-        }
-    }
-    None
-}
-
 /// E0806 at the part the motion stage stopped before.
 fn out_of_time_diagnostic(total: f64, next: &Task, how_far: &str) -> Diagnostic {
     Diagnostic::new(
@@ -418,6 +383,9 @@ fn out_of_time_diagnostic(total: f64, next: &Task, how_far: &str) -> Diagnostic 
     )
 }
 
+/// `screen` is the verifier's collision check of one action's trajectory, in words: an
+/// edge checked at the planner's resolution can graze what the verifier's finer step
+/// sees, and then that action is planned again, finer, rather than the compile failing.
 pub fn plan(
     model: &Model,
     geometry: &Geometry,
@@ -425,6 +393,7 @@ pub fn plan(
     arm: &Arm,
     cancel: &Cancel,
     progress: &(dyn Fn() + Sync),
+    screen: &(dyn Fn(&Task, &ActionMotion) -> Option<String> + Sync),
 ) -> Result<Motions, Vec<Diagnostic>> {
     let settings = &model.plan.motion;
     let started = std::time::Instant::now();
@@ -547,7 +516,7 @@ pub fn plan(
             for attempt in 0..4 {
                 let fine = resolution / f64::from(1u32 << (2 * attempt));
                 match planner.plan(k, task, key, fine, checks[k]) {
-                    Ok(motion) => match collision_between_points(arm, task, &motion, step) {
+                    Ok(motion) => match screen(task, &motion) {
                         None => {
                             result = Ok(motion);
                             break;

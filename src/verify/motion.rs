@@ -23,19 +23,37 @@ const PLACE_TOLERANCE: f64 = 1e-3;
 /// The actions are checked in parallel, each on its own; their problems come in the
 /// actions' order.
 pub fn verify(arm: &Arm, tasks: &[Task], motions: &Motions, step: f64) -> Vec<Diagnostic> {
+    verify_with(arm, tasks, motions, step, true)
+}
+
+/// [`verify`] without the collision check, for trajectories [`collision`] passed as the
+/// planner made them (it screens each action with it, so that an action that fails is
+/// planned again rather than the compile failing): each collision check runs once.
+pub fn verify_screened(arm: &Arm, tasks: &[Task], motions: &Motions, step: f64) -> Vec<Diagnostic> {
+    verify_with(arm, tasks, motions, step, false)
+}
+
+fn verify_with(arm: &Arm, tasks: &[Task], motions: &Motions, step: f64, collisions: bool) -> Vec<Diagnostic> {
     let ends: Vec<Vec<f64>> = std::iter::once(arm.home.clone())
         .chain(motions.actions.iter().map(|m| m.points.last().map(|p| p.positions.clone()).unwrap_or_default()))
         .collect();
     let actions: Vec<(usize, (&Task, &ActionMotion))> = tasks.iter().zip(&motions.actions).enumerate().collect();
     actions
         .par_iter()
-        .map(|&(k, (task, motion))| verify_action(arm, task, motion, &ends[k], step))
+        .map(|&(k, (task, motion))| verify_action(arm, task, motion, &ends[k], step, collisions))
         .collect::<Vec<_>>()
         .concat()
 }
 
 /// The problems of one action's trajectory, which must start at `previous_end`.
-fn verify_action(arm: &Arm, task: &Task, motion: &ActionMotion, previous_end: &[f64], step: f64) -> Vec<Diagnostic> {
+fn verify_action(
+    arm: &Arm,
+    task: &Task,
+    motion: &ActionMotion,
+    previous_end: &[f64],
+    step: f64,
+    collisions: bool,
+) -> Vec<Diagnostic> {
     let robot = &arm.robot;
     let mut out = Vec::new();
     let fail = |message: String| {
@@ -97,7 +115,7 @@ fn verify_action(arm: &Arm, task: &Task, motion: &ActionMotion, previous_end: &[
     if starts(Phase::Released) != Some(motion.place_index) || !at_rest_at(starts(Phase::Released), &task.place) {
         out.push(fail(format!("the gripper of `{}` does not open at rest at the place", task.name)));
     }
-    if let Some(contact) = first_collision(arm, task, motion, step) {
+    if let Some(contact) = collisions.then(|| collision(arm, task, motion, step)).flatten() {
         out.push(fail(format!("the arm collides during the action of `{}`: {contact}", task.name)));
     }
     out
@@ -147,7 +165,7 @@ pub fn dynamics(points: &[Point], variables: &[Variable], tolerance: f64) -> Vec
 
 /// The first collision of the trajectory, checked every `step` of joint-space distance
 /// between its points against the world of its phase, in words.
-fn first_collision(arm: &Arm, task: &Task, motion: &ActionMotion, step: f64) -> Option<String> {
+pub fn collision(arm: &Arm, task: &Task, motion: &ActionMotion, step: f64) -> Option<String> {
     let before = task.scene(arm, false);
     let after = task.scene(arm, true);
     let no_held = Vec::new();
