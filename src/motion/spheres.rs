@@ -135,6 +135,8 @@ type SphereToBody = (usize, f64, Vec<(usize, f64)>);
 struct RigidBody {
     frame: usize,
     members: Vec<usize>,
+    /// The same spheres, as the run of the sphere arrays they are.
+    run: std::ops::Range<usize>,
     centre: Vector3<f64>,
     radius: f64,
     fixed: bool,
@@ -179,6 +181,10 @@ pub struct Workspace {
     frames: Vec<Frame>,
     world: [Vec<f64>; 3],
     body_centres: Vec<Vector3<f64>>,
+    /// Per body, whether its spheres are in `world` for this check.
+    placed: Vec<bool>,
+    /// Per solid, whether a body's bounding sphere meets the solid's.
+    near: Vec<bool>,
 }
 
 impl SphereArm {
@@ -234,7 +240,12 @@ impl SphereArm {
             solid_bounds: Default::default(),
             bodies: obstacles.to_vec(),
         };
-        for (l, link) in robot.links.iter().enumerate() {
+        // Links in the order of their frames, so that each frame's spheres are one run
+        // of the arrays: a body is placed by one loop with one transform.
+        let mut by_frame: Vec<usize> = (0..robot.links.len()).collect();
+        by_frame.sort_by_key(|&l| link_frame[l].0);
+        for l in by_frame {
+            let link = &robot.links[l];
             if link.shapes.is_empty() {
                 continue;
             }
@@ -291,12 +302,15 @@ impl SphereArm {
         frames.sort_unstable();
         frames.dedup();
         for frame in frames {
-            let members: Vec<usize> = (0..self.radius.len()).filter(|&s| self.frame_of[s] == frame).collect();
+            let start = self.frame_of.iter().position(|&f| f == frame).expect("a sphere of the frame");
+            let end = start + self.frame_of[start..].iter().take_while(|&&f| f == frame).count();
+            debug_assert!(self.frame_of[end..].iter().all(|&f| f != frame), "a frame's spheres are one run");
+            let members: Vec<usize> = (start..end).collect();
             let centre_of = |s: usize| Vector3::new(self.local[0][s], self.local[1][s], self.local[2][s]);
             let centre = members.iter().map(|&s| centre_of(s)).sum::<Vector3<f64>>() / members.len() as f64;
             let radius = members.iter().map(|&s| (centre_of(s) - centre).norm() + self.radius[s]).fold(0.0, f64::max);
             let fixed = members.iter().all(|&s| !moved[self.link_of[s]]);
-            self.bodies_of_arm.push(RigidBody { frame, members, centre, radius, fixed });
+            self.bodies_of_arm.push(RigidBody { frame, run: start..end, members, centre, radius, fixed });
         }
         let tested =
             |i: usize, j: usize| self.link_of[i] != self.link_of[j] && !allowed(self.link_of[i], self.link_of[j]);
@@ -347,21 +361,28 @@ impl SphereArm {
             return Some(contact);
         }
         self.place(q, work);
-        let Workspace { world, body_centres, .. } = work;
-        let [wx, wy, wz] = &*world;
+        let Workspace { frames, world, body_centres, placed, near } = work;
         let [bx, by, bz, br] = &self.solid_bounds;
         for (bi, body) in self.bodies_of_arm.iter().enumerate() {
             if body.fixed {
                 continue;
             }
             let centre = body_centres[bi];
-            for (k, solid) in self.solids.iter().enumerate() {
+            // The solids whose bounding spheres the body's meets: one pass over the flat
+            // bounds, with no branch the compiler cannot turn into a mask.
+            near.clear();
+            near.extend((0..br.len()).map(|k| {
                 let (dx, dy, dz) = (bx[k] - centre.x, by[k] - centre.y, bz[k] - centre.z);
                 let reach = br[k] + body.radius;
-                if dx * dx + dy * dy + dz * dz > reach * reach || !solid.meets(&centre, body.radius, &self.bodies) {
+                dx * dx + dy * dy + dz * dz <= reach * reach
+            }));
+            for (k, solid) in self.solids.iter().enumerate() {
+                if !near[k] || !solid.meets(&centre, body.radius, &self.bodies) {
                     continue;
                 }
-                for &s in &body.members {
+                self.place_body(bi, frames, world, placed);
+                let [wx, wy, wz] = &*world;
+                for s in body.run.clone() {
                     let c = Vector3::new(wx[s], wy[s], wz[s]);
                     if solid.meets(&c, self.radius[s], &self.bodies) {
                         return Some(Contact::Obstacle { owner: Owner::Link(self.link_of[s]), obstacle: k });
@@ -375,6 +396,9 @@ impl SphereArm {
             if (body_centres[*a] - body_centres[*b]).norm_squared() > reach * reach {
                 continue;
             }
+            self.place_body(*a, frames, world, placed);
+            self.place_body(*b, frames, world, placed);
+            let [wx, wy, wz] = &*world;
             let far = body_centres[*b];
             for (i, to_body, partners) in spheres {
                 let (x, y, z) = (wx[*i], wy[*i], wz[*i]);
@@ -394,8 +418,9 @@ impl SphereArm {
         None
     }
 
-    /// Forward kinematics into `work`: each frame, each sphere's centre and each link's
-    /// bounding centre in the cell.
+    /// Forward kinematics into `work`: each frame and each body's bounding centre in the
+    /// cell; a body's spheres are placed when a test first needs them
+    /// ([`SphereArm::place_body`]).
     fn place(&self, q: &[f64], work: &mut Workspace) {
         let frames = &mut work.frames;
         frames.clear();
@@ -418,18 +443,33 @@ impl SphereArm {
         for k in 0..3 {
             work.world[k].resize(n, 0.0);
         }
-        let [wx, wy, wz] = &mut work.world;
+        work.placed.clear();
+        work.placed.resize(self.bodies_of_arm.len(), false);
+        work.body_centres.clear();
+        work.body_centres.extend(self.bodies_of_arm.iter().map(|b| frames[b.frame].apply(&b.centre)));
+    }
+
+    /// Places body `bi`'s spheres into `world`, once per check (`placed`): one run of
+    /// the arrays under one transform, a loop the compiler vectorises.
+    fn place_body(&self, bi: usize, frames: &[Frame], world: &mut [Vec<f64>; 3], placed: &mut [bool]) {
+        if placed[bi] {
+            return;
+        }
+        placed[bi] = true;
+        let body = &self.bodies_of_arm[bi];
+        let f = &frames[body.frame];
+        let (r, t) = (&f.rotation, &f.translation);
+        let run = body.run.clone();
         let [lx, ly, lz] = &self.local;
-        for s in 0..n {
-            let f = &frames[self.frame_of[s]];
-            let (r, t) = (&f.rotation, &f.translation);
+        let (lx, ly, lz) = (&lx[run.clone()], &ly[run.clone()], &lz[run.clone()]);
+        let [wx, wy, wz] = world;
+        let (wx, wy, wz) = (&mut wx[run.clone()], &mut wy[run.clone()], &mut wz[run]);
+        for s in 0..lx.len() {
             let (x, y, z) = (lx[s], ly[s], lz[s]);
             wx[s] = r[(0, 0)] * x + r[(0, 1)] * y + r[(0, 2)] * z + t.x;
             wy[s] = r[(1, 0)] * x + r[(1, 1)] * y + r[(1, 2)] * z + t.y;
             wz[s] = r[(2, 0)] * x + r[(2, 1)] * y + r[(2, 2)] * z + t.z;
         }
-        work.body_centres.clear();
-        work.body_centres.extend(self.bodies_of_arm.iter().map(|b| frames[b.frame].apply(&b.centre)));
     }
 
     /// The arm as plain text for a peer planner to check the same spheres with its own
@@ -498,6 +538,9 @@ impl SphereArm {
     pub fn sphere_centres(&self, q: &[f64]) -> Vec<Point3<f64>> {
         let mut work = Workspace::default();
         self.place(q, &mut work);
+        for bi in 0..self.bodies_of_arm.len() {
+            self.place_body(bi, &work.frames, &mut work.world, &mut work.placed);
+        }
         (0..self.radius.len()).map(|s| Point3::new(work.world[0][s], work.world[1][s], work.world[2][s])).collect()
     }
 }
