@@ -49,6 +49,30 @@ struct MovingJoint {
     axis: Vector3<f64>,
     prismatic: bool,
     drive: Drive,
+    /// For a revolute joint, the origin's rotation times the axis's cross-product matrix
+    /// K and times K²: by Rodrigues, `origin · R(θ) = O + sin θ · OK + (1 − cos θ) · OK²`,
+    /// 18 multiplications where a product of rotations takes 27.
+    ok: Matrix3<f64>,
+    ok2: Matrix3<f64>,
+}
+
+impl MovingJoint {
+    /// `parent_frame_T_child_frame` at the joint's value.
+    #[inline]
+    fn at(&self, value: f64) -> Frame {
+        if self.prismatic {
+            Frame {
+                rotation: self.origin.rotation,
+                translation: self.origin.translation + self.origin.rotation * (self.axis * value),
+            }
+        } else {
+            let (s, c) = value.sin_cos();
+            Frame {
+                rotation: self.origin.rotation + self.ok * s + self.ok2 * (1.0 - c),
+                translation: self.origin.translation,
+            }
+        }
+    }
 }
 
 /// An obstacle, in the form its test needs.
@@ -212,12 +236,16 @@ impl SphereArm {
                 link_frame[j.child] = (parent_frame, origin);
                 moved[j.child] = moved[j.parent];
             } else {
+                let axis = j.axis.into_inner();
+                let k = axis.cross_matrix();
                 joints.push(MovingJoint {
                     parent: parent_frame,
                     origin,
-                    axis: j.axis.into_inner(),
+                    axis,
                     prismatic: j.kind == JointKind::Prismatic,
                     drive: j.drive,
+                    ok: origin.rotation * k,
+                    ok2: origin.rotation * k * k,
                 });
                 link_frame[j.child] = (joints.len(), identity);
                 moved[j.child] = true;
@@ -431,13 +459,8 @@ impl SphereArm {
                 Drive::Variable(v) => q[v],
                 Drive::Mimic { variable, multiplier, offset } => multiplier * q[variable] + offset,
             };
-            let at = frames[j.parent].then(&j.origin);
-            let motion = if j.prismatic {
-                Frame { rotation: Matrix3::identity(), translation: j.axis * value }
-            } else {
-                Frame { rotation: rotation_about(&j.axis, value), translation: Vector3::zeros() }
-            };
-            frames.push(at.then(&motion));
+            let frame = frames[j.parent].then(&j.at(value));
+            frames.push(frame);
         }
         let n = self.radius.len();
         for k in 0..3 {
@@ -545,24 +568,6 @@ impl SphereArm {
     }
 }
 
-/// Rodrigues' formula: the rotation by `angle` about the unit `axis`.
-fn rotation_about(axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
-    let (s, c) = angle.sin_cos();
-    let t = 1.0 - c;
-    let (x, y, z) = (axis.x, axis.y, axis.z);
-    Matrix3::new(
-        t * x * x + c,
-        t * x * y - s * z,
-        t * x * z + s * y,
-        t * x * y + s * z,
-        t * y * y + c,
-        t * y * z - s * x,
-        t * x * z - s * y,
-        t * y * z + s * x,
-        t * z * z + c,
-    )
-}
-
 /// An obstacle as the solid its test needs (parry's cylinders run along their y axis).
 fn solid(index: usize, body: &Body) -> Solid {
     let shape: &SharedShape = &body.shape;
@@ -590,14 +595,71 @@ mod tests {
     use nalgebra::UnitQuaternion;
 
     #[test]
-    fn rodrigues_agrees_with_nalgebra() {
+    fn rodrigues_products_agree_with_nalgebra() {
         let axis = Vector3::new(0.3, -0.5, 0.8).normalize();
+        let origin = Pose::from_parts(
+            nalgebra::Translation3::new(0.1, 0.2, -0.3),
+            UnitQuaternion::from_euler_angles(0.3, -0.2, 1.4),
+        );
+        let k = axis.cross_matrix();
+        let o = Frame::of(&origin);
+        let joint = MovingJoint {
+            parent: 0,
+            origin: o,
+            axis,
+            prismatic: false,
+            drive: Drive::None,
+            ok: o.rotation * k,
+            ok2: o.rotation * k * k,
+        };
         for angle in [-2.0, -0.3, 0.0, 0.7, 3.0] {
-            let ours = rotation_about(&axis, angle);
-            let theirs =
-                UnitQuaternion::from_axis_angle(&nalgebra::Unit::new_normalize(axis), angle).to_rotation_matrix();
-            assert!((ours - theirs.matrix()).norm() < 1e-12);
+            let ours = joint.at(angle);
+            let turn = UnitQuaternion::from_axis_angle(&nalgebra::Unit::new_normalize(axis), angle);
+            let theirs = Frame::of(&(origin * turn));
+            assert!((ours.rotation - theirs.rotation).norm() < 1e-12);
+            assert!((ours.translation - theirs.translation).norm() < 1e-12);
         }
+    }
+
+    /// The specialised kinematics (fixed joints folded, Rodrigues' products) places each
+    /// sphere where the robot's own kinematics does, within 1e-12 m.
+    #[test]
+    fn specialised_kinematics_agrees_with_the_robots_own() {
+        let urdf = r#"<robot name="r"><link name="base"/><link name="a"/><link name="b"/><link name="c"/>
+            <link name="d"><collision><origin xyz="0.01 0.02 0.03"/><geometry><sphere radius="0.02"/></geometry></collision>
+              <collision><origin xyz="0 0 0.1"/><geometry><sphere radius="0.03"/></geometry></collision></link>
+            <joint name="j1" type="revolute"><parent link="base"/><child link="a"/><origin xyz="0 0 0.2" rpy="0.1 0 0.3"/>
+              <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+            <joint name="j2" type="revolute"><parent link="a"/><child link="b"/><origin xyz="0.1 0 0.05" rpy="0 0.4 0"/>
+              <axis xyz="0.6 0.8 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+            <joint name="bolt" type="fixed"><parent link="b"/><child link="c"/><origin xyz="0 0.3 0" rpy="0.2 0.1 -0.5"/></joint>
+            <joint name="slide" type="prismatic"><parent link="c"/><child link="d"/><origin xyz="0 0 0.1" rpy="0 0 0.7"/>
+              <axis xyz="0 1 0"/><limit lower="0" upper="0.2" effort="1" velocity="1"/></joint></robot>"#;
+        let dir = std::env::temp_dir().join(format!("asmc-fk-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("a temporary folder");
+        let path = dir.join("r.urdf");
+        std::fs::write(&path, urdf).expect("written");
+        let span = crate::source::Span::new(crate::source::FileId(0), 0, 0);
+        let robot = Robot::load(&crate::source::FsWorld, &path, "d", span).expect("loads");
+        let base = Pose::from_parts(
+            nalgebra::Translation3::new(0.3, -0.1, 0.02),
+            UnitQuaternion::from_euler_angles(0.0, 0.0, 1.0),
+        );
+        let arm = SphereArm::new(&robot, base, &[], &|_, _| true).expect("an arm of spheres");
+        let mut rng = super::super::rng::Rng::new(3);
+        for _ in 0..1000 {
+            let q: Vec<f64> = robot.variables.iter().map(|v| rng.range(v.lower, v.upper)).collect();
+            let poses = robot.link_poses(&q);
+            let d = robot.links.iter().position(|l| l.name == "d").expect("link d");
+            let expected: Vec<Point3<f64>> =
+                robot.links[d].shapes.iter().map(|(pose, _)| base * poses[d] * pose * Point3::origin()).collect();
+            let found = arm.sphere_centres(&q);
+            assert_eq!(found.len(), expected.len());
+            for (a, b) in found.iter().zip(&expected) {
+                assert!((a - b).norm() < 1e-12, "{a:?} vs {b:?} at {q:?}");
+            }
+        }
+        let _ = std::fs::remove_dir_all(&dir);
     }
 
     #[test]
