@@ -100,7 +100,7 @@ enum Solid {
 
 impl Solid {
     /// Whether a ball at `c` of radius `r` meets the solid (touching counts).
-    #[inline]
+    #[inline(always)]
     fn meets(&self, c: &Vector3<f64>, r: f64, bodies: &[Body]) -> bool {
         match self {
             Solid::Sphere { centre, radius } => (c - centre).norm_squared() <= (r + radius) * (r + radius),
@@ -121,11 +121,7 @@ impl Solid {
                 let gap_radial = (radial - radius).max(0.0);
                 gap_axial * gap_axial + gap_radial * gap_radial <= r * r
             }
-            Solid::Other(k) => {
-                let body = &bodies[*k];
-                let at = Pose::translation(c.x, c.y, c.z);
-                intersection_test(&at, &Ball::new(r), &body.pose, &*body.shape).unwrap_or(true)
-            }
+            Solid::Other(k) => ball_meets_body(c, r, &bodies[*k]),
         }
     }
 }
@@ -566,6 +562,14 @@ impl SphereArm {
         }
         (0..self.radius.len()).map(|s| Point3::new(work.world[0][s], work.world[1][s], work.world[2][s])).collect()
     }
+}
+
+/// Whether a ball at `c` of radius `r` meets `body`, through parry: kept out of line, so
+/// that the analytic tests inline where they are used.
+#[inline(never)]
+fn ball_meets_body(c: &Vector3<f64>, r: f64, body: &Body) -> bool {
+    let at = Pose::translation(c.x, c.y, c.z);
+    intersection_test(&at, &Ball::new(r), &body.pose, &*body.shape).unwrap_or(true)
 }
 
 /// An obstacle as the solid its test needs (parry's cylinders run along their y axis).
