@@ -323,6 +323,21 @@ fn the_motion_verifier_rejects_damaged_trajectories() {
         "does not close at rest at the pick",
     );
     says(damaged(&|a| a.place_index -= 1), "does not bring the tool to its place");
+    // The check a compile runs on trajectories its planner screened for collisions with
+    // the verifier's own test still finds everything else.
+    let mut copy = asmc::motion::Motions {
+        joint_names: motions.joint_names.clone(),
+        actions: motions
+            .actions
+            .iter()
+            .map(|a| asmc::motion::ActionMotion { points: a.points.clone(), phases: a.phases.clone(), ..*a })
+            .collect(),
+    };
+    assert!(asmc::verify::motion::verify_screened(&arm, &tasks, &copy, step).is_empty());
+    copy.actions[1].points[3].time = copy.actions[1].points[2].time;
+    let screened = asmc::verify::motion::verify_screened(&arm, &tasks, &copy, step);
+    says(screened.into_iter().map(|d| d.message).collect(), "goes back in time");
+    assert!(asmc::verify::motion::collision(&arm, &tasks[1], &motions.actions[1], step).is_none());
 }
 
 /// A query with no solution ends in its diagnostic at the time limit, not in a hang: the
