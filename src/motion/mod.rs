@@ -845,13 +845,26 @@ pub fn reach(arm: &Arm, model: &Model, geometry: &Geometry) -> Reach {
     let (shoulder, radius) = reach_of(&arm.robot);
     let shoulder = arm.base * nalgebra::Point3::from(shoulder);
     let obstacles = cell_obstacles(geometry, root, &cell_t_root);
-    let scene = Scene::new(&arm.robot, arm.base, obstacles, &arm.allowed);
-    let mut rng = Rng::new(model.plan.motion.seed);
     let to_base = arm.base.inverse();
+    // Every grasp of every part in every orientation, checked in parallel: each with its
+    // own seed (from its place in this list), each worker with its own scene.
+    let mut items = Vec::new();
     for orientation in geometry.orientations(root) {
         let Some(geo) = geometry.view(root, orientation) else { continue };
         for (index, part) in geo.parts.iter().enumerate() {
             for (o, option) in part.grasps.iter().enumerate() {
+                items.push((orientation, index, o, option));
+            }
+        }
+    }
+    let seed = model.plan.motion.seed;
+    let dropped: Vec<_> = items
+        .par_iter()
+        .enumerate()
+        .map_init(
+            || Scene::new(&arm.robot, arm.base, obstacles.clone(), &arm.allowed),
+            |scene, (k, &(orientation, index, o, option))| {
+                let mut rng = Rng::new(seed ^ (k as u64).wrapping_mul(0x2545_f491_4f6c_dd1d));
                 let grasp = model.grasp(option.grasp);
                 let tool = model.tool(grasp.tool);
                 let attached = attached_tool(tool, option.opening);
@@ -864,18 +877,21 @@ pub fn reach(arm: &Arm, model: &Model, geometry: &Geometry) -> Reach {
                     ik::solve_near(&arm.robot, &target, &arm.home, &[], 12, rng, valid)
                 };
                 let mut valid = |q: &[f64]| scene.valid(q, &attached, &Vec::new());
-                let missed = [place, above].into_iter().find(|tcp| solve(tcp, &mut rng, &mut valid).is_none());
-                if let Some(tcp) = missed {
-                    let beyond =
-                        ((place.translation.vector - shoulder.coords).norm() - (radius + arm.tool_length)).max(0.0);
-                    // What the arm hits where it would hold the tool ignoring collisions.
-                    let hit = solve(&tcp, &mut rng, &mut |_| true)
-                        .and_then(|q| scene.explain(&q, &attached, &Vec::new(), &|_| String::new()));
-                    let why = crate::geometry::Dropped::Unreachable { beyond, hit };
-                    out.unusable.entry((root, orientation, index)).or_default().push((o, option.grasp, why));
-                }
-            }
-        }
+                let missed = [place, above].into_iter().find(|tcp| solve(tcp, &mut rng, &mut valid).is_none())?;
+                let beyond =
+                    ((place.translation.vector - shoulder.coords).norm() - (radius + arm.tool_length)).max(0.0);
+                // What the arm hits where it would hold the tool ignoring collisions.
+                let hit = solve(&missed, &mut rng, &mut |_| true)
+                    .and_then(|q| scene.explain(&q, &attached, &Vec::new(), &|_| String::new()));
+                Some((
+                    (root, orientation, index),
+                    (o, option.grasp, crate::geometry::Dropped::Unreachable { beyond, hit }),
+                ))
+            },
+        )
+        .collect();
+    for (key, why) in dropped.into_iter().flatten() {
+        out.unusable.entry(key).or_default().push(why);
     }
     out
 }
