@@ -154,8 +154,7 @@ type SphereToBody = (usize, f64, Vec<(usize, f64)>);
 #[derive(Clone, Debug)]
 struct RigidBody {
     frame: usize,
-    members: Vec<usize>,
-    /// The same spheres, as the run of the sphere arrays they are.
+    /// Its spheres: one run of the sphere arrays.
     run: std::ops::Range<usize>,
     centre: Vector3<f64>,
     radius: f64,
@@ -329,20 +328,20 @@ impl SphereArm {
             let start = self.frame_of.iter().position(|&f| f == frame).expect("a sphere of the frame");
             let end = start + self.frame_of[start..].iter().take_while(|&&f| f == frame).count();
             debug_assert!(self.frame_of[end..].iter().all(|&f| f != frame), "a frame's spheres are one run");
-            let members: Vec<usize> = (start..end).collect();
             let centre_of = |s: usize| Vector3::new(self.local[0][s], self.local[1][s], self.local[2][s]);
-            let centre = members.iter().map(|&s| centre_of(s)).sum::<Vector3<f64>>() / members.len() as f64;
-            let radius = members.iter().map(|&s| (centre_of(s) - centre).norm() + self.radius[s]).fold(0.0, f64::max);
-            let fixed = members.iter().all(|&s| !moved[self.link_of[s]]);
-            self.bodies_of_arm.push(RigidBody { frame, run: start..end, members, centre, radius, fixed });
+            let run = start..end;
+            let centre = run.clone().map(centre_of).sum::<Vector3<f64>>() / run.len() as f64;
+            let radius = run.clone().map(|s| (centre_of(s) - centre).norm() + self.radius[s]).fold(0.0, f64::max);
+            let fixed = run.clone().all(|s| !moved[self.link_of[s]]);
+            self.bodies_of_arm.push(RigidBody { frame, run, centre, radius, fixed });
         }
         let tested =
             |i: usize, j: usize| self.link_of[i] != self.link_of[j] && !allowed(self.link_of[i], self.link_of[j]);
         for a in 0..self.bodies_of_arm.len() {
             // Within one body nothing moves: a pair that meets meets everywhere.
-            let ma = &self.bodies_of_arm[a].members;
-            for (x, &i) in ma.iter().enumerate() {
-                for &j in &ma[x + 1..] {
+            let ma = self.bodies_of_arm[a].run.clone();
+            for i in ma.clone() {
+                for j in i + 1..ma.end {
                     let reach = self.radius[i] + self.radius[j];
                     let local = |s: usize| Vector3::new(self.local[0][s], self.local[1][s], self.local[2][s]);
                     if tested(i, j) && (local(i) - local(j)).norm_squared() <= reach * reach && self.always.is_none() {
@@ -351,14 +350,14 @@ impl SphereArm {
                 }
             }
             for b in a + 1..self.bodies_of_arm.len() {
-                let (mb, radius_b) = (&self.bodies_of_arm[b].members, self.bodies_of_arm[b].radius);
+                let (mb, radius_b) = (self.bodies_of_arm[b].run.clone(), self.bodies_of_arm[b].radius);
                 let spheres: Vec<SphereToBody> = ma
-                    .iter()
-                    .map(|&i| {
+                    .clone()
+                    .map(|i| {
                         let partners: Vec<(usize, f64)> = mb
-                            .iter()
-                            .filter(|&&j| tested(i, j))
-                            .map(|&j| (j, (self.radius[i] + self.radius[j]).powi(2)))
+                            .clone()
+                            .filter(|&j| tested(i, j))
+                            .map(|j| (j, (self.radius[i] + self.radius[j]).powi(2)))
                             .collect();
                         (i, (self.radius[i] + radius_b).powi(2), partners)
                     })
