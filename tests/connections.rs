@@ -235,3 +235,57 @@ proptest::proptest! {
         }
     }
 }
+
+/// A rack: a post on a base plate, a part with no connectors touching the post's side
+/// (a clip), and another resting on the base plate's studs between them (a tyre). Neither
+/// joins anything; `far` hangs in the air with 2 mm to anything.
+fn rack(far: bool) -> String {
+    let far = if far { "        far: clip at (1.5 stud, -1.5 stud, 14 mm)\n" } else { "" };
+    format!(
+        "{HEADER}part clip {{\n    shape box(7.8 mm, 7.8 mm, 3.2 mm) at (0, 0, 1.6 mm)\n}}\nassembly rack in workbench at (450 mm, 0, 0) {{\n    grid (1 stud, 1 stud, 1 plate)\n    step {{\n        base: plate_4x4 at (0, 0) level 0\n        post: brick_1x1 at (-1.5, -1.5) level 1\n    }}\n    step {{\n        hook: clip at (-0.5, -1.5) level 3\n        tyre: clip at (1 stud, 1 stud, 4.9 mm)\n{far}    }}\n}}\n"
+    )
+}
+
+#[test]
+fn a_part_no_joint_holds_is_held_by_contact_with_what_it_touches_or_the_studs_it_rests_on() {
+    let compiled = compile(&rack(false), Until::Plan);
+    let planned = compiled.plan().expect("plans");
+    let geometry = &planned.analyzed.geometry.assemblies[0];
+    let (post, hook, tyre, base) = (1, 2, 3, 0);
+    assert_eq!(geometry.parts[hook].touching, [post], "0.2 mm from the post's side");
+    assert_eq!(geometry.parts[tyre].touching, [base], "on the studs, 1.7 mm above the plate's body");
+    assert!(geometry.parts[post].touching.is_empty(), "the post joins the base");
+    let edges = &planned.analyzed.graph.assemblies[0].edges;
+    let contact =
+        |from: usize, to: usize| edges.iter().any(|e| e.kind == EdgeKind::Contact && e.from == from && e.to == to);
+    assert!(contact(post, hook) && contact(base, tyre));
+    assert!(!edges.iter().any(|e| e.kind == EdgeKind::Support && e.to == hook));
+    let order: Vec<usize> = planned.sequence.assemblies[0].actions.iter().map(|a| a.instance).collect();
+    assert!(order.iter().position(|&i| i == post) < order.iter().position(|&i| i == hook), "{order:?}");
+    // The verifier, on its own, accepts the contact and rejects the hook before the post.
+    let id = planned.sequence.assemblies[0].assembly;
+    let grasp_of =
+        |i: usize| planned.sequence.assemblies[0].actions.iter().find(|a| a.instance == i).expect("placed").grasp;
+    let input = |order: &[usize]| asmc::verify::PlanInput {
+        assemblies: vec![(id, order.iter().map(|&i| placing(i, grasp_of(i))).collect())],
+        relax_steps: true,
+        crossings: Vec::new(),
+    };
+    let model = &compiled.checked.model;
+    let geometry = &planned.analyzed.geometry;
+    assert!(asmc::verify::verify(model, geometry, &input(&order)).is_empty());
+    let messages: Vec<String> = asmc::verify::verify(model, geometry, &input(&[base, hook, post, tyre]))
+        .into_iter()
+        .map(|d| d.message)
+        .collect();
+    assert!(messages.iter().any(|m| m == "`hook` is placed with nothing under it"), "{messages:?}");
+}
+
+#[test]
+fn a_part_that_touches_nothing_still_rests_on_nothing() {
+    let compiled = compile(&rack(true), Until::Plan);
+    assert_eq!(error_codes(&compiled), ["E0702"]);
+    let d = &compiled.checked.diagnostics[0];
+    assert_eq!(d.message, "`far` rests on nothing");
+    assert!(d.primary.message.contains("mm away"), "{}", d.primary.message);
+}

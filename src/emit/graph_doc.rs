@@ -131,6 +131,7 @@ fn cause(model: &Model, assembly: &crate::model::Assembly, edge: &Edge) -> Strin
     let to = &assembly.instances[edge.to].name;
     match edge.kind {
         EdgeKind::Support => format!("`{to}` rests on `{from}`"),
+        EdgeKind::Contact => format!("`{to}` is held by contact with `{from}`"),
         EdgeKind::Blocks => format!("`{from}` cannot be lowered into place once `{to}` is there"),
         EdgeKind::Grasp => {
             let grasp = edge.grasp.map(|g| short(&model.grasp(g).name).to_string()).unwrap_or_default();
@@ -189,6 +190,7 @@ pub fn graph_dot(model: &Model, graph: &Graph) -> String {
         for e in &g.edges {
             let style = match e.kind {
                 EdgeKind::Support => "color=black".to_string(),
+                EdgeKind::Contact => "color=gray40, style=dotted".to_string(),
                 EdgeKind::Blocks => "color=red, penwidth=2".to_string(),
                 EdgeKind::Grasp => {
                     let grasp = e.grasp.map(|g| short(&model.grasp(g).name).to_string()).unwrap_or_default();

@@ -29,6 +29,19 @@ use crate::source::{Span, World};
 /// bodies are 0.2 mm undersize, so neighbours on the grid are 0.2 mm apart.
 pub const TOLERANCE: f64 = 5e-5;
 
+/// A part that no joint holds and that rests on nothing is held by contact with the
+/// parts its body comes this close to (one LDraw unit): a clip on a bar, a hinge, a
+/// figure in a seat, connections asmc does not model. It goes in from above, after one
+/// of them.
+pub const CONTACT_GAP: f64 = 4e-4;
+
+/// How far above the base of a stud it does not join a part may rest on it: a stud
+/// stands 1.6 mm above its part's body (a tyre resting on a baseplate's studs).
+pub const STUD_REACH: f64 = 1.8e-3;
+
+/// A stud's radius: a part rests on a stud whose top reaches under its footprint.
+pub const STUD_RADIUS: f64 = 2.4e-3;
+
 /// A convex primitive placed in an assembly frame.
 #[derive(Clone)]
 pub struct Primitive {
@@ -74,6 +87,51 @@ impl Volume {
                 (*a_square && *b_square) || intersection_test(&a.pose, &*a.shape, &b.pose, &*b.shape).unwrap_or(true)
             })
         })
+    }
+
+    /// Whether the two volumes come within `gap` of each other (or intersect).
+    pub fn within(&self, other: &Volume, gap: f64) -> bool {
+        self.distance_below(other, gap) <= gap
+    }
+
+    /// The distance between the two volumes' surfaces (0 where they intersect).
+    pub fn distance(&self, other: &Volume) -> f64 {
+        self.distance_below(other, f64::INFINITY)
+    }
+
+    /// The distance where it is at most `limit`, else some value above `limit`.
+    fn distance_below(&self, other: &Volume, limit: f64) -> f64 {
+        let mut best = box_gap(&self.aabb, &other.aabb);
+        if best > limit {
+            return best;
+        }
+        best = f64::INFINITY;
+        for (a, (a_box, _)) in self.primitives.iter().zip(&self.bounds) {
+            for (b, (b_box, _)) in other.primitives.iter().zip(&other.bounds) {
+                if box_gap(a_box, b_box) >= best.min(limit + f64::EPSILON) {
+                    continue;
+                }
+                let d = shape_distance(a, b, best.min(limit));
+                best = best.min(d);
+                if best <= limit && limit.is_finite() {
+                    return best;
+                }
+            }
+        }
+        best
+    }
+}
+
+/// The distance between two primitives where it is below `limit` (infinite for any
+/// limit), else infinity. Through closest points: parry's `distance` overestimates the gap
+/// between two cuboids, by an amount that depends on the argument order (parry issue 431).
+fn shape_distance(a: &Primitive, b: &Primitive, limit: f64) -> f64 {
+    use parry3d_f64::query::{ClosestPoints, closest_points};
+    let margin = if limit.is_finite() { limit } else { f64::MAX };
+    match closest_points(&a.pose, &*a.shape, &b.pose, &*b.shape, margin) {
+        Ok(ClosestPoints::Intersecting) | Err(_) => 0.0,
+        Ok(ClosestPoints::WithinMargin(p, q)) => (p - q).norm(),
+        Ok(ClosestPoints::Disjoint) => f64::INFINITY,
     }
 }
 
@@ -124,6 +182,9 @@ pub struct Placed {
     /// model joins them (a clip, a hinge, a slope on studs), so each may hold the other
     /// and neither blocks the other's insertion.
     pub connected: Vec<usize>,
+    /// Where no joint holds it and it rests on nothing: the parts it touches (within
+    /// [`CONTACT_GAP`]), which hold it by contact (they are its supporters too).
+    pub touching: Vec<usize>,
     /// Its connections to other parts (a stud in a socket, a pin in a hole): each partner
     /// holds it once placed. Sorted by partner.
     pub joins: Vec<Join>,
@@ -450,6 +511,7 @@ impl Builder<'_> {
                 on_base,
                 supporters: Vec::new(),
                 connected: Vec::new(),
+                touching: Vec::new(),
                 joins: Vec::new(),
             });
         }
@@ -463,7 +525,7 @@ impl Builder<'_> {
             }
         }
         let index = GridIndex::new(parts.iter().map(|p| p.bounds).collect());
-        self.supports_and_overlaps(assembly, &mut parts, &index, &obstacles, quiet);
+        self.supports_and_overlaps(assembly, &mut parts, &index, &obstacles, &connectors, quiet);
         if !quiet {
             self.report_floating(assembly, &parts, &index, &connectors);
         }
@@ -491,9 +553,14 @@ impl Builder<'_> {
         parts: &mut [Placed],
         index: &GridIndex,
         obstacles: &[(String, Volume)],
+        connectors: &[connect::Placed],
         quiet: bool,
     ) {
         let mut overlaps = UnionFind::new(parts.len());
+        let mut studs_up: Vec<Vec<Point3<f64>>> = vec![Vec::new(); parts.len()];
+        for c in connectors.iter().filter(|c| c.kind == ConnectorKind::Stud && c.axis.z >= connect::AXIS_TOLERANCE) {
+            studs_up[c.instance].push(c.origin);
+        }
         for b in 0..parts.len() {
             let probe = support_probe(&parts[b].bounds);
             let mut supporters = Vec::new();
@@ -521,8 +588,30 @@ impl Builder<'_> {
                     supporters.push(join.other);
                 }
             }
+            // Held by nothing asmc models: by contact with what it touches.
+            let mut touching = Vec::new();
+            if supporters.is_empty() && parts[b].joins.is_empty() && !parts[b].on_base {
+                let bounds = parts[b].bounds;
+                let mut reach = grown(&bounds, CONTACT_GAP);
+                reach.min.z = bounds.min.z - STUD_REACH;
+                let on_studs = |a: usize| {
+                    studs_up[a].iter().any(|s| {
+                        (bounds.min.x - STUD_RADIUS..=bounds.max.x + STUD_RADIUS).contains(&s.x)
+                            && (bounds.min.y - STUD_RADIUS..=bounds.max.y + STUD_RADIUS).contains(&s.y)
+                            && (bounds.min.z - STUD_REACH..=bounds.min.z + 2.0 * TOLERANCE).contains(&s.z)
+                    })
+                };
+                for a in index.query(&reach) {
+                    if a != b && (on_studs(a) || parts[a].body.within(&parts[b].body, CONTACT_GAP)) {
+                        touching.push(a);
+                    }
+                }
+                touching.sort_unstable();
+                supporters.clone_from(&touching);
+            }
             supporters.sort_unstable();
             parts[b].supporters = supporters;
+            parts[b].touching = touching;
             parts[b].connected = connected;
             if !assembly.interlocking {
                 for a in index.query(&parts[b].bounds) {
@@ -600,11 +689,7 @@ impl Builder<'_> {
             let bottom = parts[first].bounds.min.z;
             let mut label = format!("its underside is {:.1} mm up, and nothing joins it", bottom * 1e3);
             if let Some((other, gap)) = nearest_outside(parts, index, &group, &in_group) {
-                label.push_str(&format!(
-                    "; nearest: `{}`, {}",
-                    assembly.instances[other].name,
-                    if gap <= TOLERANCE * 4.0 { "touching".to_string() } else { format!("{:.1} mm away", gap * 1e3) }
-                ));
+                label.push_str(&format!("; nearest: `{}`, {:.1} mm away", assembly.instances[other].name, gap * 1e3));
             }
             let mut d = Diagnostic::new(Code::PartFloats, ib.span, message).label(label);
             for &other in group.iter().skip(1).take(NAMED) {
@@ -677,7 +762,7 @@ fn box_gap(a: &Aabb, b: &Aabb) -> f64 {
     d.norm()
 }
 
-/// The part outside `group` nearest to it, by the gap between their boxes, looked for
+/// The part outside `group` nearest to it, by the gap between their bodies, looked for
 /// within 50 mm: (instance, gap).
 fn nearest_outside(
     parts: &[Placed],
@@ -691,7 +776,11 @@ fn nearest_outside(
             if in_group(a) {
                 continue;
             }
-            let gap = box_gap(&parts[g].bounds, &parts[a].bounds);
+            if best.is_some_and(|(_, b)| box_gap(&parts[g].bounds, &parts[a].bounds) > b) {
+                continue;
+            }
+            // Bodies are shrunk by the tolerance: the gap between the parts themselves.
+            let gap = (parts[g].body.distance(&parts[a].body) - 2.0 * TOLERANCE).max(0.0);
             if best.is_none_or(|(o, b)| gap < b - 1e-12 || ((gap - b).abs() <= 1e-12 && a < o)) {
                 best = Some((a, gap));
             }
@@ -939,4 +1028,30 @@ pub fn grasp_option(model: &Model, grasp_id: GraspId, bounds: &Aabb, pose: &Pose
         approach: direction,
         contacts: contacts_local.iter().map(|c| pose * c).collect(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn block(centre: [f64; 3], half: [f64; 3]) -> Volume {
+        Volume::new(vec![Primitive {
+            pose: Isometry3::translation(centre[0], centre[1], centre[2]),
+            shape: SharedShape::cuboid(half[0], half[1], half[2]),
+        }])
+    }
+
+    #[test]
+    fn the_distance_between_volumes_is_the_gap_either_way_round() {
+        // A small block 1.8 mm above a wide one (parry's own cuboid distance says 5.9 mm
+        // one way round).
+        let wide = block([0.0, 0.0, 0.0016], [0.01585, 0.01585, 0.00155]);
+        let small = block([0.008, 0.008, 0.0065], [0.00385, 0.00385, 0.00155]);
+        for (a, b) in [(&wide, &small), (&small, &wide)] {
+            assert!((a.distance(b) - 0.0018).abs() < 1e-9, "{}", a.distance(b));
+            assert!(a.within(b, 0.0019) && !a.within(b, 0.0017));
+        }
+        let inside = block([0.0, 0.0, 0.002], [0.001, 0.001, 0.001]);
+        assert_eq!(wide.distance(&inside), 0.0);
+    }
 }

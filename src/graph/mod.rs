@@ -9,6 +9,10 @@ use crate::model::{AssemblyId, GraspId, Model};
 pub enum EdgeKind {
     /// `to` rests on `from`: `to` needs at least one of its supporters placed first.
     Support,
+    /// `to` joins nothing and rests on nothing, and touches `from`: held by contact (a
+    /// clip, a hinge, a connection asmc does not model), `from` holds it as a supporter
+    /// does.
+    Contact,
     /// `from`'s insertion sweep hits `to`: `from` must come before `to`.
     Blocks,
     /// Grasp `grasp` of `from` hits `to`: if `from` uses it, `from` must come first.
@@ -25,6 +29,7 @@ impl EdgeKind {
     pub fn name(self) -> &'static str {
         match self {
             EdgeKind::Support => "support",
+            EdgeKind::Contact => "contact",
             EdgeKind::Blocks => "blocks",
             EdgeKind::Grasp => "grasp",
             EdgeKind::Before => "before",
@@ -92,7 +97,8 @@ fn assembly_graph(model: &Model, geometry: &AssemblyGeometry) -> AssemblyGraph {
     for (b, part) in parts.iter().enumerate() {
         for &a in &part.supporters {
             if !part.joins.iter().any(|j| j.other == a) {
-                edges.push(Edge { kind: EdgeKind::Support, from: a, to: b, grasp: None });
+                let kind = if part.touching.contains(&a) { EdgeKind::Contact } else { EdgeKind::Support };
+                edges.push(Edge { kind, from: a, to: b, grasp: None });
             }
         }
         for join in &part.joins {

@@ -257,7 +257,7 @@ impl StepProblem {
                         _ => {}
                     }
                 }
-                EdgeKind::Support | EdgeKind::Connection => {}
+                EdgeKind::Support | EdgeKind::Contact | EdgeKind::Connection => {}
             }
         }
         let mut parts = Vec::with_capacity(members.len());

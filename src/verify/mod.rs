@@ -114,6 +114,13 @@ fn connectors_of(
 }
 
 /// `bounds` grown by a millimetre, to find parts whose connectors touch its faces.
+/// `bounds` reaching down to the studs a part may rest on (and grown as [`grown`]).
+fn below(bounds: &crate::model::Aabb) -> crate::model::Aabb {
+    let mut reach = grown(bounds);
+    reach.min.z = bounds.min.z - geometry::STUD_REACH - 1e-3;
+    reach
+}
+
 fn grown(bounds: &crate::model::Aabb) -> crate::model::Aabb {
     let margin = nalgebra::Vector3::repeat(1e-3);
     crate::model::Aabb { min: bounds.min - margin, max: bounds.max + margin }
@@ -293,13 +300,42 @@ fn verify_assembly(model: &Model, geometry: &Geometry, id: AssemblyId, copy: &Co
         let probe = geometry::support_probe(&part.bounds);
         // In an interlocking model, a part the body overlaps is joined to it and holds it.
         let joined = |a: usize| assembly.interlocking && part.body.intersects(&geo.parts[a].body);
+        // A part that joins nothing and rests on nothing in the whole assembly (a clip on a
+        // bar, a figure in a seat: what no connector models) is held by contact with a
+        // placed part it touches.
+        let held_by_contact_only = || {
+            let others = |aabb: &crate::model::Aabb| geo.index.query(aabb).into_iter().filter(move |&a| a != i);
+            !on_base
+                && others(&grown(&part.bounds)).all(|a| joint_ways(i, a).is_empty())
+                && others(&probe.aabb).all(|a| {
+                    geo.parts[a].bounds.max.z > part.bounds.min.z + geometry::TOLERANCE
+                        || !probe.intersects(&geo.parts[a].body)
+                })
+                && others(&part.bounds).all(|a| !joined(a))
+        };
+        let b = part.bounds;
+        let on_studs_of = |a: usize| {
+            connectors[a].iter().any(|(kind, position, axis)| {
+                let (p, up) = (geo.turn * position, (turn * axis).z);
+                *kind == crate::model::ConnectorKind::Stud
+                    && up >= 0.98
+                    && p.x >= b.min.x - geometry::STUD_RADIUS
+                    && p.x <= b.max.x + geometry::STUD_RADIUS
+                    && p.y >= b.min.y - geometry::STUD_RADIUS
+                    && p.y <= b.max.y + geometry::STUD_RADIUS
+                    && p.z >= b.min.z - geometry::STUD_REACH
+                    && p.z <= b.min.z + 2.0 * geometry::TOLERANCE
+            })
+        };
+        let touches = |a: usize| on_studs_of(a) || part.body.within(&geo.parts[a].body, geometry::CONTACT_GAP);
         let supported = on_base
             || near(&probe.aabb).into_iter().any(|a| {
                 geo.parts[a].bounds.max.z <= part.bounds.min.z + geometry::TOLERANCE
                     && probe.intersects(&geo.parts[a].body)
             })
             || near(&part.bounds).into_iter().any(joined)
-            || near(&grown(&part.bounds)).into_iter().any(|a| joint_ways(i, a).iter().any(goes_down));
+            || near(&grown(&part.bounds)).into_iter().any(|a| joint_ways(i, a).iter().any(goes_down))
+            || held_by_contact_only() && near(&below(&part.bounds)).into_iter().any(touches);
         for a in near(&grown(&part.bounds)) {
             if let Some(way) = joint_ways(i, a).into_iter().find(|w| !goes_down(w)) {
                 out.push(
@@ -329,7 +365,7 @@ fn verify_assembly(model: &Model, geometry: &Geometry, id: AssemblyId, copy: &Co
                 }
             }
             for &c in &claim.contact {
-                let rests = probe.intersects(&geo.parts[c].body) || joined(c);
+                let rests = probe.intersects(&geo.parts[c].body) || joined(c) || (held_by_contact_only() && touches(c));
                 if !placed[c] || !rests {
                     wrong.push(format!("rests on `{}`", assembly.instances[c].name));
                 }
