@@ -596,3 +596,21 @@ fn the_plan_counts_connections_by_where_their_connectors_came_from() {
     let text = std::fs::read_to_string(dir.path().join("stack.asm")).expect("written");
     assert!(text.contains("connector stud, shadow at"), "{text}");
 }
+
+#[test]
+fn a_hub_joins_an_axle_anywhere_along_it_both_ways() {
+    // An 8-long axle along x, a wheel hub 30 LDU (12 mm) from its middle: the Shadow
+    // Library says the axle slides, so the hub's axle hole joins it there, and the hub goes
+    // on from either end (+x or -x), never from above.
+    let Some(shared) = shared() else { return };
+    let text = "0 hub\n1 7 0 -22 0 1 0 0 0 1 0 0 0 1 3707.dat\n1 4 30 -22 0 0 0 1 0 1 0 -1 0 0 3482.dat\n";
+    let options = driver::CompileOptions { until: driver::Until::Graph, ..Default::default() };
+    let compiled = driver::compile(&world(&shared), Path::new("hub.ldr"), text.to_string(), &options, &|_| {});
+    let analyzed = compiled.analyzed().expect("geometry");
+    let geometry = &analyzed.geometry.assemblies[0];
+    let (axle, hub) = (0, 1);
+    let ways: Vec<String> =
+        geometry.parts[hub].joins.iter().filter(|j| j.other == axle).map(|j| j.direction_words()).collect();
+    assert!(ways.iter().any(|w| w.contains("+x")) && ways.iter().any(|w| w.contains("-x")), "{ways:?}");
+    assert!(geometry.parts[hub].joins.iter().all(|j| !j.goes_down()), "{ways:?}");
+}

@@ -54,6 +54,21 @@ pub enum PartDef {
     },
 }
 
+/// `joints` without repeats (a part's own connector line and the one of the primitive it
+/// uses often say the same), in their order.
+fn distinct(joints: impl Iterator<Item = PartConnector>) -> Vec<PartConnector> {
+    let key = |j: &PartConnector| {
+        let q = |v: f64| (v * 1e7).round() as i64;
+        (j.kind, [q(j.origin.x), q(j.origin.y), q(j.origin.z)], [q(j.axis.x), q(j.axis.y), q(j.axis.z)])
+    };
+    let mut seen = std::collections::HashSet::new();
+    joints.filter(|j| seen.insert(key(j))).collect()
+}
+
+/// The spacing of the joints along a male connector that slides (LDU): under twice the
+/// 1 mm within which joints meet, so a hole anywhere along it meets one.
+const SLIDE_STEP: f64 = 4.0;
+
 /// The joints a library connector offers, in the part frame `to_part` maps LDU into
 /// (turned +z up, mirrored for a mirrored variant): a male gives one at its closed end, its
 /// base (a double-ended pin or axle two, at its middle, one each way); a female one at each
@@ -103,11 +118,22 @@ fn joints_of(connector: &super::connectors::Connector, to_part: &Matrix3<f64>) -
     match connector.gender {
         // A pin or axle open at both ends and the same all along joins at its middle, both
         // ways (it goes halfway into each part).
+        // One that the Shadow Library says slides (an axle through a hub) joins a hole
+        // anywhere along it: at every half plate (joints meet within 1 mm), both ways.
         Gender::Male if from_start == sections.len() && !closed_start && !closed_end => {
-            let middle = (start + end) / 2.0;
             let kind = male_kind(start_axle, connector.length());
-            out.extend(put(kind, middle, axis));
-            out.extend(put(kind, middle, -axis));
+            let length = connector.length();
+            let stations = if connector.slide { (length / SLIDE_STEP).floor() as usize } else { 0 };
+            let at: Vec<Vector3<f64>> = if stations >= 2 {
+                let offset = (length - stations as f64 * SLIDE_STEP) / 2.0;
+                (0..=stations).map(|k| start + axis * (offset + k as f64 * SLIDE_STEP)).collect()
+            } else {
+                vec![(start + end) / 2.0]
+            };
+            for point in at {
+                out.extend(put(kind, point, axis));
+                out.extend(put(kind, point, -axis));
+            }
         }
         // Otherwise each open end that joins is a stud, pin or axle of its own, joining
         // where it leaves the rest (the part, or a collar).
@@ -702,7 +728,7 @@ impl Lowering<'_> {
                     connectors: self
                         .library
                         .connectors(&r.key)
-                        .map(|found| found.connectors.iter().flat_map(|k| joints_of(k, &(c * split.shape))).collect())
+                        .map(|found| distinct(found.connectors.iter().flat_map(|k| joints_of(k, &(c * split.shape)))))
                         .unwrap_or_default(),
                     title: shape.title.clone(),
                     span: r.span,
