@@ -213,7 +213,12 @@ impl StepProblem {
         let rank = |o: Objective| model.plan.objective.iter().position(|x| *x == o).unwrap_or(usize::MAX);
         let cost_first = rank(Objective::Cost) < rank(Objective::Fallbacks);
         let shorten_travel = model.plan.objective.contains(&Objective::Travel);
-        let local: HashMap<usize, usize> = members.iter().enumerate().map(|(l, &i)| (i, l)).collect();
+        // Each member's place in `members`, by instance: looked up for every edge.
+        let mut slot = vec![usize::MAX; geo.parts.len()];
+        for (l, &i) in members.iter().enumerate() {
+            slot[i] = l;
+        }
+        let local = |i: usize| slot.get(i).copied().filter(|&l| l != usize::MAX);
         let mut grasp_hits: HashMap<(usize, GraspId), Vec<usize>> = HashMap::new();
         let mut preds: Vec<Vec<usize>> = vec![Vec::new(); members.len()];
         let mut dead: Vec<(usize, Obstruction)> = Vec::new();
@@ -230,7 +235,7 @@ impl StepProblem {
         let mut touching: Vec<&crate::graph::Edge> = Vec::new();
         for &i in members {
             touching.extend(graph.edges_from(i));
-            touching.extend(graph.edges_to(i).filter(|e| !local.contains_key(&e.from)));
+            touching.extend(graph.edges_to(i).filter(|e| local(e.from).is_none()));
         }
         for e in touching {
             match e.kind {
@@ -246,14 +251,14 @@ impl StepProblem {
                             order == Order::Blocks && other == OtherStep::Later && needs_turning(&geo.parts[e.from]);
                         Obstruction::AcrossSteps { order, first: e.from, then: e.to, other, first_hangs: hangs }
                     };
-                    match (local.get(&e.from), local.get(&e.to)) {
-                        (Some(&a), Some(&b)) => preds[b].push(a),
-                        (Some(&a), None) if placed[e.to] => dead.push((a, across(OtherStep::Earlier))),
+                    match (local(e.from), local(e.to)) {
+                        (Some(a), Some(b)) => preds[b].push(a),
+                        (Some(a), None) if placed[e.to] => dead.push((a, across(OtherStep::Earlier))),
                         // A part of this step left for a later turn of the assembly is
                         // checked in its own view when it goes in; what its insertion
                         // here would hit does not bind.
                         (None, Some(_)) if deferred[e.from] && order == Order::Blocks => {}
-                        (None, Some(&b)) if !placed[e.from] => dead.push((b, across(OtherStep::Later))),
+                        (None, Some(b)) if !placed[e.from] => dead.push((b, across(OtherStep::Later))),
                         _ => {}
                     }
                 }
@@ -275,7 +280,7 @@ impl StepProblem {
                     killed.push((option.grasp, earlier));
                     continue;
                 }
-                let conflicts = hits.iter().filter_map(|a| local.get(a).copied()).collect();
+                let conflicts = hits.iter().filter_map(|&a| local(a)).collect();
                 options.push(Opt {
                     option: oi,
                     grasp: option.grasp,
@@ -297,7 +302,7 @@ impl StepProblem {
                 dead.push((l, Obstruction::NoGrasp { hits_earlier: killed, dropped }));
             }
             let supported = on_base(placed_part) || placed_part.supporters.iter().any(|&s| placed[s]);
-            let supporters: Vec<usize> = placed_part.supporters.iter().filter_map(|s| local.get(s).copied()).collect();
+            let supporters: Vec<usize> = placed_part.supporters.iter().filter_map(|&s| local(s)).collect();
             if needs_turning(placed_part) {
                 let joins = placed_part.joins.iter().map(|j| (j.other, j.direction_words())).collect();
                 dead.push((l, Obstruction::OnlyJoins { joins }));
@@ -310,7 +315,7 @@ impl StepProblem {
                 .joins
                 .iter()
                 .filter(|j| j.direction.z.abs() < crate::geometry::DOWN_TOLERANCE)
-                .filter_map(|j| local.get(&j.other).map(|&o| (o, j.direction_words())))
+                .filter_map(|j| local(j.other).map(|o| (o, j.direction_words())))
                 .collect();
             let b = placed_part.bounds;
             parts.push(Part {
