@@ -557,10 +557,20 @@ impl Builder<'_> {
         quiet: bool,
     ) {
         let mut overlaps = UnionFind::new(parts.len());
-        let mut studs_up: Vec<Vec<Point3<f64>>> = vec![Vec::new(); parts.len()];
-        for c in connectors.iter().filter(|c| c.kind == ConnectorKind::Stud && c.axis.z >= connect::AXIS_TOLERANCE) {
-            studs_up[c.instance].push(c.origin);
-        }
+        // Each part's studs pointing up, gathered only if some part needs them.
+        let count = parts.len();
+        let studs_up = std::cell::OnceCell::new();
+        let studs_up = || {
+            studs_up.get_or_init(|| {
+                let mut studs: Vec<Vec<Point3<f64>>> = vec![Vec::new(); count];
+                let up =
+                    connectors.iter().filter(|c| c.kind == ConnectorKind::Stud && c.axis.z >= connect::AXIS_TOLERANCE);
+                for c in up {
+                    studs[c.instance].push(c.origin);
+                }
+                studs
+            })
+        };
         for b in 0..parts.len() {
             let probe = support_probe(&parts[b].bounds);
             let mut supporters = Vec::new();
@@ -595,7 +605,7 @@ impl Builder<'_> {
                 let mut reach = grown(&bounds, CONTACT_GAP);
                 reach.min.z = bounds.min.z - STUD_REACH;
                 let on_studs = |a: usize| {
-                    studs_up[a].iter().any(|s| {
+                    studs_up()[a].iter().any(|s| {
                         (bounds.min.x - STUD_RADIUS..=bounds.max.x + STUD_RADIUS).contains(&s.x)
                             && (bounds.min.y - STUD_RADIUS..=bounds.max.y + STUD_RADIUS).contains(&s.y)
                             && (bounds.min.z - STUD_REACH..=bounds.min.z + 2.0 * TOLERANCE).contains(&s.z)

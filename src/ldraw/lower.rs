@@ -121,8 +121,8 @@ fn joints_of(connector: &super::connectors::Connector, to_part: &Matrix3<f64>) -
         // One that the Shadow Library says slides (an axle through a hub) joins a hole
         // anywhere along it: at every half plate (joints meet within 1 mm), both ways.
         Gender::Male if from_start == sections.len() && !closed_start && !closed_end => {
-            let kind = male_kind(start_axle, connector.length());
             let length = connector.length();
+            let kind = male_kind(start_axle, length);
             let stations = if connector.slide { (length / SLIDE_STEP).floor() as usize } else { 0 };
             let at: Vec<Vector3<f64>> = if stations >= 2 {
                 let offset = (length - stations as f64 * SLIDE_STEP) / 2.0;

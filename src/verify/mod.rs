@@ -113,7 +113,6 @@ fn connectors_of(
     }
 }
 
-/// `bounds` grown by a millimetre, to find parts whose connectors touch its faces.
 /// `bounds` reaching down to the studs a part may rest on (and grown as [`grown`]).
 fn below(bounds: &crate::model::Aabb) -> crate::model::Aabb {
     let mut reach = grown(bounds);
@@ -121,6 +120,7 @@ fn below(bounds: &crate::model::Aabb) -> crate::model::Aabb {
     reach
 }
 
+/// `bounds` grown by a millimetre, to find parts whose connectors touch its faces.
 fn grown(bounds: &crate::model::Aabb) -> crate::model::Aabb {
     let margin = nalgebra::Vector3::repeat(1e-3);
     crate::model::Aabb { min: bounds.min - margin, max: bounds.max + margin }
@@ -303,15 +303,18 @@ fn verify_assembly(model: &Model, geometry: &Geometry, id: AssemblyId, copy: &Co
         // A part that joins nothing and rests on nothing in the whole assembly (a clip on a
         // bar, a figure in a seat: what no connector models) is held by contact with a
         // placed part it touches.
+        let contact_only = std::cell::OnceCell::new();
         let held_by_contact_only = || {
-            let others = |aabb: &crate::model::Aabb| geo.index.query(aabb).into_iter().filter(move |&a| a != i);
-            !on_base
-                && others(&grown(&part.bounds)).all(|a| joint_ways(i, a).is_empty())
-                && others(&probe.aabb).all(|a| {
-                    geo.parts[a].bounds.max.z > part.bounds.min.z + geometry::TOLERANCE
-                        || !probe.intersects(&geo.parts[a].body)
-                })
-                && others(&part.bounds).all(|a| !joined(a))
+            *contact_only.get_or_init(|| {
+                let others = |aabb: &crate::model::Aabb| geo.index.query(aabb).into_iter().filter(move |&a| a != i);
+                !on_base
+                    && others(&grown(&part.bounds)).all(|a| joint_ways(i, a).is_empty())
+                    && others(&probe.aabb).all(|a| {
+                        geo.parts[a].bounds.max.z > part.bounds.min.z + geometry::TOLERANCE
+                            || !probe.intersects(&geo.parts[a].body)
+                    })
+                    && others(&part.bounds).all(|a| !joined(a))
+            })
         };
         let b = part.bounds;
         let on_studs_of = |a: usize| {
