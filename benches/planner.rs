@@ -28,6 +28,7 @@ fn planner(c: &mut Criterion) {
                     sequencer: &which,
                     relax_steps: false,
                     cancel: &asmc::cancel::Cancel::new(),
+                    only: None,
                 };
                 asmc::sequence::sequence(&checked.model, &geometry, &graph, &Default::default(), &options)
             });

@@ -375,7 +375,7 @@ pub fn plan_with(world: &dyn World, checked: &mut Checked, how: &Sequencing) -> 
         &analyzed.geometry,
         &analyzed.graph,
         &reach,
-        &crate::sequence::Options { sequencer: &which, relax_steps: relax, cancel },
+        &crate::sequence::Options { sequencer: &which, relax_steps: relax, cancel, only: None },
     );
     if cancel.is_cancelled() {
         return None;
@@ -384,12 +384,15 @@ pub fn plan_with(world: &dyn World, checked: &mut Checked, how: &Sequencing) -> 
     let mut sequence = sequence;
     if !sequence.infeasible.is_empty() && !relax {
         // Would crossing step boundaries help? Say so (with the crossings) only if it does.
+        // An assembly built as the steps say is built the same way relaxed: only the others
+        // are tried again.
+        let failed: Vec<_> = sequence.infeasible.iter().map(|i| i.assembly).collect();
         let relaxed = crate::sequence::sequence(
             model,
             &analyzed.geometry,
             &analyzed.graph,
             &reach,
-            &crate::sequence::Options { sequencer: &which, relax_steps: true, cancel },
+            &crate::sequence::Options { sequencer: &which, relax_steps: true, cancel, only: Some(&failed) },
         );
         let crossings: Vec<crate::sequence::Crossing> = if relaxed.infeasible.is_empty() {
             relaxed

@@ -190,6 +190,15 @@ pub struct Placed {
     pub joins: Vec<Join>,
 }
 
+impl Placed {
+    /// Whether one of its joints with `other` goes down: the tool can make the
+    /// connection once `other` is in place. A pin or axle open at both ends joins either
+    /// way, and one way is enough.
+    pub fn joins_down(&self, other: usize) -> bool {
+        self.joins.iter().any(|j| j.other == other && j.goes_down())
+    }
+}
+
 pub struct AssemblyGeometry {
     pub assembly: AssemblyId,
     /// How the assembly sits on its fixture in this view.
@@ -245,7 +254,7 @@ fn turn_candidates(assembly: &Assembly, up: &AssemblyGeometry) -> Vec<Orientatio
     let mut found: Vec<Orientation> = Vec::new();
     for (i, part) in up.parts.iter().enumerate() {
         let held_otherwise = part.on_base || !part.supporters.is_empty();
-        for join in part.joins.iter().filter(|j| !j.goes_down()) {
+        for join in part.joins.iter().filter(|j| !part.joins_down(j.other)) {
             let partner_first = assembly.instances[join.other].step < assembly.instances[i].step;
             let sideways = join.direction.z.abs() < DOWN_TOLERANCE;
             if (partner_first || !held_otherwise || sideways)

@@ -104,9 +104,9 @@ fn assembly_graph(model: &Model, geometry: &AssemblyGeometry) -> AssemblyGraph {
         for join in &part.joins {
             edges.push(Edge { kind: EdgeKind::Connection, from: join.other, to: b, grasp: None });
         }
-        // A joint that does not go down cannot be made by the tool once the partner is in
-        // place: this part must come first.
-        for join in part.joins.iter().filter(|j| !j.goes_down()) {
+        // A partner joined by no way that goes down cannot be joined by the tool once it
+        // is in place: this part must come first.
+        for join in part.joins.iter().filter(|j| !part.joins_down(j.other)) {
             if relevant(b, join.other) {
                 edges.push(Edge { kind: EdgeKind::Blocks, from: b, to: join.other, grasp: None });
             }

@@ -80,6 +80,8 @@ pub struct Options<'a> {
     pub relax_steps: bool,
     /// Stops the search early; the sequence is then incomplete and must not be used.
     pub cancel: &'a Cancel,
+    /// Sequence only these assemblies (the others are left out), where given.
+    pub only: Option<&'a [AssemblyId]>,
 }
 
 pub struct Sequence {
@@ -129,6 +131,9 @@ const MAX_FLOORS: usize = 4;
 /// The most phases (turnovers, plus one) one step is split into.
 const MAX_PHASES: usize = 12;
 
+/// Nodes the search across orientations may expand for one step.
+const TURNING_NODES: u64 = 300_000;
+
 /// How many following steps an impossible step may be merged with under `relax_steps`.
 const MAX_MERGED_STEPS: usize = 3;
 
@@ -162,7 +167,7 @@ pub fn crossings(model: &Model, assembly: AssemblyId, order: &[usize]) -> Vec<Cr
 
 /// `reach`: the grasps the robot cannot use (empty without a robot).
 pub fn sequence(model: &Model, geometry: &Geometry, graph: &Graph, reach: &Reach, options: &Options) -> Sequence {
-    let Options { sequencer: which, relax_steps: relax, cancel } = *options;
+    let Options { sequencer: which, relax_steps: relax, cancel, only } = *options;
     let mut budget = search::Budget::new(which, cancel);
     let mut out = Sequence {
         assemblies: Vec::new(),
@@ -182,6 +187,9 @@ pub fn sequence(model: &Model, geometry: &Geometry, graph: &Graph, reach: &Reach
     let turnovers_first = rank(Objective::Turnovers) <= rank(Objective::Fallbacks);
     for geo in &geometry.assemblies {
         let id = geo.assembly;
+        if only.is_some_and(|only| !only.contains(&id)) {
+            continue;
+        }
         let views = Views {
             model,
             geometry,
@@ -413,7 +421,8 @@ impl Views<'_> {
                     Some(found) => Ok(found),
                     None if self.dead_every_way(&orientations, &step.members, &placed) => outcome,
                     None => self
-                        .in_phases(current, &orientations, &step.members, &placed, budget, tool_at)
+                        .turning_over(current, &orientations, &step.members, &placed, budget)
+                        .or_else(|| self.in_phases(current, &orientations, &step.members, &placed, budget, tool_at))
                         .map(|phases| (phases, 1))
                         .ok_or_else(|| outcome.err().expect("failed")),
                 };
@@ -473,6 +482,42 @@ impl Views<'_> {
             });
         }
         dead_everywhere.is_some_and(|d| !d.is_empty())
+    }
+
+    /// A step that no one orientation builds, as phases, from a search over the orders
+    /// that turn the assembly between parts ([`search::turning`]); `None` where it finds
+    /// none within [`TURNING_NODES`].
+    fn turning_over(
+        &self,
+        start: Orientation,
+        orientations: &[Orientation],
+        members: &[usize],
+        placed: &[bool],
+        budget: &mut search::Budget,
+    ) -> Option<Vec<(Orientation, search::Solution)>> {
+        let mut problems = Vec::new();
+        for &o in orientations {
+            if let Some(problem) = self.problem(o, members, placed, true) {
+                problems.push(search::ViewProblem { problem, orientation: o, opening: false });
+            }
+        }
+        let first = problems.iter().position(|p| p.orientation == start)?;
+        // An interlocking assembly not yet begun may also start on the fixture at another
+        // level.
+        for floor in self.floors(start, members, placed) {
+            if let Some(problem) = self.problem_on(start, members, placed, true, Some(floor)) {
+                problems.push(search::ViewProblem { problem, orientation: start, opening: true });
+            }
+        }
+        let mut own = budget.probe(TURNING_NODES);
+        let outcome = search::turning(&problems, first, &mut own);
+        budget.nodes += own.nodes;
+        match outcome {
+            search::Turning::Found(phases) => {
+                Some(phases.into_iter().map(|phase| (problems[phase.view].orientation, phase.solution)).collect())
+            }
+            search::Turning::Infeasible | search::Turning::OutOfBudget => None,
+        }
     }
 
     /// A step that no one orientation builds, as phases: each time, the orientation that

@@ -6,6 +6,9 @@ use std::collections::HashMap;
 use nalgebra::Vector3;
 
 mod complete;
+mod turning;
+
+pub use turning::{Turning, ViewProblem, turning};
 
 use super::Action;
 use super::reason::{Obstruction, Order, OtherStep};
@@ -110,6 +113,11 @@ struct Part {
     options: Vec<Opt>,
     /// Local parts that must be placed before this one.
     preds: Vec<usize>,
+    /// Of them, those the file puts first (the rest are there because this part's
+    /// insertion would hit them): a bound in every view, where those are this view's.
+    told_after: Vec<usize>,
+    /// Local parts this one's insertion sweep hits in this view.
+    hits: Vec<usize>,
     /// Local supporters.
     supporters: Vec<usize>,
     /// On the build surface, or on a part of an earlier step.
@@ -221,6 +229,8 @@ impl StepProblem {
         let local = |i: usize| slot.get(i).copied().filter(|&l| l != usize::MAX);
         let mut grasp_hits: HashMap<(usize, GraspId), Vec<usize>> = HashMap::new();
         let mut preds: Vec<Vec<usize>> = vec![Vec::new(); members.len()];
+        let mut told_after: Vec<Vec<usize>> = vec![Vec::new(); members.len()];
+        let mut hits: Vec<Vec<usize>> = vec![Vec::new(); members.len()];
         let mut dead: Vec<(usize, Obstruction)> = Vec::new();
         // Held by nothing but joints the tool cannot make from above (it hangs, or joins
         // sideways): no order builds it in this orientation.
@@ -252,7 +262,13 @@ impl StepProblem {
                         Obstruction::AcrossSteps { order, first: e.from, then: e.to, other, first_hangs: hangs }
                     };
                     match (local(e.from), local(e.to)) {
-                        (Some(a), Some(b)) => preds[b].push(a),
+                        (Some(a), Some(b)) => {
+                            preds[b].push(a);
+                            match order {
+                                Order::Blocks => hits[a].push(b),
+                                Order::Before => told_after[b].push(a),
+                            }
+                        }
                         (Some(a), None) if placed[e.to] => dead.push((a, across(OtherStep::Earlier))),
                         // A part of this step left for a later turn of the assembly is
                         // checked in its own view when it goes in; what its insertion
@@ -314,7 +330,7 @@ impl StepProblem {
             let awkward = placed_part
                 .joins
                 .iter()
-                .filter(|j| j.direction.z.abs() < crate::geometry::DOWN_TOLERANCE)
+                .filter(|j| j.direction.z.abs() < crate::geometry::DOWN_TOLERANCE && !placed_part.joins_down(j.other))
                 .filter_map(|j| local(j.other).map(|o| (o, j.direction_words())))
                 .collect();
             let b = placed_part.bounds;
@@ -322,6 +338,8 @@ impl StepProblem {
                 instance: i,
                 options,
                 preds: std::mem::take(&mut preds[l]),
+                told_after: std::mem::take(&mut told_after[l]),
+                hits: std::mem::take(&mut hits[l]),
                 supporters,
                 supported,
                 awkward,
@@ -1027,6 +1045,8 @@ mod tests {
                     options
                 },
                 preds: spec.preds.clone(),
+                told_after: spec.preds.clone(),
+                hits: Vec::new(),
                 supporters: spec.supporters.clone(),
                 supported: spec.supporters.is_empty(),
                 awkward: Vec::new(),

@@ -340,7 +340,9 @@ fn verify_assembly(model: &Model, geometry: &Geometry, id: AssemblyId, copy: &Co
             || near(&grown(&part.bounds)).into_iter().any(|a| joint_ways(i, a).iter().any(goes_down))
             || held_by_contact_only() && near(&below(&part.bounds)).into_iter().any(touches);
         for a in near(&grown(&part.bounds)) {
-            if let Some(way) = joint_ways(i, a).into_iter().find(|w| !goes_down(w)) {
+            // A pin open at both ends joins either way: one way down is enough.
+            let ways = joint_ways(i, a);
+            if let Some(&way) = ways.first().filter(|_| !ways.iter().any(goes_down)) {
                 out.push(
                     violation(
                         format!(
