@@ -164,6 +164,9 @@ pub struct Solution {
     pub optimal: bool,
 }
 
+/// Per option of a part, the parts it collides with (in a component's indices).
+type OptionConflicts = Vec<Vec<u32>>;
+
 /// `(fallbacks, cost)`, compared in that order.
 #[derive(Copy, Clone, Debug, PartialEq)]
 struct Score {
@@ -370,6 +373,49 @@ impl StepProblem {
             out.push(self.parts[b].instance);
         }
         out
+    }
+
+    /// For the local parts `component` lists (`index` gives each local part's place
+    /// there, `u32::MAX` outside): each one's options' colliding parts among them, sorted,
+    /// and each one's victims, `(part, option)` pairs it makes collide once placed; all in
+    /// the component's indices.
+    fn conflicts_within(&self, component: &[usize], index: &[u32]) -> (Vec<OptionConflicts>, Vec<Vec<(u32, u32)>>) {
+        let mut victims = vec![Vec::new(); component.len()];
+        let mut options = Vec::with_capacity(component.len());
+        for (c, &l) in component.iter().enumerate() {
+            let mine: Vec<Vec<u32>> = self.parts[l]
+                .options
+                .iter()
+                .map(|o| {
+                    let mut v: Vec<u32> = o.conflicts.iter().map(|&x| index[x]).filter(|&x| x != u32::MAX).collect();
+                    v.sort_unstable();
+                    v.dedup();
+                    v
+                })
+                .collect();
+            for (o, conflicts) in mine.iter().enumerate() {
+                for &x in conflicts {
+                    victims[x as usize].push((c as u32, o as u32));
+                }
+            }
+            options.push(mine);
+        }
+        (options, victims)
+    }
+
+    /// Each of `component`'s local parts' rank by height (0 = lowest; ties in its order).
+    fn height_ranks(&self, component: &[usize]) -> Vec<u32> {
+        let mut by_height: Vec<u32> = (0..component.len() as u32).collect();
+        by_height.sort_by(|&a, &b| {
+            let za = self.parts[component[a as usize]].position.z;
+            let zb = self.parts[component[b as usize]].position.z;
+            za.total_cmp(&zb).then(a.cmp(&b))
+        });
+        let mut height = vec![0; component.len()];
+        for (rank, &c) in by_height.iter().enumerate() {
+            height[c as usize] = rank as u32;
+        }
+        height
     }
 
     /// The instances that go in in no order (in this view), whatever the others do.

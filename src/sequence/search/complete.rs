@@ -149,8 +149,6 @@ impl Local {
         let inside = |l: &usize| (index[*l] != u32::MAX).then_some(index[*l]);
         let mut after = vec![Vec::new(); m];
         let mut held_up = vec![Vec::new(); m];
-        let mut victims = vec![Vec::new(); m];
-        let mut options = Vec::with_capacity(m);
         let mut fallback = Vec::with_capacity(m);
         for (c, &l) in component.iter().enumerate() {
             let part = &problem.parts[l];
@@ -160,38 +158,14 @@ impl Local {
             for s in part.supporters.iter().filter_map(inside) {
                 held_up[s as usize].push(c as u32);
             }
-            let mine: Vec<Vec<u32>> = part
-                .options
-                .iter()
-                .map(|o| {
-                    let mut v: Vec<u32> = o.conflicts.iter().filter_map(inside).collect();
-                    v.sort_unstable();
-                    v.dedup();
-                    v
-                })
-                .collect();
-            for (o, conflicts) in mine.iter().enumerate() {
-                for &x in conflicts {
-                    victims[x as usize].push((c as u32, o as u32));
-                }
-            }
-            options.push(mine);
             fallback.push(part.options.iter().map(|o| o.fallback).collect());
         }
+        let (options, victims) = problem.conflicts_within(component, &index);
         for list in after.iter_mut().chain(held_up.iter_mut()) {
             list.sort_unstable();
             list.dedup();
         }
-        let mut by_height: Vec<u32> = (0..m as u32).collect();
-        by_height.sort_by(|&a, &b| {
-            let za = problem.parts[component[a as usize]].position.z;
-            let zb = problem.parts[component[b as usize]].position.z;
-            za.total_cmp(&zb).then(a.cmp(&b))
-        });
-        let mut height = vec![0; m];
-        for (rank, &c) in by_height.iter().enumerate() {
-            height[c as usize] = rank as u32;
-        }
+        let height = problem.height_ranks(component);
         Local { parts: component.to_vec(), after, held_up, options, victims, fallback, height }
     }
 }

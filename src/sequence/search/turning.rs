@@ -282,8 +282,6 @@ impl View {
         let m = problem.parts.len();
         let mut held_up = vec![Vec::new(); m];
         let mut hit_by = vec![Vec::new(); m];
-        let mut victims = vec![Vec::new(); m];
-        let mut options = Vec::with_capacity(m);
         let mut fallback = Vec::with_capacity(m);
         for (c, part) in problem.parts.iter().enumerate() {
             for &s in &part.supporters {
@@ -292,38 +290,17 @@ impl View {
             for &h in &part.hits {
                 hit_by[h].push(c as u32);
             }
-            let mine: Vec<Vec<u32>> = part
-                .options
-                .iter()
-                .map(|o| {
-                    let mut v: Vec<u32> = o.conflicts.iter().map(|&x| x as u32).collect();
-                    v.sort_unstable();
-                    v.dedup();
-                    v
-                })
-                .collect();
-            for (o, conflicts) in mine.iter().enumerate() {
-                for &x in conflicts {
-                    victims[x as usize].push((c as u32, o as u32));
-                }
-            }
-            options.push(mine);
             fallback.push(part.options.iter().map(|o| o.fallback).collect());
         }
         for list in held_up.iter_mut().chain(hit_by.iter_mut()) {
             list.sort_unstable();
             list.dedup();
         }
-        let mut by_height: Vec<u32> = (0..m as u32).collect();
-        by_height.sort_by(|&a, &b| {
-            let za = problem.parts[a as usize].position.z;
-            let zb = problem.parts[b as usize].position.z;
-            za.total_cmp(&zb).then(a.cmp(&b))
-        });
-        let mut height = vec![0; m];
-        for (rank, &c) in by_height.iter().enumerate() {
-            height[c as usize] = rank as u32;
-        }
+        // Every part of the step, each its own index.
+        let all: Vec<usize> = (0..m).collect();
+        let index: Vec<u32> = (0..m as u32).collect();
+        let (options, victims) = problem.conflicts_within(&all, &index);
+        let height = problem.height_ranks(&all);
         let mut usable = vec![true; m];
         for &(l, _) in &problem.dead {
             usable[l] = false;
