@@ -97,6 +97,7 @@ enum Move {
 
 struct State {
     placed: Vec<bool>,
+    /// `placed` as bits, then one word for [`State::memo_key`].
     words: Vec<u64>,
     count: usize,
     view: usize,
@@ -147,7 +148,7 @@ fn splitmix(state: &mut u64) -> u64 {
 pub fn turning(problems: &[ViewProblem], start: usize, budget: &mut Budget) -> Turning {
     let views: Vec<View> = problems.iter().map(View::new).collect();
     let after = told_after(&problems[start].problem);
-    let mut dead_states: HashSet<(Box<[u64]>, usize, bool)> = HashSet::new();
+    let mut dead_states: HashSet<Box<[u64]>> = HashSet::new();
     for restart in 0u64.. {
         let allowance = RESTART_NODES * luby(restart + 1);
         let mut state = State::new(&views, &problems[start].problem, start, restart);
@@ -193,7 +194,7 @@ fn search(
     views: &[View],
     after: &[Vec<u32>],
     state: &mut State,
-    dead_states: &mut HashSet<(Box<[u64]>, usize, bool)>,
+    dead_states: &mut HashSet<Box<[u64]>>,
     budget: &mut Budget,
     allowance: u64,
 ) -> Attempt {
@@ -209,7 +210,7 @@ fn search(
             return Attempt::Stopped;
         }
         let alive = state.dead == 0
-            && !dead_states.contains(&state.memo_key())
+            && !dead_states.contains(state.memo_key())
             && !(std::mem::take(&mut state.lost) && state.stranded(views, after));
         let next = if alive { state.first_move(views) } else { None };
         if let Some(next) = next {
@@ -221,7 +222,7 @@ fn search(
         loop {
             if state.dead == 0 {
                 if dead_states.len() < memo_limit {
-                    dead_states.insert(state.memo_key());
+                    dead_states.insert(state.memo_key().into());
                 } else {
                     complete = false;
                 }
@@ -334,7 +335,7 @@ impl State {
         let support = views.iter().map(|v| v.supported.iter().map(|&s| s as u32).collect()).collect();
         let mut state = State {
             placed: vec![false; m],
-            words: vec![0; m.div_ceil(64).max(1)],
+            words: vec![0; m.div_ceil(64) + 1],
             count: 0,
             view: start,
             just_turned: false,
@@ -403,8 +404,12 @@ impl State {
         reached.iter().any(|r| !r)
     }
 
-    fn memo_key(&self) -> (Box<[u64]>, usize, bool) {
-        (self.words.clone().into_boxed_slice(), self.view, self.just_turned)
+    /// The placed set, the view and whether the last move turned, as one slice (its last
+    /// word the view and the turn): looked up at every node, so nothing is allocated.
+    fn memo_key(&mut self) -> &[u64] {
+        let last = self.words.len() - 1;
+        self.words[last] = (self.view as u64) << 1 | self.just_turned as u64;
+        &self.words
     }
 
     /// Whether part `c` may still go in in view `v` some time.
