@@ -356,32 +356,45 @@ pub fn plan_for_arm(world: &dyn World, checked: &mut Checked, arm: &crate::motio
 pub fn plan_with(world: &dyn World, checked: &mut Checked, how: &Sequencing) -> Option<Planned> {
     let relax = how.relax_steps || checked.model.plan.relax_steps;
     let cancel = &how.cancel;
-    let analyzed = analyze(world, checked)?;
+    let mut analyzed = analyze(world, checked)?;
     if cancel.is_cancelled() {
         return None;
     }
-    let reach = match how.arm {
-        Some(arm) => crate::motion::reach(arm, &checked.model, &analyzed.geometry),
+    let reach_of = |geometry: &crate::geometry::Geometry| match how.arm {
+        Some(arm) => crate::motion::reach(arm, &checked.model, geometry),
         None => crate::geometry::Reach::default(),
     };
+    let mut reach = reach_of(&analyzed.geometry);
     let warnings = crate::geometry::never_usable(&checked.model, &analyzed.geometry, Some(&reach));
     checked.diagnostics.extend(warnings);
     if checked.has_errors() {
         return None;
     }
-    let which = how.sequencer.clone().unwrap_or_else(|| checked.model.plan.sequencer.clone());
-    let sequence = crate::sequence::sequence(
-        &checked.model,
-        &analyzed.geometry,
-        &analyzed.graph,
-        &reach,
-        &crate::sequence::Options { sequencer: &which, relax_steps: relax, cancel, only: None },
-    );
+    let model = &checked.model;
+    let which = how.sequencer.clone().unwrap_or_else(|| model.plan.sequencer.clone());
+    let sequence_on = |analyzed: &Analyzed, reach: &crate::geometry::Reach| {
+        crate::sequence::sequence(
+            model,
+            &analyzed.geometry,
+            &analyzed.graph,
+            reach,
+            &crate::sequence::Options { sequencer: &which, relax_steps: relax, cancel, only: None },
+        )
+    };
+    let mut sequence = sequence_on(&analyzed, &reach);
+    // The views the joints call for build no order: every view, then. A build that
+    // succeeds on the first views is kept as it is.
+    if !sequence.infeasible.is_empty()
+        && !cancel.is_cancelled()
+        && crate::geometry::turn_every_way(model, world, &mut analyzed.geometry)
+    {
+        crate::graph::add_views(model, &analyzed.geometry, &mut analyzed.graph);
+        reach = reach_of(&analyzed.geometry);
+        sequence = sequence_on(&analyzed, &reach);
+    }
     if cancel.is_cancelled() {
         return None;
     }
-    let model = &checked.model;
-    let mut sequence = sequence;
     if !sequence.infeasible.is_empty() && !relax {
         // Would crossing step boundaries help? Say so (with the crossings) only if it does.
         // An assembly built as the steps say is built the same way relaxed: only the others

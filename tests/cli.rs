@@ -323,12 +323,12 @@ fn relax_steps_crosses_a_step_boundary_and_lists_it() {
     let doc: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&plan).expect("plan")).expect("JSON");
     let order: Vec<&str> =
         doc["actions"].as_array().expect("actions").iter().map(|a| a["part"].as_str().expect("part")).collect();
-    assert_eq!(order, ["lower", "upper"]);
+    assert_eq!(order, ["under", "lower", "upper"]);
     let crossings = doc["crossings"].as_array().expect("crossings");
     assert_eq!(crossings.len(), 1);
     assert_eq!(crossings[0]["part"], "lower");
-    assert_eq!(crossings[0]["step"], 2);
-    assert_eq!(crossings[0]["before_step"], 1);
+    assert_eq!(crossings[0]["step"], 3);
+    assert_eq!(crossings[0]["before_step"], 2);
     // The verifier accepts a listed crossing and rejects the same order without the list.
     assert_eq!(asmc(&["verify", input, plan_path]).status.code(), Some(0));
     let mut unlisted = doc.clone();

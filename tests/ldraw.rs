@@ -456,17 +456,25 @@ fn a_phase_never_walls_in_the_parts_left() {
     // The salt flats speeder's front is one step of 27 parts: two 1x8 plates and a 2x6
     // plate hang under the others, so they go in with the front turned over. Upright, the
     // most parts that go in first include some that block those plates' grasps once
-    // turned: the phase is cut back before them, and the front builds (the model still
-    // stops later, at its minifigure's torso).
+    // turned: the phase is cut back before them, and the front builds. The whole car
+    // builds too: its front and middle interlock upright and on the sides the joints
+    // call for, and go in one after the other turned on their ends.
     let Some(shared) = shared() else { return };
     let path = shared.join("ldraw-dev/moc_horvath_salt_flats_speeder_new.mpd");
     let bytes = std::fs::read(&path).expect("model");
     let mut checked = check(&shared, &path, String::from_utf8_lossy(&bytes).into_owned());
-    let _ = driver::plan(&world(&shared), &mut checked, Some(exact()));
-    let stops: Vec<&str> =
-        checked.diagnostics.iter().filter(|d| d.code == Code::NoValidOrder).map(|d| d.message.as_str()).collect();
-    assert!(!stops.is_empty(), "the torso still stops it");
-    assert!(!stops.iter().any(|m| m.contains("of `front`")), "{stops:?}");
+    let planned = driver::plan(&world(&shared), &mut checked, Some(exact()));
+    let planned = planned.unwrap_or_else(|| panic!("{}", rendered(&checked)));
+    let model = &checked.model;
+    let turned: Vec<_> = planned
+        .sequence
+        .assemblies
+        .iter()
+        .filter(|a| model.assembly(a.assembly).name == "front")
+        .flat_map(|a| &a.actions)
+        .filter(|a| a.orientation != asmc::geometry::Orientation::ZUp)
+        .collect();
+    assert!(!turned.is_empty(), "the front's hanging plates go in turned over");
 }
 
 #[test]

@@ -144,21 +144,26 @@ fn wall_exact_uses_fewer_fallbacks_than_greedy() {
 }
 
 /// A 1x2 brick `mid` between two 2x2s along x (`west`, `east`) and two along y
-/// (`north`, `south`), listed last. In file order each neighbour is pinched first, after
-/// which no pinch reaches `mid`; placing `mid` first leaves a free pinch for every brick.
+/// (`north`, `south`), listed last, on a plate of an earlier step (so that none goes in
+/// turned over: the tool presses them onto its studs only from above). In file order
+/// each neighbour is pinched first, after which no pinch reaches `mid`; placing `mid`
+/// first leaves a free pinch for every brick.
 fn ring(cell_header: &str, cell: &str) -> String {
     format!(
         "{cell_header}
-use std::lego::{{brick_2x2, brick_1x2}}
+use std::lego::{{brick_2x2, brick_1x2, plate_6x6}}
 
 assembly ring in {cell} at (450 mm, 0, 0) {{
     grid (1 stud, 1 stud, 1 plate)
+    step \"plate\" {{
+        plate: plate_6x6 at (0, 0) level 0
+    }}
     step \"ring\" {{
-        west: brick_2x2 at (-2, 0) level 0
-        east: brick_2x2 at (2, 0) level 0
-        north: brick_2x2 at (0, 1.5) level 0
-        south: brick_2x2 at (0, -1.5) level 0
-        mid: brick_1x2 at (0, 0) level 0
+        west: brick_2x2 at (-2, 0) level 1
+        east: brick_2x2 at (2, 0) level 1
+        north: brick_2x2 at (0, 1.5) level 1
+        south: brick_2x2 at (0, -1.5) level 1
+        mid: brick_1x2 at (0, 0) level 1
     }}
 }}
 "
@@ -206,8 +211,33 @@ fn greedy_presses_where_exact_pinches_everything() {
     let exact = compile("ring.asm", &text, Some(exact()));
     let greedy_order = greedy.order();
     assert_eq!(greedy.fallbacks(), 1, "{greedy_order:?}");
-    assert_eq!(greedy_order.last().expect("five actions"), &("mid".to_string(), "top".to_string(), true));
+    assert_eq!(greedy_order.last().expect("six actions"), &("mid".to_string(), "top".to_string(), true));
     assert_eq!(exact.fallbacks(), 0, "{:?}", exact.order());
+}
+
+#[test]
+fn an_order_no_joint_calls_for_is_found_turned_over() {
+    // `top` rests on `bottom`, and a constraint asks for `top` first. Nothing joins
+    // sideways or from below, so the first views are upright only, and upright there is no
+    // order; upside down there is: `top` on the fixture, then `bottom` pressed onto it.
+    let text = "use std::cells::workbench
+use std::lego::brick_2x4
+
+assembly stack in workbench at (450 mm, 0, 0) {
+    grid (1 stud, 1 stud, 1 plate)
+    step \"both\" {
+        bottom: brick_2x4 at (0, 0) level 0
+        top: brick_2x4 at (0, 0) level 3
+    }
+
+    top before bottom
+}
+";
+    let outcome = compile("stack.asm", text, Some(exact()));
+    let names: Vec<String> = outcome.order().into_iter().map(|(name, _, _)| name).collect();
+    assert_eq!(names, ["top", "bottom"]);
+    let actions = &outcome.plan().sequence.assemblies[0].actions;
+    assert!(actions.iter().all(|a| a.orientation == asmc::geometry::Orientation::ZDown), "built upside down");
 }
 
 // ---------------------------------------------------------------------------------------

@@ -323,6 +323,10 @@ fn flatten(
     }
     let mut orientation = plan.actions.first().map_or(Orientation::ZUp, |a| a.orientation);
     let mut placed = vec![false; assembly.instances.len()];
+    // Where the first part went on the fixture: the fixture holds the assembly there until
+    // it is turned over (an interlocking model started at another level).
+    let mut first_floor: Option<f64> = None;
+    let mut turned = false;
     for action in &plan.actions {
         let instance = &assembly.instances[action.instance];
         let name = format!("{prefix}{}", instance.name);
@@ -330,6 +334,7 @@ fn flatten(
         let turn = (action.orientation != Orientation::ZUp).then(|| PoseDoc::new(&geo.turn));
         if action.orientation != orientation {
             orientation = action.orientation;
+            turned = true;
             out.push(ActionDoc {
                 index: out.len(),
                 kind: "turn_over".to_string(),
@@ -393,7 +398,11 @@ fn flatten(
                 ("subassembly", model.assembly(s).name.clone())
             }
         };
-        let option = &geo.parts[action.instance].grasps[action.option];
+        let part = &geo.parts[action.instance];
+        let floor = *first_floor.get_or_insert(part.bounds.min.z);
+        let on_first_floor =
+            assembly.interlocking && !turned && (part.bounds.min.z - floor).abs() <= 2.0 * crate::geometry::TOLERANCE;
+        let option = &part.grasps[action.option];
         out.push(ActionDoc {
             index: out.len(),
             kind: kind.to_string(),
@@ -412,7 +421,7 @@ fn flatten(
             approach: Some([round(option.approach.x), round(option.approach.y), round(option.approach.z)]),
             trajectory: None,
             planning: None,
-            held_by: Some(held_by(&geo.parts[action.instance], &placed, |k| {
+            held_by: Some(held_by(part, &placed, on_first_floor, |k| {
                 format!("{prefix}{}", assembly.instances[k].name)
             })),
         });
@@ -420,10 +429,15 @@ fn flatten(
     }
 }
 
-/// What holds `part` among the parts `placed` so far: the fixture (it stands on it, or
-/// is the first part), joints it makes moving down, and contact with the rest of its
-/// supporters.
-fn held_by(part: &crate::geometry::Placed, placed: &[bool], name: impl Fn(usize) -> String) -> HeldByDoc {
+/// What holds `part` among the parts `placed` so far: the fixture (it stands on it, is
+/// the first part, or stands where the first did, `on_first_floor`), joints it makes
+/// moving down, and contact with the rest of its supporters.
+fn held_by(
+    part: &crate::geometry::Placed,
+    placed: &[bool],
+    on_first_floor: bool,
+    name: impl Fn(usize) -> String,
+) -> HeldByDoc {
     let mut joints: Vec<usize> =
         part.joins.iter().filter(|j| j.goes_down() && placed[j.other]).map(|j| j.other).collect();
     joints.sort_unstable();
@@ -431,7 +445,7 @@ fn held_by(part: &crate::geometry::Placed, placed: &[bool], name: impl Fn(usize)
     let contact: Vec<usize> =
         part.supporters.iter().copied().filter(|&a| placed[a] && joints.binary_search(&a).is_err()).collect();
     HeldByDoc {
-        fixture: part.on_base || !placed.contains(&true),
+        fixture: part.on_base || on_first_floor || !placed.contains(&true),
         joints: joints.into_iter().map(&name).collect(),
         contact: contact.into_iter().map(&name).collect(),
     }

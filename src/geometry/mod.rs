@@ -315,6 +315,31 @@ pub fn build(model: &Model, root: AssemblyId, world: &dyn World, diagnostics: &m
     Geometry { assemblies, turned }
 }
 
+/// Adds to `geometry` every view it lacks, of every assembly, and says whether it added
+/// any. The views [`build`] makes are those some joint calls for; where they build no
+/// order, what a part's insertion hits (not only how it joins) may call for any turn.
+pub fn turn_every_way(model: &Model, world: &dyn World, geometry: &mut Geometry) -> bool {
+    let Some(root) = geometry.assemblies.first().map(|a| a.assembly) else { return false };
+    // What the views would report was reported upright.
+    let mut unreported = Diagnostics::default();
+    let mut builder =
+        Builder { model, world, local: HashMap::new(), sub_local: HashMap::new(), diagnostics: &mut unreported };
+    let mut added = Vec::new();
+    for up in &geometry.assemblies {
+        let a = up.assembly;
+        let bounds = up
+            .parts
+            .iter()
+            .fold(empty_aabb(), |b, p| Aabb { min: b.min.inf(&p.bounds.min), max: b.max.sup(&p.bounds.max) });
+        for o in Orientation::ALL.into_iter().filter(|&o| geometry.view(a, o).is_none()) {
+            added.push(builder.assembly(a, a == root, o, o.placement(&bounds)));
+        }
+    }
+    let any = !added.is_empty();
+    geometry.turned.extend(added);
+    any
+}
+
 /// A body in its own frame: primitives and bounds.
 #[derive(Clone)]
 struct Local {

@@ -88,6 +88,16 @@ pub fn build(model: &Model, geometry: &Geometry) -> Graph {
     }
 }
 
+/// Adds the graphs of the geometry's views that `graph` lacks (after
+/// [`crate::geometry::turn_every_way`]).
+pub fn add_views(model: &Model, geometry: &Geometry, graph: &mut Graph) {
+    for g in &geometry.turned {
+        if graph.view(g.assembly, g.orientation).is_none() {
+            graph.turned.push(assembly_graph(model, g));
+        }
+    }
+}
+
 fn assembly_graph(model: &Model, geometry: &AssemblyGeometry) -> AssemblyGraph {
     let parts = &geometry.parts;
     let instances = &model.assembly(geometry.assembly).instances;
