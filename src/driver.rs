@@ -118,6 +118,14 @@ pub struct Compiled {
 }
 
 impl Compiled {
+    /// Adds every view the geometry lacks ([`turn_every_way`]), to check or draw a plan
+    /// file against.
+    pub fn turn_every_way(&mut self, world: &dyn World) {
+        if let Some(analyzed) = self.analyzed.as_mut() {
+            turn_every_way(world, &self.checked.model, analyzed);
+        }
+    }
+
     /// The geometry and graph, if the compile got that far without errors in them.
     pub fn analyzed(&self) -> Option<&Analyzed> {
         self.analyzed.as_ref().or(self.planned.as_ref().map(|p| &p.analyzed)).filter(|_| !self.cancelled)
@@ -319,6 +327,14 @@ pub fn analyze(world: &dyn World, checked: &mut Checked) -> Option<Analyzed> {
     Some(Analyzed { geometry, graph })
 }
 
+/// Adds every view the geometry lacks, with its graph: a plan may build in views that
+/// only the second pass of [`plan_with`] sets up (a plan file read back, say).
+pub fn turn_every_way(world: &dyn World, model: &crate::model::Model, analyzed: &mut Analyzed) {
+    if crate::geometry::turn_every_way(model, world, &mut analyzed.geometry) {
+        crate::graph::add_views(model, &analyzed.geometry, &mut analyzed.graph);
+    }
+}
+
 /// A sequenced, verified build of the root assembly.
 pub struct Planned {
     /// The geometry and graph the sequence was found on.
@@ -384,11 +400,11 @@ pub fn plan_with(world: &dyn World, checked: &mut Checked, how: &Sequencing) -> 
     let mut sequence = sequence_on(&analyzed, &reach);
     // The views the joints call for build no order: every view, then. A build that
     // succeeds on the first views is kept as it is.
-    if !sequence.infeasible.is_empty()
-        && !cancel.is_cancelled()
-        && crate::geometry::turn_every_way(model, world, &mut analyzed.geometry)
-    {
-        crate::graph::add_views(model, &analyzed.geometry, &mut analyzed.graph);
+    let views_before = analyzed.geometry.turned.len();
+    if !sequence.infeasible.is_empty() && !cancel.is_cancelled() && {
+        turn_every_way(world, model, &mut analyzed);
+        analyzed.geometry.turned.len() > views_before
+    } {
         reach = reach_of(&analyzed.geometry);
         sequence = sequence_on(&analyzed, &reach);
     }

@@ -599,10 +599,13 @@ fn render(file: &Path, plan: Option<&Path>, output: Option<&Path>, assembly: Opt
         },
     };
     let until = if doc.is_some() { Until::Graph } else { Until::Plan };
-    let compiled = match run_to(file, assembly, until, MessageFormat::Human) {
+    let mut compiled = match run_to(file, assembly, until, MessageFormat::Human) {
         Ok(compiled) => compiled,
         Err(code) => return code,
     };
+    if doc.is_some() {
+        compiled.turn_every_way(world());
+    }
     let checked = &compiled.checked;
     let from_doc = match &doc {
         Some(doc) if compiled.analyzed().is_some() => match plan_doc::sequence_from_doc(&checked.model, doc) {
@@ -647,10 +650,11 @@ fn verify(file: &Path, plan: &Path, assembly: Option<&str>, format: MessageForma
             return EXIT_USAGE;
         }
     };
-    let compiled = match run_to(file, assembly, Until::Graph, format) {
+    let mut compiled = match run_to(file, assembly, Until::Graph, format) {
         Ok(compiled) => compiled,
         Err(code) => return code,
     };
+    compiled.turn_every_way(world());
     let checked = &compiled.checked;
     let Some(analyzed) = compiled.analyzed() else {
         report(checked, &[], format);

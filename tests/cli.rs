@@ -420,3 +420,23 @@ fn the_summary_line_counts_in_words_that_agree() {
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     assert!(stderr(&out).contains("planned 1 action, 1 fallback grasp ("), "{}", stderr(&out));
 }
+
+#[test]
+fn a_plan_built_tilted_verifies_when_read_back() {
+    // The blade's pin is at a slant: only the second pass's tilted view builds it, and
+    // `verify` reading the plan file sets that view up again.
+    let dir = tempfile::tempdir().expect("tempdir");
+    let plan = dir.path().join("rotor.json");
+    let plan_path = plan.to_str().expect("utf-8");
+    let input = "tests/ui/slanted_joint.asm";
+    let out = asmc(&["compile", input, "--no-motion", "-o", plan_path]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let doc: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&plan).expect("plan")).expect("JSON");
+    let blade = doc["actions"].as_array().expect("actions").iter().find(|a| a["part"] == "blade_1").expect("blade");
+    assert_eq!(blade["orientation"], "(0.8660, 0.0000, 0.5000) up");
+    let out = asmc(&["verify", input, plan_path]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let out =
+        asmc(&["render", input, "--plan", plan_path, "-o", dir.path().join("rotor.svg").to_str().expect("utf-8")]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+}

@@ -76,14 +76,14 @@ fn a_plate_hanging_under_a_deck_is_built_with_one_turnover_at_a_station() {
     let planned = compiled.plan().unwrap_or_else(|| panic!("{:?}", compiled.checked.diagnostics));
     let model = &compiled.checked.model;
     let assembly = model.assembly(planned.sequence.assemblies[0].assembly);
-    let placed: Vec<(&str, &str)> = planned.sequence.assemblies[0]
+    let placed: Vec<(&str, String)> = planned.sequence.assemblies[0]
         .actions
         .iter()
         .map(|a| (assembly.instances[a.instance].name.as_str(), a.orientation.name()))
         .collect();
-    assert_eq!(placed[..3].iter().map(|p| p.1).collect::<Vec<_>>(), ["+z up"; 3], "{placed:?}");
+    assert_eq!(placed[..3].iter().map(|p| p.1.as_str()).collect::<Vec<_>>(), ["+z up"; 3], "{placed:?}");
     assert_eq!(placed[2].0, "deck", "{placed:?}");
-    assert_eq!(placed[3], ("under", "-z up"), "the deck goes on upright, then the bridge is turned");
+    assert_eq!(placed[3], ("under", "-z up".to_string()), "the deck goes on upright, then the bridge is turned");
     assert_eq!(planned.sequence.turnovers, 1);
     // Upside down, the tool comes from what was below: between the pillars, so it holds
     // `under` across its narrow side.
@@ -121,7 +121,7 @@ fn a_side_joint_is_never_planned_from_above() {
 
     let turned = compile(&text.replace("in bench at", "in workbench at"), Until::Plan);
     let planned = turned.plan().unwrap_or_else(|| panic!("{:?}", turned.checked.diagnostics));
-    let ways: Vec<&str> = planned.sequence.assemblies[0].actions.iter().map(|a| a.orientation.name()).collect();
+    let ways: Vec<String> = planned.sequence.assemblies[0].actions.iter().map(|a| a.orientation.name()).collect();
     assert_eq!(ways, ["+z up", "+z up", "+x up"], "the block on the base upright, the panel from above on its side");
 }
 

@@ -204,7 +204,7 @@ fn the_tractor_is_turned_over_for_its_axles() {
     let root = checked.model.root.expect("root");
     let assembly = checked.model.assembly(root);
     let built = planned.sequence.get(root).expect("the root's actions");
-    let ways: Vec<(&str, &str)> =
+    let ways: Vec<(&str, String)> =
         built.actions.iter().map(|a| (assembly.instances[a.instance].name.as_str(), a.orientation.name())).collect();
     // The tractor once, and its chassis and both axles, each built upright, once each at
     // the station so that they go in upside down.
@@ -218,7 +218,7 @@ fn the_tractor_is_turned_over_for_its_axles() {
     assert_eq!(turned, ["chassis_1", "rear_axle_1", "front_axle_1"], "{ways:?}");
     assert_eq!(ways[0].0, "chassis_1", "{ways:?}");
     for axle in ["rear_axle_1", "front_axle_1"] {
-        assert!(ways[1..3].contains(&(axle, "-z up")), "the axles go in upside down, onto the chassis: {ways:?}");
+        assert!(ways[1..3].contains(&(axle, "-z up".to_string())), "the axles go in upside down, onto the chassis: {ways:?}");
     }
     assert!(ways[3..].iter().all(|(_, way)| *way == "+z up"), "the rest upright: {ways:?}");
 }
@@ -262,7 +262,7 @@ fn ferrari_plates_clipped_under_the_base_go_in_upside_down() {
     let car = asmc::model::AssemblyId(car as u32);
     let assembly = checked.model.assembly(car);
     let built = planned.sequence.get(car).expect("the car's actions");
-    let ways: Vec<(&str, &str)> =
+    let ways: Vec<(&str, String)> =
         built.actions.iter().map(|a| (assembly.instances[a.instance].name.as_str(), a.orientation.name())).collect();
     let base = ways.iter().position(|(n, _)| *n == "ldraw_10039_1").expect("the base");
     let plate = ways.iter().position(|(n, _)| *n == "plate_1x4_1").expect("the plate");

@@ -317,7 +317,8 @@ pub fn build(model: &Model, root: AssemblyId, world: &dyn World, diagnostics: &m
 
 /// Adds to `geometry` every view it lacks, of every assembly, and says whether it added
 /// any. The views [`build`] makes are those some joint calls for; where they build no
-/// order, what a part's insertion hits (not only how it joins) may call for any turn.
+/// order, what a part's insertion hits (not only how it joins) may call for any turn, and
+/// a joint at a slant calls for the assembly tilted until it goes straight down.
 pub fn turn_every_way(model: &Model, world: &dyn World, geometry: &mut Geometry) -> bool {
     let Some(root) = geometry.assemblies.first().map(|a| a.assembly) else { return false };
     // What the views would report was reported upright.
@@ -331,7 +332,8 @@ pub fn turn_every_way(model: &Model, world: &dyn World, geometry: &mut Geometry)
             .parts
             .iter()
             .fold(empty_aabb(), |b, p| Aabb { min: b.min.inf(&p.bounds.min), max: b.max.sup(&p.bounds.max) });
-        for o in Orientation::ALL.into_iter().filter(|&o| geometry.view(a, o).is_none()) {
+        let ways = Orientation::ALL.into_iter().chain(tilts(up));
+        for o in ways.filter(|&o| geometry.view(a, o).is_none()) {
             added.push(builder.assembly(a, a == root, o, o.placement(&bounds)));
         }
     }
@@ -339,6 +341,29 @@ pub fn turn_every_way(model: &Model, world: &dyn World, geometry: &mut Geometry)
     geometry.turned.extend(added);
     any
 }
+
+/// At most this many tilted views of one assembly.
+const MAX_TILTS: usize = 8;
+
+/// The tilted orientations in which a joint at a slant goes straight down, in the order
+/// the parts come in the assembly; directions within about a degree of one already taken
+/// share its view.
+fn tilts(up: &AssemblyGeometry) -> Vec<Orientation> {
+    let mut out: Vec<Orientation> = Vec::new();
+    for join in up.parts.iter().flat_map(|p| &p.joins) {
+        let way = Orientation::with_up(&-join.direction);
+        if matches!(way, Orientation::Tilted { .. })
+            && !out.iter().any(|o| o.up().dot(&way.up()) > SAME_TILT)
+            && out.len() < MAX_TILTS
+        {
+            out.push(way);
+        }
+    }
+    out
+}
+
+/// The cosine of about a degree.
+const SAME_TILT: f64 = 0.99985;
 
 /// A body in its own frame: primitives and bounds.
 #[derive(Clone)]

@@ -1,6 +1,7 @@
-//! The six ways an assembly can sit on its build fixture: which of its axes points up.
-//! The tool always comes from above, so a part that joins from below or from the side is
-//! built with the assembly turned so that its joint goes down.
+//! The ways an assembly can sit on its build fixture: which of its axes points up (one of
+//! six), or, for a joint at a slant, the assembly tilted so that the joint goes straight
+//! down. The tool always comes from above, so a part that joins from below or from the
+//! side is built with the assembly turned so that its joint goes down.
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
@@ -21,7 +22,13 @@ pub enum Orientation {
     YUp,
     /// On its side, +y down.
     YDown,
+    /// Tilted: the unit vector `up` of the assembly frame (in ten-thousandths) points up.
+    /// Only where a slanted joint calls for it: no axis of the assembly is near `up`.
+    Tilted { up: [i16; 3] },
 }
+
+/// A tilted orientation's `up` is kept in units of this (four decimals).
+const TILT_SCALE: f64 = 10_000.0;
 
 impl Orientation {
     /// Upright first: the order in which the planner prefers them.
@@ -34,33 +41,66 @@ impl Orientation {
         Orientation::YDown,
     ];
 
-    /// The name in plans: which axis of the assembly points up.
-    pub fn name(self) -> &'static str {
+    /// The orientation in which the assembly direction `up` points up: one of the six
+    /// where `up` is near an axis, else tilted.
+    pub fn with_up(up: &Vector3<f64>) -> Orientation {
+        if let Some(axis) = Orientation::making(&-up) {
+            return axis;
+        }
+        let unit = up.normalize() * TILT_SCALE;
+        Orientation::Tilted { up: [unit.x.round() as i16, unit.y.round() as i16, unit.z.round() as i16] }
+    }
+
+    /// The name in plans: which axis of the assembly points up, or for a tilted assembly
+    /// the direction, `(x, y, z) up`.
+    pub fn name(self) -> String {
         match self {
-            Orientation::ZUp => "+z up",
-            Orientation::ZDown => "-z up",
-            Orientation::XUp => "+x up",
-            Orientation::XDown => "-x up",
-            Orientation::YUp => "+y up",
-            Orientation::YDown => "-y up",
+            Orientation::ZUp => "+z up".to_string(),
+            Orientation::ZDown => "-z up".to_string(),
+            Orientation::XUp => "+x up".to_string(),
+            Orientation::XDown => "-x up".to_string(),
+            Orientation::YUp => "+y up".to_string(),
+            Orientation::YDown => "-y up".to_string(),
+            Orientation::Tilted { up } => {
+                let [x, y, z] = up.map(|c| f64::from(c) / TILT_SCALE);
+                format!("({x:.4}, {y:.4}, {z:.4}) up")
+            }
         }
     }
 
     /// The orientation a plan names, if any.
     pub fn from_name(name: &str) -> Option<Orientation> {
-        Orientation::ALL.into_iter().find(|o| o.name() == name)
+        if let Some(axis) = Orientation::ALL.into_iter().find(|o| o.name() == name) {
+            return Some(axis);
+        }
+        let inner = name.strip_suffix(" up")?.strip_prefix('(')?.strip_suffix(')')?;
+        let mut up = [0i16; 3];
+        let mut parts = inner.split(", ");
+        for c in &mut up {
+            let value: f64 = parts.next()?.parse().ok()?;
+            if !value.is_finite() || value.abs() > 1.0 {
+                return None;
+            }
+            *c = (value * TILT_SCALE).round() as i16;
+        }
+        let tilted = Orientation::Tilted { up };
+        // Only a name this function would give: a direction near an axis is that axis.
+        let canonical = || Orientation::making(&-tilted.up()).is_none() && tilted.name() == name;
+        (parts.next().is_none() && up.iter().any(|&c| c != 0) && canonical()).then_some(tilted)
     }
 
-    /// Words for a diagnostic: "upright", "upside down", "on its side (+x up)".
+    /// Words for a diagnostic: "upright", "upside down", "on its side (+x up)", "tilted
+    /// ((0.0000, 0.1564, 0.9877) up)".
     pub fn words(self) -> String {
         match self {
             Orientation::ZUp => "upright".to_string(),
             Orientation::ZDown => "upside down".to_string(),
+            Orientation::Tilted { .. } => format!("tilted ({})", self.name()),
             other => format!("on its side ({})", other.name()),
         }
     }
 
-    /// The assembly axis that points up.
+    /// The assembly direction that points up (a unit vector).
     pub fn up(self) -> Vector3<f64> {
         match self {
             Orientation::ZUp => Vector3::z(),
@@ -69,10 +109,14 @@ impl Orientation {
             Orientation::XDown => -Vector3::x(),
             Orientation::YUp => Vector3::y(),
             Orientation::YDown => -Vector3::y(),
+            Orientation::Tilted { up } => {
+                Vector3::new(f64::from(up[0]), f64::from(up[1]), f64::from(up[2])).normalize()
+            }
         }
     }
 
-    /// `fixture_R_assembly`: maps [`Orientation::up`] onto +z.
+    /// `fixture_R_assembly`: maps [`Orientation::up`] onto +z (a tilted assembly by the
+    /// shortest rotation).
     pub fn rotation(self) -> UnitQuaternion<f64> {
         use std::f64::consts::{FRAC_PI_2, PI};
         let (axis, angle) = match self {
@@ -82,6 +126,11 @@ impl Orientation {
             Orientation::XDown => (Vector3::y_axis(), FRAC_PI_2),
             Orientation::YUp => (Vector3::x_axis(), FRAC_PI_2),
             Orientation::YDown => (Vector3::x_axis(), -FRAC_PI_2),
+            // Never near -z (that is `ZDown`), so the shortest rotation is defined.
+            Orientation::Tilted { .. } => {
+                return UnitQuaternion::rotation_between(&self.up(), &Vector3::z())
+                    .unwrap_or_else(UnitQuaternion::identity);
+            }
         };
         UnitQuaternion::from_axis_angle(&axis, angle)
     }
@@ -135,7 +184,7 @@ mod tests {
         for o in Orientation::ALL {
             let up = o.rotation() * o.up();
             assert!((up - Vector3::z()).norm() < 1e-12, "{o:?}: {up}");
-            assert_eq!(Orientation::from_name(o.name()), Some(o));
+            assert_eq!(Orientation::from_name(&o.name()), Some(o));
         }
     }
 
@@ -145,6 +194,22 @@ mod tests {
         assert_eq!(Orientation::making(&-Vector3::z()), Some(Orientation::ZUp));
         assert_eq!(Orientation::making(&Vector3::x()), Some(Orientation::XDown));
         assert_eq!(Orientation::making(&Vector3::new(1.0, 1.0, 0.0).normalize()), None);
+    }
+
+    #[test]
+    fn a_slanted_joint_tilts_the_assembly_until_it_goes_straight_down() {
+        let joint = Vector3::new(0.0, 0.2588, -0.9659).normalize();
+        let tilted = Orientation::with_up(&-joint);
+        assert!(matches!(tilted, Orientation::Tilted { .. }), "{tilted:?}");
+        let down = tilted.rotation() * joint;
+        assert!((down + Vector3::z()).norm() < 1e-3, "{down}");
+        assert_eq!(tilted.name(), "(0.0000, -0.2588, 0.9659) up");
+        assert_eq!(Orientation::from_name(&tilted.name()), Some(tilted));
+        // Near an axis is that axis, and a name asmc would not write is no orientation.
+        assert_eq!(Orientation::with_up(&Vector3::new(0.0, 0.01, 1.0)), Orientation::ZUp);
+        assert_eq!(Orientation::from_name("(0.0000, 0.0000, 1.0000) up"), None);
+        assert_eq!(Orientation::from_name("(0, -0.2588, 0.9659) up"), None);
+        assert_eq!(Orientation::from_name("(2.0000, 0.0000, 0.0000) up"), None);
     }
 
     #[test]

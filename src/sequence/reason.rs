@@ -280,7 +280,7 @@ impl Infeasible {
             "the arm cannot hold these parts where they go: move the assembly closer to the robot (`assembly ... in CELL at (...)`), or the robot closer to it".to_string()
         } else if let Some((part, other)) = slanted {
             format!(
-                "`{}` joins `{}` along a slanted axis, and asmc builds only with an axis of the assembly pointing up, so no turn makes that joint go straight down: put `{}` and what it joins into a subassembly (an LDraw submodel) drawn with that joint along one of its axes, placed as one unit",
+                "`{}` joins `{}` along a slanted axis, and it does not go in with the assembly tilted so that the joint goes straight down either: put `{}` and what it joins into a subassembly (an LDraw submodel) drawn with that joint along one of its axes, placed as one unit",
                 assembly.instances[part].name, assembly.instances[other].name, assembly.instances[part].name
             )
         } else if let Some(part) = hanging.filter(|_| self.could_turn) {

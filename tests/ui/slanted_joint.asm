@@ -1,7 +1,8 @@
 // mode: compile
-// expect: error
-// A blade on a hub, its pin at 30 degrees from the side: no turn of the assembly makes
-// that joint go straight down, so the error says the axis is slanted and how to build it.
+// expect: plan
+// A blade on a hub, its pin at 30 degrees from the side: no axis of the assembly makes
+// that joint go straight down, so the blade goes in with the assembly tilted until it
+// does, `(0.8660, 0.0000, 0.5000) up`.
 use std::lego::plate_2x2
 use std::cells::workbench
 
