@@ -29,6 +29,7 @@ fn planner(c: &mut Criterion) {
                     relax_steps: false,
                     cancel: &asmc::cancel::Cancel::new(),
                     only: None,
+                    failed_turns: None,
                 };
                 asmc::sequence::sequence(&checked.model, &geometry, &graph, &Default::default(), &options)
             });

@@ -388,14 +388,17 @@ pub fn plan_with(world: &dyn World, checked: &mut Checked, how: &Sequencing) -> 
     }
     let model = &checked.model;
     let which = how.sequencer.clone().unwrap_or_else(|| model.plan.sequencer.clone());
+    let failed_turns = crate::sequence::FailedTurns::default();
     let sequence_on = |analyzed: &Analyzed, reach: &crate::geometry::Reach| {
-        crate::sequence::sequence(
-            model,
-            &analyzed.geometry,
-            &analyzed.graph,
-            reach,
-            &crate::sequence::Options { sequencer: &which, relax_steps: relax, cancel, only: None },
-        )
+        failed_turns.borrow_mut().clear();
+        let options = crate::sequence::Options {
+            sequencer: &which,
+            relax_steps: relax,
+            cancel,
+            only: None,
+            failed_turns: Some(&failed_turns),
+        };
+        crate::sequence::sequence(model, &analyzed.geometry, &analyzed.graph, reach, &options)
     };
     let mut sequence = sequence_on(&analyzed, &reach);
     // The views the joints call for build no order: every view, then. A build that
@@ -421,7 +424,13 @@ pub fn plan_with(world: &dyn World, checked: &mut Checked, how: &Sequencing) -> 
             &analyzed.geometry,
             &analyzed.graph,
             &reach,
-            &crate::sequence::Options { sequencer: &which, relax_steps: true, cancel, only: Some(&failed) },
+            &crate::sequence::Options {
+                sequencer: &which,
+                relax_steps: true,
+                cancel,
+                only: Some(&failed),
+                failed_turns: Some(&failed_turns),
+            },
         );
         let crossings: Vec<crate::sequence::Crossing> = if relaxed.infeasible.is_empty() {
             relaxed

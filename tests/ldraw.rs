@@ -218,7 +218,10 @@ fn the_tractor_is_turned_over_for_its_axles() {
     assert_eq!(turned, ["chassis_1", "rear_axle_1", "front_axle_1"], "{ways:?}");
     assert_eq!(ways[0].0, "chassis_1", "{ways:?}");
     for axle in ["rear_axle_1", "front_axle_1"] {
-        assert!(ways[1..3].contains(&(axle, "-z up".to_string())), "the axles go in upside down, onto the chassis: {ways:?}");
+        assert!(
+            ways[1..3].contains(&(axle, "-z up".to_string())),
+            "the axles go in upside down, onto the chassis: {ways:?}"
+        );
     }
     assert!(ways[3..].iter().all(|(_, way)| *way == "+z up"), "the rest upright: {ways:?}");
 }

@@ -82,7 +82,19 @@ pub struct Options<'a> {
     pub cancel: &'a Cancel,
     /// Sequence only these assemblies (the others are left out), where given.
     pub only: Option<&'a [AssemblyId]>,
+    /// The steps that no search across views built, on this geometry: a run that meets
+    /// one again (the same parts to place, placed, and tool position) fails it at once
+    /// rather than search again. Shared by the runs on one geometry (the relaxed run
+    /// after a failed one).
+    pub failed_turns: Option<&'a FailedTurns>,
 }
+
+/// What a search across views was given: the assembly, the orientation it started in,
+/// the parts to place, the parts placed and where the tool was (its coordinates' bits).
+pub type TurnsAsked = (AssemblyId, Orientation, Vec<usize>, Vec<bool>, Option<[u64; 3]>);
+
+/// The searches across views that built nothing ([`Options::failed_turns`]).
+pub type FailedTurns = std::cell::RefCell<std::collections::HashSet<TurnsAsked>>;
 
 pub struct Sequence {
     pub assemblies: Vec<AssemblyPlan>,
@@ -167,7 +179,7 @@ pub fn crossings(model: &Model, assembly: AssemblyId, order: &[usize]) -> Vec<Cr
 
 /// `reach`: the grasps the robot cannot use (empty without a robot).
 pub fn sequence(model: &Model, geometry: &Geometry, graph: &Graph, reach: &Reach, options: &Options) -> Sequence {
-    let Options { sequencer: which, relax_steps: relax, cancel, only } = *options;
+    let Options { sequencer: which, relax_steps: relax, cancel, only, failed_turns } = *options;
     let mut budget = search::Budget::new(which, cancel);
     let mut out = Sequence {
         assemblies: Vec::new(),
@@ -198,6 +210,7 @@ pub fn sequence(model: &Model, geometry: &Geometry, graph: &Graph, reach: &Reach
             which,
             relax,
             assembly: id,
+            failed_turns,
             probes: Default::default(),
             probe_nodes: Default::default(),
         };
@@ -306,6 +319,7 @@ struct Views<'a> {
     which: &'a Sequencer,
     relax: bool,
     assembly: AssemblyId,
+    failed_turns: Option<&'a FailedTurns>,
     /// Step problems set up so far for probes, against [`MAX_PROBES`].
     probes: std::cell::Cell<usize>,
     /// Nodes the probes have expanded, against [`PROBE_TOTAL`].
@@ -417,14 +431,24 @@ impl Views<'_> {
                     self.spent(budget, &probe);
                     found.ok().map(|s| (vec![(o, s)], 1))
                 });
+                let tool_bits = tool_at.map(|p: Vector3<f64>| [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()]);
+                let key = (self.assembly, current, step.members.clone(), placed.clone(), tool_bits);
+                let failed_before = self.failed_turns.is_some_and(|f| f.borrow().contains(&key));
                 outcome = match whole {
                     Some(found) => Ok(found),
-                    None if self.dead_every_way(&orientations, &step.members, &placed) => outcome,
-                    None => self
-                        .turning_over(current, &orientations, &step.members, &placed, budget)
-                        .or_else(|| self.in_phases(current, &orientations, &step.members, &placed, budget, tool_at))
-                        .map(|phases| (phases, 1))
-                        .ok_or_else(|| outcome.err().expect("failed")),
+                    None if failed_before || self.dead_every_way(&orientations, &step.members, &placed) => outcome,
+                    None => {
+                        let phases =
+                            self.turning_over(current, &orientations, &step.members, &placed, budget).or_else(|| {
+                                self.in_phases(current, &orientations, &step.members, &placed, budget, tool_at)
+                            });
+                        if let (None, Some(failed)) = (&phases, self.failed_turns)
+                            && !budget.cancelled()
+                        {
+                            failed.borrow_mut().insert(key);
+                        }
+                        phases.map(|phases| (phases, 1)).ok_or_else(|| outcome.err().expect("failed"))
+                    }
                 };
             }
             match outcome {
