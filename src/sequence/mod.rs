@@ -143,8 +143,9 @@ const MAX_FLOORS: usize = 4;
 /// The most phases (turnovers, plus one) one step is split into.
 const MAX_PHASES: usize = 12;
 
-/// Nodes the search across orientations may expand for one step.
-const TURNING_NODES: u64 = 300_000;
+/// The share of the sequencer's node budget (in thousandths) that the search across
+/// orientations may expand for one step: 300,000 nodes by default.
+const TURNING_SHARE: u64 = 300;
 
 /// How many following steps an impossible step may be merged with under `relax_steps`.
 const MAX_MERGED_STEPS: usize = 3;
@@ -262,6 +263,19 @@ pub fn sequence(model: &Model, geometry: &Geometry, graph: &Graph, reach: &Reach
     out.optimal &= !budget.exhausted;
     out.nodes = budget.nodes;
     out
+}
+
+/// A step that the search across views gave up on is not proved impossible: the parts
+/// its deepest attempt left (first those `failure` says what stops the way the assembly
+/// sits), and how far it got.
+fn gave_up_turning(failure: search::Failure, left: &[usize], of: usize) -> search::Failure {
+    let (mut parts, _): (Vec<_>, Vec<_>) = failure.parts.into_iter().partition(|(p, _)| left.contains(p));
+    for &i in left {
+        if !parts.iter().any(|(p, _)| *p == i) {
+            parts.push((i, Vec::new()));
+        }
+    }
+    search::Failure { parts, why: Unbuildable::OutOfBudget { placed: of - left.len(), of } }
 }
 
 /// Sets [`Action::picked`] on every placement of a subassembly that its build leaves one
@@ -438,16 +452,24 @@ impl Views<'_> {
                     Some(found) => Ok(found),
                     None if failed_before || self.dead_every_way(&orientations, &step.members, &placed) => outcome,
                     None => {
-                        let phases =
-                            self.turning_over(current, &orientations, &step.members, &placed, budget).or_else(|| {
-                                self.in_phases(current, &orientations, &step.members, &placed, budget, tool_at)
-                            });
+                        let turned = self.turning_over(current, &orientations, &step.members, &placed, budget);
+                        let (phases, gave_up) = match turned {
+                            Ok(phases) => (Some(phases), None),
+                            Err(gave_up) => (
+                                self.in_phases(current, &orientations, &step.members, &placed, budget, tool_at),
+                                gave_up,
+                            ),
+                        };
                         if let (None, Some(failed)) = (&phases, self.failed_turns)
                             && !budget.cancelled()
                         {
                             failed.borrow_mut().insert(key);
                         }
-                        phases.map(|phases| (phases, 1)).ok_or_else(|| outcome.err().expect("failed"))
+                        let failure = outcome.err().expect("failed");
+                        phases.map(|phases| (phases, 1)).ok_or_else(|| match gave_up {
+                            Some(left) => gave_up_turning(failure, &left, step.members.len()),
+                            None => failure,
+                        })
                     }
                 };
             }
@@ -509,8 +531,9 @@ impl Views<'_> {
     }
 
     /// A step that no one orientation builds, as phases, from a search over the orders
-    /// that turn the assembly between parts ([`search::turning`]); `None` where it finds
-    /// none within [`TURNING_NODES`].
+    /// that turn the assembly between parts ([`search::turning`]). Where it finds none:
+    /// the members its deepest attempt left, if it ran out of its budget
+    /// ([`TURNING_SHARE`]).
     fn turning_over(
         &self,
         start: Orientation,
@@ -518,14 +541,14 @@ impl Views<'_> {
         members: &[usize],
         placed: &[bool],
         budget: &mut search::Budget,
-    ) -> Option<Vec<(Orientation, search::Solution)>> {
+    ) -> Result<Vec<(Orientation, search::Solution)>, Option<Vec<usize>>> {
         let mut problems = Vec::new();
         for &o in orientations {
             if let Some(problem) = self.problem(o, members, placed, true) {
                 problems.push(search::ViewProblem { problem, orientation: o, opening: false });
             }
         }
-        let first = problems.iter().position(|p| p.orientation == start)?;
+        let first = problems.iter().position(|p| p.orientation == start).ok_or(None)?;
         // An interlocking assembly not yet begun may also start on the fixture at another
         // level.
         for floor in self.floors(start, members, placed) {
@@ -533,14 +556,15 @@ impl Views<'_> {
                 problems.push(search::ViewProblem { problem, orientation: start, opening: true });
             }
         }
-        let mut own = budget.probe(TURNING_NODES);
+        let mut own = budget.share(TURNING_SHARE);
         let outcome = search::turning(&problems, first, &mut own);
         budget.nodes += own.nodes;
         match outcome {
             search::Turning::Found(phases) => {
-                Some(phases.into_iter().map(|phase| (problems[phase.view].orientation, phase.solution)).collect())
+                Ok(phases.into_iter().map(|phase| (problems[phase.view].orientation, phase.solution)).collect())
             }
-            search::Turning::Infeasible | search::Turning::OutOfBudget => None,
+            search::Turning::Infeasible => Err(None),
+            search::Turning::OutOfBudget { left } => Err(Some(left.into_iter().map(|l| members[l]).collect())),
         }
     }
 

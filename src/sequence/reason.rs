@@ -161,6 +161,10 @@ fn joint_list(joins: &[(usize, String)], name: &dyn Fn(usize) -> String) -> Stri
 
 /// The reasons of one part, joined.
 fn describe_all(part: usize, reasons: &[Obstruction], model: &Model, assembly: &Assembly) -> String {
+    if reasons.is_empty() {
+        // Only a search that gave up names a part it has no reason for.
+        return "still to place when the search stopped".to_string();
+    }
     let texts: Vec<String> = reasons.iter().map(|r| r.describe(part, model, assembly)).collect();
     texts.join("; ")
 }

@@ -69,6 +69,12 @@ impl Budget {
         }
     }
 
+    /// A budget of `per_mille` thousandths of this one's nodes, for one search that must
+    /// leave the rest to the others.
+    pub fn share(&self, per_mille: u64) -> Budget {
+        self.probe(self.node_budget.saturating_mul(per_mille) / 1000)
+    }
+
     /// A small budget for a probe (which part of a step goes in turned some way): a search
     /// it cannot finish counts as a failure, and its own fresh budgets are as small.
     pub fn probe(&self, nodes: u64) -> Budget {

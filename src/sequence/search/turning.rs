@@ -46,8 +46,9 @@ pub enum Turning {
     Found(Vec<Phase>),
     /// No order exists in these views, turning or not: every branch was explored.
     Infeasible,
-    /// The budget ran out first.
-    OutOfBudget,
+    /// The budget ran out first. `left`: the parts (local indices) that the deepest state
+    /// reached, over every restart, had still to place.
+    OutOfBudget { left: Vec<usize> },
 }
 
 /// At most this many bytes of dead states are remembered.
@@ -149,19 +150,26 @@ pub fn turning(problems: &[ViewProblem], start: usize, budget: &mut Budget) -> T
     let views: Vec<View> = problems.iter().map(View::new).collect();
     let after = told_after(&problems[start].problem);
     let mut dead_states: HashSet<Box<[u64]>> = HashSet::new();
+    let mut deepest = Deepest { count: 0, placed: vec![false; problems[start].problem.parts.len()] };
     for restart in 0u64.. {
         let allowance = RESTART_NODES * luby(restart + 1);
         let mut state = State::new(&views, &problems[start].problem, start, restart);
-        match search(&views, &after, &mut state, &mut dead_states, budget, allowance) {
+        match search(&views, &after, &mut state, &mut dead_states, budget, allowance, &mut deepest) {
             Attempt::Found(path) => return Turning::Found(phases(problems, start, &path)),
             Attempt::Infeasible { complete: true } => return Turning::Infeasible,
             Attempt::Infeasible { complete: false } | Attempt::Stopped if budget.exhausted || budget.cancelled() => {
-                return Turning::OutOfBudget;
+                break;
             }
             Attempt::Infeasible { .. } | Attempt::Stopped => {}
         }
     }
-    Turning::OutOfBudget
+    Turning::OutOfBudget { left: (0..deepest.placed.len()).filter(|&c| !deepest.placed[c]).collect() }
+}
+
+/// The state with the most parts placed that a search reached.
+struct Deepest {
+    count: usize,
+    placed: Vec<bool>,
 }
 
 /// Nodes of the first restart.
@@ -197,6 +205,7 @@ fn search(
     dead_states: &mut HashSet<Box<[u64]>>,
     budget: &mut Budget,
     allowance: u64,
+    deepest: &mut Deepest,
 ) -> Attempt {
     let m = state.placed.len();
     let memo_limit = MEMO_BYTES / (state.words.len() * 8 + 48);
@@ -205,6 +214,10 @@ fn search(
     for _ in 0..allowance {
         if state.count == m {
             return Attempt::Found(path);
+        }
+        if state.count > deepest.count {
+            deepest.count = state.count;
+            deepest.placed.clone_from(&state.placed);
         }
         if !budget.tick() {
             return Attempt::Stopped;
@@ -909,7 +922,7 @@ mod tests {
                     check(&views, &told, &phases);
                 }
                 Turning::Infeasible => prop_assert!(!exists, "said impossible, but brute force builds it"),
-                Turning::OutOfBudget => prop_assert!(false, "out of budget on {} parts", told.len()),
+                Turning::OutOfBudget { .. } => prop_assert!(false, "out of budget on {} parts", told.len()),
             }
         }
     }
