@@ -122,7 +122,7 @@ impl Compiled {
     /// file against.
     pub fn turn_every_way(&mut self, world: &dyn World) {
         if let Some(analyzed) = self.analyzed.as_mut() {
-            turn_every_way(world, &self.checked.model, analyzed);
+            let _ = turn_every_way(world, &self.checked.model, analyzed);
         }
     }
 
@@ -327,12 +327,15 @@ pub fn analyze(world: &dyn World, checked: &mut Checked) -> Option<Analyzed> {
     Some(Analyzed { geometry, graph })
 }
 
-/// Adds every view the geometry lacks, with its graph: a plan may build in views that
-/// only the second pass of [`plan_with`] sets up (a plan file read back, say).
-pub fn turn_every_way(world: &dyn World, model: &crate::model::Model, analyzed: &mut Analyzed) {
-    if crate::geometry::turn_every_way(model, world, &mut analyzed.geometry) {
+/// Adds every view the geometry lacks, with its graph, and says whether it added any: a
+/// plan may build in views that only the second pass of [`plan_with`] sets up (a plan
+/// file read back, say).
+pub fn turn_every_way(world: &dyn World, model: &crate::model::Model, analyzed: &mut Analyzed) -> bool {
+    let added = crate::geometry::turn_every_way(model, world, &mut analyzed.geometry);
+    if added {
         crate::graph::add_views(model, &analyzed.geometry, &mut analyzed.graph);
     }
+    added
 }
 
 /// A sequenced, verified build of the root assembly.
@@ -403,11 +406,7 @@ pub fn plan_with(world: &dyn World, checked: &mut Checked, how: &Sequencing) -> 
     let mut sequence = sequence_on(&analyzed, &reach);
     // The views the joints call for build no order: every view, then. A build that
     // succeeds on the first views is kept as it is.
-    let views_before = analyzed.geometry.turned.len();
-    if !sequence.infeasible.is_empty() && !cancel.is_cancelled() && {
-        turn_every_way(world, model, &mut analyzed);
-        analyzed.geometry.turned.len() > views_before
-    } {
+    if !sequence.infeasible.is_empty() && !cancel.is_cancelled() && turn_every_way(world, model, &mut analyzed) {
         reach = reach_of(&analyzed.geometry);
         sequence = sequence_on(&analyzed, &reach);
     }

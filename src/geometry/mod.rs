@@ -223,6 +223,15 @@ pub struct Geometry {
     pub turned: Vec<AssemblyGeometry>,
 }
 
+impl AssemblyGeometry {
+    /// The bounds of all its parts.
+    pub fn bounds(&self) -> Aabb {
+        self.parts
+            .iter()
+            .fold(empty_aabb(), |b, p| Aabb { min: b.min.inf(&p.bounds.min), max: b.max.sup(&p.bounds.max) })
+    }
+}
+
 impl Geometry {
     /// The assembly upright.
     pub fn get(&self, id: AssemblyId) -> Option<&AssemblyGeometry> {
@@ -289,10 +298,7 @@ pub fn build(model: &Model, root: AssemblyId, world: &dyn World, diagnostics: &m
     let mut turned = Vec::new();
     for &a in &order {
         let up = builder.assembly(a, a == root, Orientation::ZUp, Pose::identity());
-        let bounds = up
-            .parts
-            .iter()
-            .fold(empty_aabb(), |b, p| Aabb { min: b.min.inf(&p.bounds.min), max: b.max.sup(&p.bounds.max) });
+        let bounds = up.bounds();
         // Also every way the subassembly goes into a view of its parent (built before it):
         // its build may end that way, or the station turn it so, before it is placed.
         let mut ways = turn_candidates(model.assembly(a), &up);
@@ -328,10 +334,7 @@ pub fn turn_every_way(model: &Model, world: &dyn World, geometry: &mut Geometry)
     let mut added = Vec::new();
     for up in &geometry.assemblies {
         let a = up.assembly;
-        let bounds = up
-            .parts
-            .iter()
-            .fold(empty_aabb(), |b, p| Aabb { min: b.min.inf(&p.bounds.min), max: b.max.sup(&p.bounds.max) });
+        let bounds = up.bounds();
         let ways = Orientation::ALL.into_iter().chain(tilts(up));
         for o in ways.filter(|&o| geometry.view(a, o).is_none()) {
             added.push(builder.assembly(a, a == root, o, o.placement(&bounds)));
