@@ -289,3 +289,48 @@ fn a_part_that_touches_nothing_still_rests_on_nothing() {
     assert_eq!(d.message, "`far` rests on nothing");
     assert!(d.primary.message.contains("mm away"), "{}", d.primary.message);
 }
+
+/// A 1x1 brick in the air against a tower's side, with a 1x2 plate on its studs that
+/// reaches over nothing: the two hold only each other.
+const LEDGE: &str = "use std::lego::{plate_4x4, plate_1x2, brick_1x1, brick_2x2}\nuse std::cells::workbench\nassembly ledge in workbench at (450 mm, 0, 0) {\n    grid (1 stud, 1 stud, 1 plate)\n    step {\n        base: plate_4x4 at (0, 0) level 0\n        tower: brick_2x2 at (0, 0) level 1\n    }\n    step {\n        ledge: brick_1x1 at (1.5, -0.5) level 2\n        lid: plate_1x2 at (2, -0.5) level 5\n    }\n}\n";
+
+#[test]
+fn parts_that_hold_only_each_other_are_held_by_contact_with_what_they_touch() {
+    let compiled = compile(LEDGE, Until::Plan);
+    let planned = compiled.plan().expect("plans");
+    let geometry = &planned.analyzed.geometry.assemblies[0];
+    let (tower, ledge, lid) = (1, 2, 3);
+    assert!(geometry.parts[ledge].touching.contains(&tower), "against the tower's side");
+    assert!(geometry.parts[lid].supporters.contains(&ledge), "on the ledge's studs");
+    let order: Vec<usize> = planned.sequence.assemblies[0].actions.iter().map(|a| a.instance).collect();
+    let at = |i: usize| order.iter().position(|&x| x == i);
+    assert!(at(tower) < at(ledge) && at(ledge) < at(lid), "{order:?}");
+    // The verifier, on its own, accepts the contact and rejects the ledge before the tower.
+    let id = planned.sequence.assemblies[0].assembly;
+    let grasp_of =
+        |i: usize| planned.sequence.assemblies[0].actions.iter().find(|a| a.instance == i).expect("placed").grasp;
+    let input = |order: &[usize]| asmc::verify::PlanInput {
+        assemblies: vec![(id, order.iter().map(|&i| placing(i, grasp_of(i))).collect())],
+        relax_steps: true,
+        crossings: Vec::new(),
+    };
+    let model = &compiled.checked.model;
+    let geometry = &planned.analyzed.geometry;
+    assert!(asmc::verify::verify(model, geometry, &input(&order)).is_empty());
+    let messages: Vec<String> =
+        asmc::verify::verify(model, geometry, &input(&[0, ledge, tower, lid])).into_iter().map(|d| d.message).collect();
+    assert!(messages.iter().any(|m| m == "`ledge` is placed with nothing under it"), "{messages:?}");
+}
+
+#[test]
+fn parts_that_hold_only_each_other_and_touch_nothing_rest_on_nothing_together() {
+    // Moved half a stud off the tower's side.
+    let floating = LEDGE
+        .replace("at (1.5, -0.5) level 2", "at (2, -0.5) level 2")
+        .replace("at (2, -0.5) level 5", "at (2.5, -0.5) level 5");
+    let compiled = compile(&floating, Until::Plan);
+    assert_eq!(error_codes(&compiled), ["E0702"]);
+    let d = &compiled.checked.diagnostics[0];
+    assert_eq!(d.message, "2 parts rest on nothing: `ledge` and 1 more, which hold only one another");
+    assert!(d.primary.message.contains("nothing outside these 2 parts holds them"), "{}", d.primary.message);
+}

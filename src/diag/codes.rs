@@ -194,7 +194,10 @@ codes! {
          but not intersect by more than 0.05 mm. Both parts are labelled.";
     PartFloats = "E0702", Error, "part rests on nothing",
         "A part's underside is neither on the build surface (z = 0 of its assembly) nor on the \
-         top of another part, so it would fall when released. Put it on the surface or on a part.";
+         top of another part, no stud, pin or axle joins it to one, and it touches nothing that \
+         could hold it by contact, so it would fall when released. Parts that hold only one \
+         another (a plate on the studs of a brick that rests on nothing) fall together: one \
+         diagnostic names them all. Put it on the surface or on a part, or join it to one.";
 
     GraspDropped = "W0703", Warning, "grasp never usable on some parts",
         "A grasp of the cell can never hold these parts, whatever the order: the part is wider \

@@ -633,6 +633,26 @@ impl Builder<'_> {
                 studs
             })
         };
+        // The parts `b` touches (within [`CONTACT_GAP`], or standing on their studs).
+        let contacts = |parts: &[Placed], b: usize| {
+            let bounds = parts[b].bounds;
+            let mut reach = grown(&bounds, CONTACT_GAP);
+            reach.min.z = bounds.min.z - STUD_REACH;
+            let on_studs = |a: usize| {
+                studs_up()[a].iter().any(|s| {
+                    (bounds.min.x - STUD_RADIUS..=bounds.max.x + STUD_RADIUS).contains(&s.x)
+                        && (bounds.min.y - STUD_RADIUS..=bounds.max.y + STUD_RADIUS).contains(&s.y)
+                        && (bounds.min.z - STUD_REACH..=bounds.min.z + 2.0 * TOLERANCE).contains(&s.z)
+                })
+            };
+            let mut touching: Vec<usize> = index
+                .query(&reach)
+                .into_iter()
+                .filter(|&a| a != b && (on_studs(a) || parts[a].body.within(&parts[b].body, CONTACT_GAP)))
+                .collect();
+            touching.sort_unstable();
+            touching
+        };
         for b in 0..parts.len() {
             let probe = support_probe(&parts[b].bounds);
             let mut supporters = Vec::new();
@@ -663,22 +683,7 @@ impl Builder<'_> {
             // Held by nothing asmc models: by contact with what it touches.
             let mut touching = Vec::new();
             if supporters.is_empty() && parts[b].joins.is_empty() && !parts[b].on_base {
-                let bounds = parts[b].bounds;
-                let mut reach = grown(&bounds, CONTACT_GAP);
-                reach.min.z = bounds.min.z - STUD_REACH;
-                let on_studs = |a: usize| {
-                    studs_up()[a].iter().any(|s| {
-                        (bounds.min.x - STUD_RADIUS..=bounds.max.x + STUD_RADIUS).contains(&s.x)
-                            && (bounds.min.y - STUD_RADIUS..=bounds.max.y + STUD_RADIUS).contains(&s.y)
-                            && (bounds.min.z - STUD_REACH..=bounds.min.z + 2.0 * TOLERANCE).contains(&s.z)
-                    })
-                };
-                for a in index.query(&reach) {
-                    if a != b && (on_studs(a) || parts[a].body.within(&parts[b].body, CONTACT_GAP)) {
-                        touching.push(a);
-                    }
-                }
-                touching.sort_unstable();
+                touching = contacts(parts, b);
                 supporters.clone_from(&touching);
             }
             supporters.sort_unstable();
@@ -707,6 +712,30 @@ impl Builder<'_> {
                 }
             }
         }
+        // Parts that hold only one another (a brick in an open hole, held only by the tile
+        // on its studs) are held, as a lone part is, by what they touch.
+        loop {
+            let held = held_parts(parts);
+            let mut more = false;
+            for b in 0..parts.len() {
+                if held[b] || !parts[b].touching.is_empty() {
+                    continue;
+                }
+                let touching = contacts(parts, b);
+                if touching.is_empty() {
+                    continue;
+                }
+                let part = &mut parts[b];
+                part.supporters.extend(&touching);
+                part.supporters.sort_unstable();
+                part.supporters.dedup();
+                part.touching = touching;
+                more = true;
+            }
+            if !more {
+                break;
+            }
+        }
         if !quiet {
             self.report_overlaps(assembly, overlaps);
         }
@@ -725,21 +754,22 @@ impl Builder<'_> {
         connectors: &[connect::Placed],
     ) {
         const NAMED: usize = 4;
-        let floating: Vec<usize> = (0..parts.len())
-            .filter(|&b| !parts[b].on_base && parts[b].supporters.is_empty() && parts[b].joins.is_empty())
-            .collect();
+        let held_up = held_up(parts);
+        let held = held_parts(parts);
+        let floating: Vec<usize> = (0..parts.len()).filter(|&b| !held[b]).collect();
         if floating.is_empty() {
             return;
         }
-        let is_floating = |i: usize| floating.binary_search(&i).is_ok();
         let mut groups = UnionFind::new(parts.len());
         for &b in &floating {
-            for a in index.query(&grown(&parts[b].bounds, TOLERANCE * 4.0)) {
-                if a != b && is_floating(a) {
+            let near = index.query(&grown(&parts[b].bounds, TOLERANCE * 4.0));
+            for a in held_up[b].iter().copied().chain(near) {
+                if a != b && !held[a] {
                     groups.union(a, b);
                 }
             }
         }
+        let is_floating = |i: usize| floating.binary_search(&i).is_ok();
         let mut by_instance: HashMap<usize, Vec<&connect::Placed>> = HashMap::new();
         for c in connectors {
             by_instance.entry(c.instance).or_default().push(c);
@@ -759,7 +789,16 @@ impl Builder<'_> {
             };
             let in_group = |i: usize| group.contains(&i);
             let bottom = parts[first].bounds.min.z;
-            let mut label = format!("its underside is {:.1} mm up, and nothing joins it", bottom * 1e3);
+            let holds_one = |b: usize| held_up[b].iter().any(|&a| in_group(a));
+            let mut label = if group.iter().any(|&b| holds_one(b)) {
+                format!(
+                    "its underside is {:.1} mm up; nothing outside these {} parts holds them",
+                    bottom * 1e3,
+                    group.len()
+                )
+            } else {
+                format!("its underside is {:.1} mm up, and nothing joins it", bottom * 1e3)
+            };
             if let Some((other, gap)) = nearest_outside(parts, index, &group, &in_group) {
                 label.push_str(&format!("; nearest: `{}`, {:.1} mm away", assembly.instances[other].name, gap * 1e3));
             }
@@ -821,6 +860,34 @@ impl Builder<'_> {
             self.diagnostics.push(d.help(help));
         }
     }
+}
+
+/// Per part, the parts it holds: those resting on it or joined to it.
+fn held_up(parts: &[Placed]) -> Vec<Vec<usize>> {
+    let mut held_up: Vec<Vec<usize>> = vec![Vec::new(); parts.len()];
+    for (b, part) in parts.iter().enumerate() {
+        for a in part.supporters.iter().copied().chain(part.joins.iter().map(|j| j.other)) {
+            held_up[a].push(b);
+        }
+    }
+    held_up
+}
+
+/// Per part, whether it is held: on the fixture, or resting on or joined to a held part.
+/// What is not held hangs in the air, alone or with the parts it holds on to.
+fn held_parts(parts: &[Placed]) -> Vec<bool> {
+    let held_up = held_up(parts);
+    let mut held: Vec<bool> = parts.iter().map(|p| p.on_base).collect();
+    let mut queue: Vec<usize> = (0..parts.len()).filter(|&b| held[b]).collect();
+    while let Some(a) = queue.pop() {
+        for &b in &held_up[a] {
+            if !held[b] {
+                held[b] = true;
+                queue.push(b);
+            }
+        }
+    }
+    held
 }
 
 /// `bounds` grown by `margin` on every side.

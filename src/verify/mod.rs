@@ -126,6 +126,54 @@ fn grown(bounds: &crate::model::Aabb) -> crate::model::Aabb {
     crate::model::Aabb { min: bounds.min - margin, max: bounds.max + margin }
 }
 
+/// Per part of the whole assembly in the view `geo`, whether something holds it: it stands
+/// at the fixture's level for its step, or rests on, overlaps (interlocking) or `joins` a
+/// part that is held. Reached from the fixture, part to part.
+fn held_in_assembly(
+    geo: &geometry::AssemblyGeometry,
+    assembly: &crate::model::Assembly,
+    joins: &dyn Fn(usize, usize) -> bool,
+) -> Vec<bool> {
+    let n = geo.parts.len();
+    // The fixture's level for each step: the lowest underside of it and the steps before.
+    let steps = assembly.steps.len().max(1);
+    let mut floor = vec![f64::INFINITY; steps];
+    for (instance, part) in assembly.instances.iter().zip(&geo.parts) {
+        let k = instance.step.min(steps - 1);
+        floor[k] = floor[k].min(part.bounds.min.z);
+    }
+    for k in 1..steps {
+        floor[k] = floor[k].min(floor[k - 1]);
+    }
+    let mut held: Vec<bool> = assembly
+        .instances
+        .iter()
+        .zip(&geo.parts)
+        .map(|(instance, part)| {
+            let level = if assembly.interlocking { floor[instance.step.min(steps - 1)] } else { 0.0 };
+            (part.bounds.min.z - level).abs() <= 2.0 * geometry::TOLERANCE
+        })
+        .collect();
+    let mut queue: Vec<usize> = (0..n).filter(|&a| held[a]).collect();
+    while let Some(a) = queue.pop() {
+        let holder = &geo.parts[a];
+        for b in geo.index.query(&grown(&holder.bounds)) {
+            if held[b] || b == a {
+                continue;
+            }
+            let part = &geo.parts[b];
+            let rests = holder.bounds.max.z <= part.bounds.min.z + geometry::TOLERANCE
+                && geometry::support_probe(&part.bounds).intersects(&holder.body);
+            let overlaps = assembly.interlocking && part.body.intersects(&holder.body);
+            if rests || overlaps || joins(a, b) {
+                held[b] = true;
+                queue.push(b);
+            }
+        }
+    }
+    held
+}
+
 /// One built copy of an assembly as the plan has it, with what the verifier needs of the
 /// rest of the plan.
 struct Copy<'a> {
@@ -153,6 +201,7 @@ fn verify_assembly(model: &Model, geometry: &Geometry, id: AssemblyId, copy: &Co
             .fold(f64::INFINITY, f64::min)
     };
     let mut floors: std::collections::HashMap<(usize, Orientation), f64> = std::collections::HashMap::new();
+    let mut held_anyway: std::collections::HashMap<Orientation, Vec<bool>> = std::collections::HashMap::new();
     let station = model.root_cell().is_some_and(|c| c.turnover.is_some());
     let mut sitting: Option<Orientation> = None;
     let mut turned = false;
@@ -300,22 +349,14 @@ fn verify_assembly(model: &Model, geometry: &Geometry, id: AssemblyId, copy: &Co
         let probe = geometry::support_probe(&part.bounds);
         // In an interlocking model, a part the body overlaps is joined to it and holds it.
         let joined = |a: usize| assembly.interlocking && part.body.intersects(&geo.parts[a].body);
-        // A part that joins nothing and rests on nothing in the whole assembly (a clip on a
-        // bar, a figure in a seat: what no connector models) is held by contact with a
+        // A part that nothing holds in the whole assembly, alone or with the parts it holds
+        // on to (a clip on a bar, a figure in a seat, a brick in an open hole held only by
+        // the tile on its studs: what no connector models), is held by contact with a
         // placed part it touches.
-        let contact_only = std::cell::OnceCell::new();
-        let held_by_contact_only = || {
-            *contact_only.get_or_init(|| {
-                let others = |aabb: &crate::model::Aabb| geo.index.query(aabb).into_iter().filter(move |&a| a != i);
-                !on_base
-                    && others(&grown(&part.bounds)).all(|a| joint_ways(i, a).is_empty())
-                    && others(&probe.aabb).all(|a| {
-                        geo.parts[a].bounds.max.z > part.bounds.min.z + geometry::TOLERANCE
-                            || !probe.intersects(&geo.parts[a].body)
-                    })
-                    && others(&part.bounds).all(|a| !joined(a))
-            })
-        };
+        let held = held_anyway
+            .entry(orientation)
+            .or_insert_with(|| held_in_assembly(geo, assembly, &|a, b| !joint_ways(a, b).is_empty()));
+        let held_by_contact_only = || !on_base && !held[i];
         let b = part.bounds;
         let on_studs_of = |a: usize| {
             connectors[a].iter().any(|(kind, position, axis)| {
