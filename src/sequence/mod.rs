@@ -69,6 +69,8 @@ pub struct Infeasible {
     pub turning: Option<Vec<(usize, Orientation)>>,
     /// Whether the cell has a turnover station, so that turning over was tried.
     pub could_turn: bool,
+    /// How the assembly sits when the step fails: the obstructions are those of this view.
+    pub orientation: Orientation,
     pub why: Unbuildable,
 }
 
@@ -503,6 +505,7 @@ impl Views<'_> {
                         relaxing: None,
                         turning: None,
                         could_turn: can_turn,
+                        orientation: current,
                     });
                     // What follows depends on this step: sequencing it would only report
                     // the same problem again.

@@ -5,7 +5,7 @@
 
 use super::{Infeasible, Unbuildable};
 use crate::diag::{Code, Diagnostic};
-use crate::geometry::Dropped;
+use crate::geometry::{Dropped, Orientation};
 use crate::model::{Assembly, GraspId, Model};
 
 /// What stands in the way of one part. Parts are instance indices of the step's assembly.
@@ -187,7 +187,12 @@ impl Infeasible {
         let step = assembly.steps.get(self.step);
         let step_name = step.and_then(|s| s.name.clone()).map(|n| format!(" \"{n}\"")).unwrap_or_default();
         let names: Vec<String> = self.parts.iter().map(|(i, _)| format!("`{}`", assembly.instances[*i].name)).collect();
-        let which = format!("step {}{step_name} of `{}`", self.step + 1, assembly.name);
+        // The reasons hold where the assembly sits; say so when that is not upright.
+        let sits = match self.orientation {
+            Orientation::ZUp => String::new(),
+            other => format!(", {} by then,", other.words()),
+        };
+        let which = format!("step {}{step_name} of `{}`{sits}", self.step + 1, assembly.name);
         let (code, message) = match self.why {
             Unbuildable::GreedyStuck => (
                 Code::NoValidOrder,
@@ -384,12 +389,29 @@ assembly wall in workbench at (450 mm, 0, 0) {
             relaxing: None,
             turning: None,
             could_turn: false,
+            orientation: Orientation::ZUp,
         }
     }
 
     fn grasp(model: &Model, name: &str) -> GraspId {
         let i = model.grasps.iter().position(|g| g.name.ends_with(name)).expect("a stdlib grasp");
         GraspId(i as u32)
+    }
+
+    #[test]
+    fn a_step_that_fails_with_the_assembly_turned_says_how_it_sits() {
+        let model = model();
+        let across = Obstruction::AcrossSteps {
+            order: Order::Blocks,
+            first: 3,
+            then: 1,
+            other: OtherStep::Later,
+            first_hangs: false,
+        };
+        let mut turned = proved(vec![(1, vec![across])]);
+        turned.orientation = Orientation::ZDown;
+        let d = turned.to_diagnostic(&model);
+        assert_eq!(d.message, "step 2 \"bricks\" of `wall`, upside down by then, cannot be built: no order places `a`");
     }
 
     #[test]
