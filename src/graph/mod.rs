@@ -1,6 +1,7 @@
 //! Stage 5: the precedence/collision graph. Nodes are the instances of each assembly;
 //! edges say which must come before which, and why. `blocks` and `grasp` edges towards
-//! parts of later steps are left out: the order of the steps already satisfies them.
+//! parts of later steps are kept: the order of the steps satisfies them, but steps merged
+//! under `relax_steps` (and the advice on relaxing after a failed build) need them.
 
 use crate::geometry::{AssemblyGeometry, Geometry, Orientation};
 use crate::model::{AssemblyId, GraspId, Model};
@@ -100,9 +101,10 @@ pub fn add_views(model: &Model, geometry: &Geometry, graph: &mut Graph) {
 
 fn assembly_graph(model: &Model, geometry: &AssemblyGeometry) -> AssemblyGraph {
     let parts = &geometry.parts;
-    let instances = &model.assembly(geometry.assembly).instances;
-    // A part of a later step comes later anyway: what `b` would hit there orders nothing.
-    let relevant = |b: usize, a: usize| a != b && instances[a].step <= instances[b].step;
+    // A part of a later step comes later, unless the steps are relaxed and merged: what
+    // `b` would hit there orders them then, so the edge is kept (sequencing ignores it
+    // while the steps are kept apart).
+    let relevant = |b: usize, a: usize| a != b;
     let mut edges = Vec::new();
     for (b, part) in parts.iter().enumerate() {
         for &a in &part.supporters {
