@@ -263,21 +263,8 @@ fn a_part_no_joint_holds_is_held_by_contact_with_what_it_touches_or_the_studs_it
     let order: Vec<usize> = planned.sequence.assemblies[0].actions.iter().map(|a| a.instance).collect();
     assert!(order.iter().position(|&i| i == post) < order.iter().position(|&i| i == hook), "{order:?}");
     // The verifier, on its own, accepts the contact and rejects the hook before the post.
-    let id = planned.sequence.assemblies[0].assembly;
-    let grasp_of =
-        |i: usize| planned.sequence.assemblies[0].actions.iter().find(|a| a.instance == i).expect("placed").grasp;
-    let input = |order: &[usize]| asmc::verify::PlanInput {
-        assemblies: vec![(id, order.iter().map(|&i| placing(i, grasp_of(i))).collect())],
-        relax_steps: true,
-        crossings: Vec::new(),
-    };
-    let model = &compiled.checked.model;
-    let geometry = &planned.analyzed.geometry;
-    assert!(asmc::verify::verify(model, geometry, &input(&order)).is_empty());
-    let messages: Vec<String> = asmc::verify::verify(model, geometry, &input(&[base, hook, post, tyre]))
-        .into_iter()
-        .map(|d| d.message)
-        .collect();
+    assert!(verified_in_order(&compiled, &order).is_empty());
+    let messages = verified_in_order(&compiled, &[base, hook, post, tyre]);
     assert!(messages.iter().any(|m| m == "`hook` is placed with nothing under it"), "{messages:?}");
 }
 
@@ -306,19 +293,8 @@ fn parts_that_hold_only_each_other_are_held_by_contact_with_what_they_touch() {
     let at = |i: usize| order.iter().position(|&x| x == i);
     assert!(at(tower) < at(ledge) && at(ledge) < at(lid), "{order:?}");
     // The verifier, on its own, accepts the contact and rejects the ledge before the tower.
-    let id = planned.sequence.assemblies[0].assembly;
-    let grasp_of =
-        |i: usize| planned.sequence.assemblies[0].actions.iter().find(|a| a.instance == i).expect("placed").grasp;
-    let input = |order: &[usize]| asmc::verify::PlanInput {
-        assemblies: vec![(id, order.iter().map(|&i| placing(i, grasp_of(i))).collect())],
-        relax_steps: true,
-        crossings: Vec::new(),
-    };
-    let model = &compiled.checked.model;
-    let geometry = &planned.analyzed.geometry;
-    assert!(asmc::verify::verify(model, geometry, &input(&order)).is_empty());
-    let messages: Vec<String> =
-        asmc::verify::verify(model, geometry, &input(&[0, ledge, tower, lid])).into_iter().map(|d| d.message).collect();
+    assert!(verified_in_order(&compiled, &order).is_empty());
+    let messages = verified_in_order(&compiled, &[0, ledge, tower, lid]);
     assert!(messages.iter().any(|m| m == "`ledge` is placed with nothing under it"), "{messages:?}");
 }
 
@@ -333,4 +309,22 @@ fn parts_that_hold_only_each_other_and_touch_nothing_rest_on_nothing_together() 
     let d = &compiled.checked.diagnostics[0];
     assert_eq!(d.message, "2 parts rest on nothing: `ledge` and 1 more, which hold only one another");
     assert!(d.primary.message.contains("nothing outside these 2 parts holds them"), "{}", d.primary.message);
+}
+
+/// What the verifier, on its own, says of the compiled plan's first assembly placed in
+/// `order` (each part with the grasp the plan gave it).
+fn verified_in_order(compiled: &driver::Compiled, order: &[usize]) -> Vec<String> {
+    let planned = compiled.plan().expect("plans");
+    let actions = &planned.sequence.assemblies[0].actions;
+    let grasp_of = |i: usize| actions.iter().find(|a| a.instance == i).expect("placed").grasp;
+    let placed = order.iter().map(|&i| placing(i, grasp_of(i))).collect();
+    let input = asmc::verify::PlanInput {
+        assemblies: vec![(planned.sequence.assemblies[0].assembly, placed)],
+        relax_steps: true,
+        crossings: Vec::new(),
+    };
+    asmc::verify::verify(&compiled.checked.model, &planned.analyzed.geometry, &input)
+        .into_iter()
+        .map(|d| d.message)
+        .collect()
 }

@@ -398,17 +398,21 @@ assembly wall in workbench at (450 mm, 0, 0) {
         GraspId(i as u32)
     }
 
-    #[test]
-    fn a_step_that_fails_with_the_assembly_turned_says_how_it_sits() {
-        let model = model();
-        let across = Obstruction::AcrossSteps {
+    /// `c` (of a later step) cannot be lowered once `a` is there.
+    fn blocked_by_later_c() -> Obstruction {
+        Obstruction::AcrossSteps {
             order: Order::Blocks,
             first: 3,
             then: 1,
             other: OtherStep::Later,
             first_hangs: false,
-        };
-        let mut turned = proved(vec![(1, vec![across])]);
+        }
+    }
+
+    #[test]
+    fn a_step_that_fails_with_the_assembly_turned_says_how_it_sits() {
+        let model = model();
+        let mut turned = proved(vec![(1, vec![blocked_by_later_c()])]);
         turned.orientation = Orientation::ZDown;
         let d = turned.to_diagnostic(&model);
         assert_eq!(d.message, "step 2 \"bricks\" of `wall`, upside down by then, cannot be built: no order places `a`");
@@ -417,14 +421,7 @@ assembly wall in workbench at (450 mm, 0, 0) {
     #[test]
     fn a_part_blocked_by_a_later_part_names_it_and_points_at_it() {
         let model = model();
-        let across = Obstruction::AcrossSteps {
-            order: Order::Blocks,
-            first: 3,
-            then: 1,
-            other: OtherStep::Later,
-            first_hangs: false,
-        };
-        let d = proved(vec![(1, vec![across])]).to_diagnostic(&model);
+        let d = proved(vec![(1, vec![blocked_by_later_c()])]).to_diagnostic(&model);
         assert_eq!(d.code, Code::NoValidOrder);
         assert_eq!(d.message, "step 2 \"bricks\" of `wall` cannot be built: no order places `a`");
         assert_eq!(
