@@ -715,7 +715,7 @@ impl Builder<'_> {
         // Parts that hold only one another (a brick in an open hole, held only by the tile
         // on its studs) are held, as a lone part is, by what they touch.
         loop {
-            let held = held_parts(parts);
+            let held = held_parts(parts, &held_up(parts));
             let mut more = false;
             for b in 0..parts.len() {
                 if held[b] || !parts[b].touching.is_empty() {
@@ -755,7 +755,7 @@ impl Builder<'_> {
     ) {
         const NAMED: usize = 4;
         let held_up = held_up(parts);
-        let held = held_parts(parts);
+        let held = held_parts(parts, &held_up);
         let floating: Vec<usize> = (0..parts.len()).filter(|&b| !held[b]).collect();
         if floating.is_empty() {
             return;
@@ -873,10 +873,10 @@ fn held_up(parts: &[Placed]) -> Vec<Vec<usize>> {
     held_up
 }
 
-/// Per part, whether it is held: on the fixture, or resting on or joined to a held part.
+/// Per part, whether it is held (`held_up`: from [`held_up`]): on the fixture, or resting on
+/// or joined to a held part.
 /// What is not held hangs in the air, alone or with the parts it holds on to.
-fn held_parts(parts: &[Placed]) -> Vec<bool> {
-    let held_up = held_up(parts);
+fn held_parts(parts: &[Placed], held_up: &[Vec<usize>]) -> Vec<bool> {
     let mut held: Vec<bool> = parts.iter().map(|p| p.on_base).collect();
     let mut queue: Vec<usize> = (0..parts.len()).filter(|&b| held[b]).collect();
     while let Some(a) = queue.pop() {
