@@ -5,6 +5,7 @@
 use std::cell::{Cell, RefCell};
 use std::collections::HashSet;
 
+use nalgebra::{Matrix3, Vector3};
 use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
 use parry3d_f64::query::intersection_test;
 use parry3d_f64::shape::SharedShape;
@@ -19,9 +20,10 @@ pub struct Body {
     pub pose: Pose,
     pub shape: SharedShape,
     pub aabb: Aabb,
-    /// The shape's bounds in its own frame: with `pose`, a box around it for the
+    /// The shape's bounds in its own frame, turned with `pose`: a box around it for the
     /// separating-axis test before the exact one.
     pub local: Aabb,
+    obb: Obb,
     /// The part instance it belongs to, if any.
     pub instance: Option<usize>,
     /// The cell obstacle it belongs to (`table`, a fixture's name), if any.
@@ -32,7 +34,8 @@ impl Body {
     pub fn new(pose: Pose, shape: SharedShape) -> Body {
         let aabb = shape.compute_aabb(&pose);
         let local = shape.compute_local_aabb();
-        Body { pose, shape, aabb, local, instance: None, obstacle: None }
+        let obb = Obb::new(&pose, &local);
+        Body { pose, shape, aabb, local, obb, instance: None, obstacle: None }
     }
 
     pub fn of_obstacle(mut self, name: std::sync::Arc<str>) -> Body {
@@ -280,20 +283,30 @@ pub struct Scene<'a> {
     /// Each link shape's bounds in its own frame.
     link_bounds: Vec<Vec<Aabb>>,
     /// Per link shape, in the order they are placed: the later link shapes it is tested
-    /// against (another link, not allowed to touch it), and whether it is tested against
-    /// the carried shapes (its link may not touch the tool).
-    pairs: Vec<(Vec<usize>, bool)>,
+    /// against (another link, not allowed to touch it) as runs of one link each, and
+    /// whether it is tested against the carried shapes (its link may not touch the tool).
+    pairs: Vec<(Vec<PartnerRun>, bool)>,
+    /// Per link, a sphere in its frame around all its shapes (centre, radius; radius
+    /// zero for a link without shapes): two links whose spheres are apart have no shape
+    /// pair to test.
+    link_spheres: Vec<(Vector3<f64>, f64)>,
     /// For an arm of spheres: the fast check, used while it carries nothing.
     spheres: Option<(super::spheres::SphereArm, RefCell<super::spheres::Workspace>)>,
 }
 
+/// Later link shapes of one link that a shape is tested against: the link and the range
+/// of their indices among the placed shapes.
+type PartnerRun = (usize, std::ops::Range<usize>);
+
 #[derive(Default)]
 struct Work {
     poses: Vec<Pose>,
+    /// Each link's bounding sphere's centre in the cell at the configuration.
+    link_centres: Vec<Vector3<f64>>,
     /// Each shape placed at the configuration: owner (a link, `links.len()` for the tool,
     /// `links.len() + 1` for the held part), which shape, where, its bounds, and its bounds
     /// in its own frame.
-    placed: Vec<(usize, usize, Pose, Aabb, Aabb)>,
+    placed: Vec<(usize, usize, Pose, Aabb, Obb)>,
     /// Local bounds of the carried hulls seen lately. Each entry holds its shape, so the
     /// shape cannot be freed and another take its place while the entry lives.
     carried_bounds: Vec<(SharedShape, Aabb)>,
@@ -316,36 +329,47 @@ fn carried_local_bounds(seen: &mut Vec<(SharedShape, Aabb)>, shape: &SharedShape
     local
 }
 
-/// The bounds of `shape` at `pose`: its local bounds turned with the pose, looser, never
-/// smaller. Exact bounds cost a pass over a hull's vertices, and six support points of a
-/// cylinder (most of a check's time on the stdlib arm); a ball's and a box's are exact
-/// and cheap.
-fn placed_bounds(shape: &SharedShape, pose: &Pose, local: &Aabb) -> Aabb {
-    if shape.as_ball().is_some() || shape.as_cuboid().is_some() {
-        shape.compute_aabb(pose)
-    } else {
-        local.transform_by(pose)
+/// The bounds of `shape` at `pose`, whose own bounds turned with it are `obb`: those
+/// turned bounds' bounds, looser, never smaller (and exact for a box). Exact bounds cost a
+/// pass over a hull's vertices, and six support points of a cylinder (most of a check's
+/// time on the stdlib arm); a ball's are exact and cheap.
+fn placed_bounds(shape: &SharedShape, pose: &Pose, obb: &Obb) -> Aabb {
+    if shape.as_ball().is_some() {
+        return shape.compute_aabb(pose);
+    }
+    let reach = obb.axes.abs() * obb.half;
+    Aabb::new((obb.centre - reach).into(), (obb.centre + reach).into())
+}
+
+/// A shape's bounds in its own frame, turned with it: centre, axes (the pose's rotation
+/// as a matrix, computed once per placement) and half extents.
+#[derive(Copy, Clone, Debug)]
+struct Obb {
+    centre: Vector3<f64>,
+    axes: Matrix3<f64>,
+    half: Vector3<f64>,
+}
+
+impl Obb {
+    fn new(pose: &Pose, local: &Aabb) -> Obb {
+        Obb {
+            centre: (pose * local.center()).coords,
+            axes: *pose.rotation.to_rotation_matrix().matrix(),
+            half: local.half_extents(),
+        }
     }
 }
 
-/// Whether the boxes `local_a` at `pose_a` and `local_b` at `pose_b` (each shape's bounds
-/// in its own frame, turned with it) are apart: the separating-axis test of two oriented
-/// boxes (Gottschalk et al., 1996), 15 axes. The shapes lie inside their boxes, so boxes
-/// apart means shapes apart; boxes within `SLACK` of touching are left to the exact test,
-/// as are nearly parallel edges (their cross product is padded), so rounding never
-/// decides.
-fn boxes_apart(pose_a: &Pose, local_a: &Aabb, pose_b: &Pose, local_b: &Aabb) -> bool {
+/// Whether two oriented boxes are apart: the separating-axis test (Gottschalk et al.,
+/// 1996), 15 axes. The shapes lie inside their boxes, so boxes apart means shapes apart;
+/// boxes within `SLACK` of touching are left to the exact test, as are nearly parallel
+/// edges (their cross product is padded), so rounding never decides.
+fn boxes_apart(a: &Obb, b: &Obb) -> bool {
     const SLACK: f64 = 1e-9;
-    let ha = local_a.half_extents();
-    let hb = local_b.half_extents();
-    let ca = pose_a * local_a.center();
-    let cb = pose_b * local_b.center();
-    let ra = pose_a.rotation.to_rotation_matrix();
-    let rb = pose_b.rotation.to_rotation_matrix();
-    let (ra, rb) = (ra.matrix(), rb.matrix());
+    let (ha, hb) = (&a.half, &b.half);
     // B's axes in A's frame, and the centres' offset in A's frame.
-    let r = ra.transpose() * rb;
-    let t = ra.transpose() * (cb - ca);
+    let r = a.axes.transpose() * b.axes;
+    let t = a.axes.transpose() * (b.centre - a.centre);
     let abs = r.map(|x| x.abs() + 1e-12);
     for i in 0..3 {
         let reach = ha[i] + hb[0] * abs[(i, 0)] + hb[1] * abs[(i, 1)] + hb[2] * abs[(i, 2)];
@@ -372,6 +396,28 @@ fn boxes_apart(pose_a: &Pose, local_a: &Aabb, pose_b: &Pose, local_b: &Aabb) -> 
         }
     }
     false
+}
+
+/// A sphere around `shapes` (each at its pose in one frame): centred on their bounds'
+/// centre, through the farthest corner of any shape's own bounds. A shape lies inside
+/// its bounds, and the bounds' corners inside the sphere. Zero radius for no shapes.
+fn bounding_sphere(shapes: &[(Pose, SharedShape)]) -> (Vector3<f64>, f64) {
+    let corners: Vec<Vector3<f64>> = shapes
+        .iter()
+        .flat_map(|(pose, shape)| {
+            let local = shape.compute_local_aabb();
+            local.vertices().into_iter().map(move |v| (pose * v).coords)
+        })
+        .collect();
+    let Some(first) = corners.first() else { return (Vector3::zeros(), 0.0) };
+    let (mut min, mut max) = (*first, *first);
+    for c in &corners {
+        min = min.inf(c);
+        max = max.sup(c);
+    }
+    let centre = (min + max) / 2.0;
+    let radius = corners.iter().map(|c| (c - centre).norm()).fold(0.0, f64::max);
+    (centre, radius * (1.0 + 1e-12) + 1e-12)
 }
 
 /// A parry bounding box as the model's, for the grid index.
@@ -404,12 +450,19 @@ impl<'a> Scene<'a> {
         let n = robot.links.len();
         let pairs = (0..owners.len())
             .map(|a| {
-                let later = (a + 1..owners.len())
-                    .filter(|&b| owners[a] != owners[b] && !table[owners[a] * side + owners[b]])
-                    .collect();
-                (later, !table[owners[a] * side + n])
+                let mut runs: Vec<PartnerRun> = Vec::new();
+                for b in
+                    (a + 1..owners.len()).filter(|&b| owners[a] != owners[b] && !table[owners[a] * side + owners[b]])
+                {
+                    match runs.last_mut() {
+                        Some((link, range)) if *link == owners[b] && range.end == b => range.end = b + 1,
+                        _ => runs.push((owners[b], b..b + 1)),
+                    }
+                }
+                (runs, !table[owners[a] * side + n])
             })
             .collect();
+        let link_spheres = robot.links.iter().map(|link| bounding_sphere(&link.shapes)).collect();
         let spheres = super::spheres::SphereArm::new(robot, base, &obstacles, &|a, b| table[a * side + b])
             .map(|arm| (arm, RefCell::new(super::spheres::Workspace::default())));
         Scene {
@@ -419,6 +472,7 @@ impl<'a> Scene<'a> {
             index,
 
             pairs,
+            link_spheres,
             fixed_links,
             joined: Vec::new(),
             checks: Cell::new(0),
@@ -465,24 +519,25 @@ impl<'a> Scene<'a> {
             return Some(Contact::Limit(k));
         }
         let mut work = self.work.borrow_mut();
-        let Work { poses, placed, carried_bounds } = &mut *work;
+        let Work { poses, link_centres, placed, carried_bounds } = &mut *work;
         self.robot.link_poses_into(q, poses);
         placed.clear();
+        link_centres.clear();
         for (l, link) in self.robot.links.iter().enumerate() {
             let at = self.base * poses[l];
+            link_centres.push((at * nalgebra::Point3::from(self.link_spheres[l].0)).coords);
             for (k, (pose, shape)) in link.shapes.iter().enumerate() {
                 let p = at * pose;
-                let local = self.link_bounds[l][k];
-                placed.push((l, k, p, placed_bounds(shape, &p, &local), local));
+                let obb = Obb::new(&p, &self.link_bounds[l][k]);
+                placed.push((l, k, p, placed_bounds(shape, &p, &obb), obb));
             }
         }
         let flange = self.base * poses[self.robot.flange];
         for (owner, carried) in [(n, tool), (n + 1, held)] {
             for (k, (pose, shape)) in carried.iter().enumerate() {
                 let p = flange * pose;
-                let local = carried_local_bounds(carried_bounds, shape);
-                let bounds = placed_bounds(shape, &p, &local);
-                placed.push((owner, k, p, bounds, local));
+                let obb = Obb::new(&p, &carried_local_bounds(carried_bounds, shape));
+                placed.push((owner, k, p, placed_bounds(shape, &p, &obb), obb));
             }
         }
         let shape_of = |owner: usize, k: usize| -> &SharedShape {
@@ -495,7 +550,7 @@ impl<'a> Scene<'a> {
             }
         };
         // The cell and the placed parts: broad phase through the grid, then the shapes.
-        for &(owner, k, pose, aabb, local) in placed.iter() {
+        for &(owner, k, pose, aabb, obb) in placed.iter() {
             if owner < n && self.fixed_links[owner] {
                 continue;
             }
@@ -508,7 +563,7 @@ impl<'a> Scene<'a> {
                 obstacle = i;
                 !exempt
                     && o.aabb.intersects(&aabb)
-                    && !boxes_apart(&pose, &local, &o.pose, &o.local)
+                    && !boxes_apart(&obb, &o.obb)
                     && intersection_test(&pose, &**shape, &o.pose, &*o.shape).unwrap_or(true)
             });
             if hit {
@@ -523,16 +578,29 @@ impl<'a> Scene<'a> {
         let links_end = self.pairs.len();
         let test = |a: usize, b: usize| {
             let (pa, pb) = (&placed[a], &placed[b]);
-            if !pa.3.intersects(&pb.3) || boxes_apart(&pa.2, &pa.4, &pb.2, &pb.4) {
+            if !pa.3.intersects(&pb.3) || boxes_apart(&pa.4, &pb.4) {
                 return false;
             }
             let (sa, sb) = (shape_of(pa.0, pa.1), shape_of(pb.0, pb.1));
             intersection_test(&pa.2, &**sa, &pb.2, &**sb).unwrap_or(true)
         };
+        // Spheres apart by more than rounding: nothing inside them meets.
+        let apart = |(ca, ra): (Vector3<f64>, f64), (cb, rb): (Vector3<f64>, f64)| {
+            let reach = ra + rb + 1e-9;
+            (ca - cb).norm_squared() > reach * reach
+        };
+        let sphere_of_link = |l: usize| (link_centres[l], self.link_spheres[l].1);
+        // The carried shapes' spheres: around their bounds in the cell.
+        let carried_spheres: Vec<(Vector3<f64>, f64)> =
+            placed[links_end..].iter().map(|p| (p.3.center().coords, p.3.half_extents().norm())).collect();
         for a in 0..links_end {
-            let (partners, meets_tool) = &self.pairs[a];
+            let (runs, meets_tool) = &self.pairs[a];
+            let own = sphere_of_link(placed[a].0);
+            let linked =
+                runs.iter().filter(|(link, _)| !apart(own, sphere_of_link(*link))).flat_map(|(_, r)| r.clone());
             let carried = if *meets_tool { links_end..placed.len() } else { 0..0 };
-            if let Some(b) = partners.iter().copied().chain(carried).find(|&b| test(a, b)) {
+            let carried = carried.filter(|&b| !apart(own, carried_spheres[b - links_end]));
+            if let Some(b) = linked.chain(carried).find(|&b| test(a, b)) {
                 return Some(Contact::Itself(self.owner(placed[a].0), self.owner(placed[b].0)));
             }
         }
@@ -611,6 +679,72 @@ mod tests {
     use nalgebra::{Translation3, UnitQuaternion};
     use parry3d_f64::shape::Cuboid;
 
+    /// Every shape pair the check may test, tested with parry and nothing else: the
+    /// reference the check's filters (grid, bounds, boxes, link spheres) must agree with.
+    fn collides_naively(scene: &Scene, q: &[f64], tool: &Attached, allowed: &HashSet<(usize, usize)>) -> bool {
+        let robot = scene.robot;
+        let poses = robot.link_poses(q);
+        let n = robot.links.len();
+        let mut shapes: Vec<(usize, Pose, &SharedShape)> = Vec::new();
+        for (l, link) in robot.links.iter().enumerate() {
+            for (pose, shape) in &link.shapes {
+                shapes.push((l, scene.base * poses[l] * pose, shape));
+            }
+        }
+        let flange = scene.base * poses[robot.flange];
+        shapes.extend(tool.iter().map(|(pose, shape)| (n, flange * pose, shape)));
+        let meets = |pa: &Pose, a: &SharedShape, pb: &Pose, b: &SharedShape| {
+            intersection_test(pa, &**a, pb, &**b).unwrap_or(true)
+        };
+        let allowed = |a: usize, b: usize| allowed.contains(&(a.min(b), a.max(b)));
+        let against_cell = shapes
+            .iter()
+            .filter(|(l, _, _)| *l == n || !scene.fixed_links[*l])
+            .any(|(_, p, s)| scene.obstacles.iter().any(|o| meets(p, s, &o.pose, &o.shape)));
+        let itself = shapes.iter().enumerate().any(|(i, (la, pa, sa))| {
+            shapes[i + 1..].iter().any(|(lb, pb, sb)| la != lb && !allowed(*la, *lb) && meets(pa, sa, pb, sb))
+        });
+        against_cell || itself
+    }
+
+    #[test]
+    fn the_check_agrees_with_testing_every_shape_pair() {
+        let path = crate::stdlib::module_path("robots").expect("std::robots").with_file_name("urdf/kr5_sixx.urdf");
+        let span = crate::source::Span::new(crate::source::FileId(0), 0, 0);
+        let robot = Robot::load(&crate::source::FsWorld, &path, "flange", span).expect("the stdlib arm loads");
+        let mut rng = Rng::new(11);
+        // A tool of two fingers at the flange, and boxes and cylinders around the arm.
+        let tool: Attached = vec![
+            (Pose::translation(0.03, 0.0, 0.06), SharedShape::cuboid(0.01, 0.02, 0.05)),
+            (Pose::translation(-0.03, 0.0, 0.06), SharedShape::cuboid(0.01, 0.02, 0.05)),
+        ];
+        let obstacles: Vec<Body> = (0..12)
+            .map(|k| {
+                let pose = Pose::from_parts(
+                    Translation3::new(rng.range(-0.6, 0.6), rng.range(-0.6, 0.6), rng.range(0.0, 0.8)),
+                    UnitQuaternion::from_euler_angles(rng.range(-3.0, 3.0), rng.range(-3.0, 3.0), rng.range(-3.0, 3.0)),
+                );
+                let shape = if k % 2 == 0 {
+                    SharedShape::cuboid(rng.range(0.01, 0.1), rng.range(0.01, 0.1), rng.range(0.01, 0.1))
+                } else {
+                    SharedShape::cylinder(rng.range(0.01, 0.1), rng.range(0.01, 0.05))
+                };
+                Body::new(pose, shape)
+            })
+            .collect();
+        // Adjacent links only: most other pairs stay in play.
+        let allowed: HashSet<(usize, usize)> = robot.adjacent_links().into_iter().collect();
+        let scene = Scene::new(&robot, Pose::identity(), obstacles, &allowed);
+        let (mut hits, states) = (0, 3000);
+        for _ in 0..states {
+            let q: Vec<f64> = robot.variables.iter().map(|v| rng.range(v.lower, v.upper)).collect();
+            let said = scene.collision_exact(&q, &tool, &Vec::new()).is_some_and(|c| !matches!(c, Contact::Limit(_)));
+            assert_eq!(said, collides_naively(&scene, &q, &tool, &allowed), "at {q:?}");
+            hits += said as usize;
+        }
+        assert!(hits > states / 10 && hits < states * 9 / 10, "{hits} of {states} collide: the test needs both");
+    }
+
     #[test]
     fn boxes_apart_only_where_parry_finds_them_apart() {
         let mut rng = Rng::new(3);
@@ -630,7 +764,7 @@ mod tests {
             let boxes_hit =
                 intersection_test(&pa, &Cuboid::new(la.half_extents()), &pb, &Cuboid::new(lb.half_extents()))
                     .expect("supported");
-            let said = boxes_apart(&pa, &la, &pb, &lb);
+            let said = boxes_apart(&Obb::new(&pa, &la), &Obb::new(&pb, &lb));
             assert!(!(said && hit), "apart, yet parry finds the shapes touching");
             assert_eq!(said, !boxes_hit, "the boxes' own test");
             apart += said as usize;

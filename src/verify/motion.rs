@@ -171,14 +171,18 @@ pub fn collision(arm: &Arm, task: &Task, motion: &ActionMotion, step: f64) -> Op
     let no_held = Vec::new();
     let phase_at = |i: usize| motion.phases.iter().rev().find(|(from, _)| *from <= i).map_or(Phase::Empty, |p| p.1);
     for (i, pair) in motion.points.windows(2).enumerate() {
-        let (scene, held) = match phase_at(i) {
+        let phase = phase_at(i);
+        let (scene, held) = match phase {
             Phase::Empty => (&before, &no_held),
             Phase::Holding => (&before, &task.held),
             Phase::Released => (&after, &no_held),
         };
         let (a, b) = (&pair[0].positions, &pair[1].positions);
         let n = (crate::motion::ik::distance(a, b) / step).ceil().max(1.0) as usize;
-        for s in 0..=n {
+        // A segment's first state is the last one's end, checked already in the same
+        // world unless the phase changed there.
+        let checked_before = i > 0 && phase_at(i - 1) == phase;
+        for s in usize::from(checked_before)..=n {
             let t = s as f64 / n as f64;
             let q: Vec<f64> = a.iter().zip(b).map(|(x, y)| x + (y - x) * t).collect();
             if let Some(contact) = scene.explain(&q, &task.tool, held, &|i| task.part_name(i)) {
