@@ -1,7 +1,7 @@
 //! The motion stage on the tower example: forward kinematics, inverse kinematics, one
 //! collision check of the whole arm (with tool and held part) against the tower, an
 //! RRT-Connect query in the tower cell, smoothing and timing a path with a corner, and
-//! the whole compile with motion.
+//! the whole compile with motion (the tower, and a 400-brick stack the arm reaches all over).
 
 use std::path::Path;
 use std::time::{Duration, Instant};
@@ -120,6 +120,17 @@ fn motion_bench(c: &mut Criterion) {
             let arm = driver::load_arm(&FsWorld, &mut checked).expect("the arm");
             let planned = driver::plan_for_arm(&FsWorld, &mut checked, &arm).expect("sequenced");
             driver::plan_motion(&mut checked, &planned, &arm, &asmc::cancel::Cancel::new(), &|| {}).expect("motion")
+        })
+    });
+    // Four layers of 10 x 10 bricks, every one of which the arm reaches: sequence,
+    // trajectories and their verification.
+    let stack = asmc::generate::reachable_brick_stack(400);
+    group.bench_function("compile 400-brick stack with motion", |b| {
+        b.iter(|| {
+            let mut model = self::checked(Path::new("stack.asm"), stack.clone());
+            let arm = driver::load_arm(&FsWorld, &mut model).expect("the arm");
+            let planned = driver::plan_for_arm(&FsWorld, &mut model, &arm).expect("sequenced");
+            driver::plan_motion(&mut model, &planned, &arm, &asmc::cancel::Cancel::new(), &|| {}).expect("motion")
         })
     });
     group.finish();

@@ -5,7 +5,19 @@ use std::fmt::Write;
 /// A stack of square layers of 2x2 bricks in the standard workbench cell, one step per
 /// layer, with about `parts` parts (rounded up to whole layers of at most 25 x 25).
 pub fn brick_stack(parts: usize) -> String {
-    let side = ((parts as f64).sqrt().ceil() as usize).clamp(1, 25);
+    stack_of_layers(parts, 25)
+}
+
+/// [`brick_stack`] with layers of at most 10 x 10 bricks (160 mm square), which the
+/// workbench's arm reaches all over: a build every grasp of which plans with motion. A
+/// layer of 20 x 20 reaches to 300 mm from the arm's axis, too close for it to hold a
+/// brick there from above.
+pub fn reachable_brick_stack(parts: usize) -> String {
+    stack_of_layers(parts, 10)
+}
+
+fn stack_of_layers(parts: usize, widest: usize) -> String {
+    let side = ((parts as f64).sqrt().ceil() as usize).clamp(1, widest);
     let per_layer = side * side;
     let layers = parts.div_ceil(per_layer).max(1);
     let mut out = String::with_capacity(parts * 48 + 512);
