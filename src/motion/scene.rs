@@ -304,8 +304,8 @@ struct Work {
     /// Each link's bounding sphere's centre in the cell at the configuration.
     link_centres: Vec<Vector3<f64>>,
     /// Each shape placed at the configuration: owner (a link, `links.len()` for the tool,
-    /// `links.len() + 1` for the held part), which shape, where, its bounds, and its bounds
-    /// in its own frame.
+    /// `links.len() + 1` for the held part), which shape, where, its bounds, and its own
+    /// bounds turned with it.
     placed: Vec<(usize, usize, Pose, Aabb, Obb)>,
     /// Local bounds of the carried hulls seen lately. Each entry holds its shape, so the
     /// shape cannot be freed and another take its place while the entry lives.
