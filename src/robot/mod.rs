@@ -399,14 +399,18 @@ impl Robot {
                 Drive::Variable(v) => q[v],
                 Drive::Mimic { variable, multiplier, offset } => multiplier * q[variable] + offset,
             };
-            let motion = match j.kind {
-                JointKind::Fixed => Pose::identity(),
+            // A fixed joint moves nothing and a revolute one only turns: no product with an
+            // identity rotation or a zero translation.
+            let at_origin = poses[j.parent] * j.origin;
+            poses[j.child] = match j.kind {
+                JointKind::Fixed => at_origin,
                 JointKind::Revolute | JointKind::Continuous => {
-                    Isometry3::from_parts(Translation3::identity(), UnitQuaternion::from_axis_angle(&j.axis, value))
+                    at_origin * UnitQuaternion::from_axis_angle(&j.axis, value)
                 }
-                JointKind::Prismatic => Isometry3::translation(j.axis.x * value, j.axis.y * value, j.axis.z * value),
+                JointKind::Prismatic => {
+                    at_origin * Isometry3::translation(j.axis.x * value, j.axis.y * value, j.axis.z * value)
+                }
             };
-            poses[j.child] = poses[j.parent] * j.origin * motion;
         }
     }
 
