@@ -170,6 +170,7 @@ pub fn collision(arm: &Arm, task: &Task, motion: &ActionMotion, step: f64) -> Op
     let after = task.scene(arm, true);
     let no_held = Vec::new();
     let phase_at = |i: usize| motion.phases.iter().rev().find(|(from, _)| *from <= i).map_or(Phase::Empty, |p| p.1);
+    let mut q: Vec<f64> = Vec::new();
     for (i, pair) in motion.points.windows(2).enumerate() {
         let phase = phase_at(i);
         let (scene, held) = match phase {
@@ -184,7 +185,8 @@ pub fn collision(arm: &Arm, task: &Task, motion: &ActionMotion, step: f64) -> Op
         let checked_before = i > 0 && phase_at(i - 1) == phase;
         for s in usize::from(checked_before)..=n {
             let t = s as f64 / n as f64;
-            let q: Vec<f64> = a.iter().zip(b).map(|(x, y)| x + (y - x) * t).collect();
+            q.clear();
+            q.extend(a.iter().zip(b).map(|(x, y)| x + (y - x) * t));
             if let Some(contact) = scene.explain(&q, &task.tool, held, &|i| task.part_name(i)) {
                 return Some(contact);
             }
