@@ -7,8 +7,9 @@ use std::collections::HashSet;
 
 use nalgebra::{Matrix3, Vector3};
 use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
-use parry3d_f64::query::intersection_test;
+use parry3d_f64::query::{ClosestPoints, closest_points, intersection_test};
 use parry3d_f64::shape::SharedShape;
+use parry3d_f64::shape::SupportMap;
 
 use super::rng::Rng;
 use super::robot::Robot;
@@ -280,8 +281,8 @@ pub struct Scene<'a> {
     pub checks: Cell<u64>,
     /// Buffers reused by every check, so that a check allocates nothing.
     work: RefCell<Work>,
-    /// Each link shape's bounds in its own frame.
-    link_bounds: Vec<Vec<Aabb>>,
+    /// Each link shape, as the check places it.
+    shape_frames: Vec<Vec<ShapeFrame>>,
     /// Per link shape, in the order they are placed: the later link shapes it is tested
     /// against (another link, not allowed to touch it) as runs of one link each, and
     /// whether it is tested against the carried shapes (its link may not touch the tool).
@@ -301,15 +302,47 @@ type PartnerRun = (usize, std::ops::Range<usize>);
 #[derive(Default)]
 struct Work {
     poses: Vec<Pose>,
+    /// Each link's pose in the cell at the configuration.
+    links_at: Vec<Pose>,
     /// Each link's bounding sphere's centre in the cell at the configuration.
     link_centres: Vec<Vector3<f64>>,
     /// Each shape placed at the configuration: owner (a link, `links.len()` for the tool,
-    /// `links.len() + 1` for the held part), which shape, where, its bounds, and its own
-    /// bounds turned with it.
-    placed: Vec<(usize, usize, Pose, Aabb, Obb)>,
-    /// Local bounds of the carried hulls seen lately. Each entry holds its shape, so the
-    /// shape cannot be freed and another take its place while the entry lives.
-    carried_bounds: Vec<(SharedShape, Aabb)>,
+    /// `links.len() + 1` for the held part), which shape, its bounds, and its own bounds
+    /// turned with it. Its pose, which only parry's exact test needs, is made then.
+    placed: Vec<(usize, usize, Aabb, Obb)>,
+    /// The carried shapes' spheres, around their bounds.
+    carried_spheres: Vec<(Vector3<f64>, f64)>,
+    /// Per pair of link shapes (`a * shapes + b`), the direction that last separated them
+    /// (zero for none yet): arms move a little between checks, so it mostly still does,
+    /// and two support points prove it where GJK would run.
+    separating: Vec<Vector3<f64>>,
+    /// Local bounds of the carried hulls seen lately, and whether each is a ball. Each
+    /// entry holds its shape, so the shape cannot be freed and another take its place while
+    /// the entry lives.
+    carried_bounds: Vec<(SharedShape, Aabb, bool)>,
+}
+
+/// A link shape as the check places it: its rotation in the link's frame as a matrix, its
+/// own bounds' centre in the link's frame and their half extents, and whether it is a ball
+/// (found once, not by a downcast per check).
+#[derive(Clone, Debug)]
+struct ShapeFrame {
+    rotation: Matrix3<f64>,
+    centre: Vector3<f64>,
+    half: Vector3<f64>,
+    ball: bool,
+}
+
+impl ShapeFrame {
+    fn new(pose: &Pose, shape: &SharedShape) -> ShapeFrame {
+        let local = shape.compute_local_aabb();
+        ShapeFrame {
+            rotation: *pose.rotation.to_rotation_matrix().matrix(),
+            centre: (pose * local.center()).coords,
+            half: local.half_extents(),
+            ball: shape.as_ball().is_some(),
+        }
+    }
 }
 
 /// Carried hulls whose bounds are remembered, at most (a scene sees a few tools and parts).
@@ -317,27 +350,24 @@ const CARRIED_BOUNDS: usize = 64;
 
 /// `shape`'s local bounds, remembered in `seen` (cleared when it grows past
 /// [`CARRIED_BOUNDS`]).
-fn carried_local_bounds(seen: &mut Vec<(SharedShape, Aabb)>, shape: &SharedShape) -> Aabb {
-    if let Some((_, local)) = seen.iter().find(|(s, _)| std::sync::Arc::ptr_eq(&s.0, &shape.0)) {
-        return *local;
+fn carried_local_bounds(seen: &mut Vec<(SharedShape, Aabb, bool)>, shape: &SharedShape) -> (Aabb, bool) {
+    if let Some((_, local, ball)) = seen.iter().find(|(s, _, _)| std::sync::Arc::ptr_eq(&s.0, &shape.0)) {
+        return (*local, *ball);
     }
     if seen.len() >= CARRIED_BOUNDS {
         seen.clear();
     }
-    let local = shape.compute_local_aabb();
-    seen.push((shape.clone(), local));
-    local
+    let (local, ball) = (shape.compute_local_aabb(), shape.as_ball().is_some());
+    seen.push((shape.clone(), local, ball));
+    (local, ball)
 }
 
-/// The bounds of `shape` at `pose`, whose own bounds turned with it are `obb`: those
-/// turned bounds' bounds, looser, never smaller (and exact for a box). Exact bounds cost a
-/// pass over a hull's vertices, and six support points of a cylinder (most of a check's
-/// time on the stdlib arm); a ball's are exact and cheap.
-fn placed_bounds(shape: &SharedShape, pose: &Pose, obb: &Obb) -> Aabb {
-    if shape.as_ball().is_some() {
-        return shape.compute_aabb(pose);
-    }
-    let reach = obb.axes.abs() * obb.half;
+/// The bounds of a shape whose own bounds turned with it are `obb`: those turned bounds'
+/// bounds, looser, never smaller (and exact for a box); a ball's are exact. Exact bounds
+/// cost a pass over a hull's vertices, and six support points of a cylinder (most of a
+/// check's time on the stdlib arm).
+fn placed_bounds(obb: &Obb, ball: bool) -> Aabb {
+    let reach = if ball { obb.half } else { obb.axes.abs() * obb.half };
     Aabb::new((obb.centre - reach).into(), (obb.centre + reach).into())
 }
 
@@ -396,6 +426,17 @@ fn boxes_apart(a: &Obb, b: &Obb) -> bool {
         }
     }
     false
+}
+
+/// How far apart two link shapes may be for their separating direction to be kept.
+const SEPARATION_LOOKUP: f64 = 10.0;
+
+/// Whether the plane normal to `d` separates the shapes: the farthest point of `a` along
+/// `d` falls short of the nearest point of `b`, by more than rounding.
+fn planes_apart(pose_a: &Pose, a: &dyn SupportMap, pose_b: &Pose, b: &dyn SupportMap, d: &Vector3<f64>) -> bool {
+    let reach_a = a.support_point(pose_a, d).coords.dot(d);
+    let start_b = b.support_point(pose_b, &-d).coords.dot(d);
+    reach_a + 1e-9 * d.norm() < start_b
 }
 
 /// A sphere around `shapes` (each at its pose in one frame): centred on their bounds'
@@ -477,10 +518,10 @@ impl<'a> Scene<'a> {
             joined: Vec::new(),
             checks: Cell::new(0),
             work: RefCell::new(Work::default()),
-            link_bounds: robot
+            shape_frames: robot
                 .links
                 .iter()
-                .map(|l| l.shapes.iter().map(|(_, s)| s.compute_local_aabb()).collect())
+                .map(|l| l.shapes.iter().map(|(pose, shape)| ShapeFrame::new(pose, shape)).collect())
                 .collect(),
             spheres,
         }
@@ -519,52 +560,78 @@ impl<'a> Scene<'a> {
             return Some(Contact::Limit(k));
         }
         let mut work = self.work.borrow_mut();
-        let Work { poses, link_centres, placed, carried_bounds } = &mut *work;
+        let Work { poses, links_at, link_centres, placed, carried_spheres, separating, carried_bounds } = &mut *work;
         self.robot.link_poses_into(q, poses);
         placed.clear();
+        links_at.clear();
         link_centres.clear();
-        for (l, link) in self.robot.links.iter().enumerate() {
+        // One rotation matrix per link; its shapes' boxes are turned with it.
+        for (l, frames) in self.shape_frames.iter().enumerate() {
             let at = self.base * poses[l];
-            link_centres.push((at * nalgebra::Point3::from(self.link_spheres[l].0)).coords);
-            for (k, (pose, shape)) in link.shapes.iter().enumerate() {
-                let p = at * pose;
-                let obb = Obb::new(&p, &self.link_bounds[l][k]);
-                placed.push((l, k, p, placed_bounds(shape, &p, &obb), obb));
+            let rotation = *at.rotation.to_rotation_matrix().matrix();
+            let t = at.translation.vector;
+            links_at.push(at);
+            link_centres.push(rotation * self.link_spheres[l].0 + t);
+            for (k, f) in frames.iter().enumerate() {
+                let obb = Obb { centre: rotation * f.centre + t, axes: rotation * f.rotation, half: f.half };
+                placed.push((l, k, placed_bounds(&obb, f.ball), obb));
             }
         }
         let flange = self.base * poses[self.robot.flange];
         for (owner, carried) in [(n, tool), (n + 1, held)] {
             for (k, (pose, shape)) in carried.iter().enumerate() {
-                let p = flange * pose;
-                let obb = Obb::new(&p, &carried_local_bounds(carried_bounds, shape));
-                placed.push((owner, k, p, placed_bounds(shape, &p, &obb), obb));
+                let (local, ball) = carried_local_bounds(carried_bounds, shape);
+                let obb = Obb::new(&(flange * pose), &local);
+                placed.push((owner, k, placed_bounds(&obb, ball), obb));
             }
         }
-        let shape_of = |owner: usize, k: usize| -> &SharedShape {
-            if owner < n {
-                &self.robot.links[owner].shapes[k].1
+        let links_at = &*links_at;
+        let shape_at = |owner: usize, k: usize| -> (Pose, &SharedShape) {
+            let (pose, shape) = if owner < n {
+                let (pose, shape) = &self.robot.links[owner].shapes[k];
+                return (links_at[owner] * pose, shape);
             } else if owner == n {
-                &tool[k].1
+                &tool[k]
             } else {
-                &held[k].1
-            }
+                &held[k]
+            };
+            (flange * pose, shape)
         };
         // The cell and the placed parts: broad phase through the grid, then the shapes.
-        for &(owner, k, pose, aabb, obb) in placed.iter() {
+        // A link whose bounding sphere's box meets no obstacle's bounds has no shape that
+        // does (its shapes' bounds lie in that box): one query for all of them.
+        let mut link_clear: Option<(usize, bool)> = None;
+        for &(owner, k, aabb, obb) in placed.iter() {
             if owner < n && self.fixed_links[owner] {
                 continue;
             }
+            if owner < n {
+                if link_clear.is_none_or(|(link, _)| link != owner) {
+                    let (centre, radius) = (link_centres[owner], self.link_spheres[owner].1);
+                    let around = crate::model::Aabb {
+                        min: centre - Vector3::repeat(radius),
+                        max: centre + Vector3::repeat(radius),
+                    };
+                    let mut near = |i: usize| {
+                        let o = &self.obstacles[i].aabb;
+                        (0..3).all(|d| o.mins[d] <= around.max[d] && around.min[d] <= o.maxs[d])
+                    };
+                    link_clear = Some((owner, !self.index.any(&around, &mut near)));
+                }
+                if link_clear.is_some_and(|(_, clear)| clear) {
+                    continue;
+                }
+            }
             let carried = owner == n + 1;
-            let shape = shape_of(owner, k);
             let mut obstacle = 0;
             let hit = self.index.any(&model_aabb(&aabb), &mut |i| {
                 let o = &self.obstacles[i];
                 let exempt = carried && o.instance.is_some_and(|p| self.joined.contains(&p));
                 obstacle = i;
-                !exempt
-                    && o.aabb.intersects(&aabb)
-                    && !boxes_apart(&obb, &o.obb)
-                    && intersection_test(&pose, &**shape, &o.pose, &*o.shape).unwrap_or(true)
+                !exempt && o.aabb.intersects(&aabb) && !boxes_apart(&obb, &o.obb) && {
+                    let (pose, shape) = shape_at(owner, k);
+                    intersection_test(&pose, &**shape, &o.pose, &*o.shape).unwrap_or(true)
+                }
             });
             if hit {
                 return Some(Contact::Obstacle { owner: self.owner(owner), obstacle });
@@ -576,13 +643,33 @@ impl<'a> Scene<'a> {
         // (placed after them) meet every link shape not allowed to touch the tool. The
         // order is that of all pairs `a < b`, so the first contact found is the same.
         let links_end = self.pairs.len();
-        let test = |a: usize, b: usize| {
+        separating.resize(links_end * links_end, Vector3::zeros());
+        let mut test = |a: usize, b: usize| {
             let (pa, pb) = (&placed[a], &placed[b]);
-            if !pa.3.intersects(&pb.3) || boxes_apart(&pa.4, &pb.4) {
+            if !pa.2.intersects(&pb.2) || boxes_apart(&pa.3, &pb.3) {
                 return false;
             }
-            let (sa, sb) = (shape_of(pa.0, pa.1), shape_of(pb.0, pb.1));
-            intersection_test(&pa.2, &**sa, &pb.2, &**sb).unwrap_or(true)
+            let ((pose_a, sa), (pose_b, sb)) = (shape_at(pa.0, pa.1), shape_at(pb.0, pb.1));
+            if b >= links_end {
+                return intersection_test(&pose_a, &**sa, &pose_b, &**sb).unwrap_or(true);
+            }
+            let slot = &mut separating[a * links_end + b];
+            let maps = sa.as_support_map().zip(sb.as_support_map());
+            if let Some((ma, mb)) = maps
+                && *slot != Vector3::zeros()
+                && planes_apart(&pose_a, ma, &pose_b, mb, slot)
+            {
+                return false;
+            }
+            let hit = intersection_test(&pose_a, &**sa, &pose_b, &**sb).unwrap_or(true);
+            if !hit
+                && maps.is_some()
+                && let Ok(ClosestPoints::WithinMargin(on_a, on_b)) =
+                    closest_points(&pose_a, &**sa, &pose_b, &**sb, SEPARATION_LOOKUP)
+            {
+                *slot = on_b - on_a;
+            }
+            hit
         };
         // Spheres apart by more than rounding: nothing inside them meets.
         let apart = |(ca, ra): (Vector3<f64>, f64), (cb, rb): (Vector3<f64>, f64)| {
@@ -591,8 +678,8 @@ impl<'a> Scene<'a> {
         };
         let sphere_of_link = |l: usize| (link_centres[l], self.link_spheres[l].1);
         // The carried shapes' spheres: around their bounds in the cell.
-        let carried_spheres: Vec<(Vector3<f64>, f64)> =
-            placed[links_end..].iter().map(|p| (p.3.center().coords, p.3.half_extents().norm())).collect();
+        carried_spheres.clear();
+        carried_spheres.extend(placed[links_end..].iter().map(|p| (p.2.center().coords, p.2.half_extents().norm())));
         for a in 0..links_end {
             let (runs, meets_tool) = &self.pairs[a];
             let own = sphere_of_link(placed[a].0);
@@ -680,7 +767,8 @@ mod tests {
     use parry3d_f64::shape::Cuboid;
 
     /// Every shape pair the check may test, tested with parry and nothing else: the
-    /// reference the check's filters (grid, bounds, boxes, link spheres) must agree with.
+    /// reference the check's filters (grid, bounds, boxes, link spheres, kept separating
+    /// directions) must agree with.
     fn collides_naively(scene: &Scene, q: &[f64], tool: &Attached, allowed: &HashSet<(usize, usize)>) -> bool {
         let robot = scene.robot;
         let poses = robot.link_poses(q);
@@ -735,12 +823,22 @@ mod tests {
         // Adjacent links only: most other pairs stay in play.
         let allowed: HashSet<(usize, usize)> = robot.adjacent_links().into_iter().collect();
         let scene = Scene::new(&robot, Pose::identity(), obstacles, &allowed);
-        let (mut hits, states) = (0, 3000);
-        for _ in 0..states {
-            let q: Vec<f64> = robot.variables.iter().map(|v| rng.range(v.lower, v.upper)).collect();
-            let said = scene.collision_exact(&q, &tool, &Vec::new()).is_some_and(|c| !matches!(c, Contact::Limit(_)));
-            assert_eq!(said, collides_naively(&scene, &q, &tool, &allowed), "at {q:?}");
-            hits += said as usize;
+        // Random states, each followed by a few small steps: the check keeps what separated
+        // two shapes from one state to the next, so it is tested where that still holds and
+        // where it just stopped holding.
+        let (mut hits, mut states) = (0, 0);
+        for _ in 0..1000 {
+            let mut q: Vec<f64> = robot.variables.iter().map(|v| rng.range(v.lower, v.upper)).collect();
+            for _ in 0..4 {
+                let said =
+                    scene.collision_exact(&q, &tool, &Vec::new()).is_some_and(|c| !matches!(c, Contact::Limit(_)));
+                assert_eq!(said, collides_naively(&scene, &q, &tool, &allowed), "at {q:?}");
+                hits += said as usize;
+                states += 1;
+                for (x, v) in q.iter_mut().zip(&robot.variables) {
+                    *x = (*x + rng.range(-0.02, 0.02)).clamp(v.lower, v.upper);
+                }
+            }
         }
         assert!(hits > states / 10 && hits < states * 9 / 10, "{hits} of {states} collide: the test needs both");
     }
