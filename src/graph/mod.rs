@@ -101,10 +101,8 @@ pub fn add_views(model: &Model, geometry: &Geometry, graph: &mut Graph) {
 
 fn assembly_graph(model: &Model, geometry: &AssemblyGeometry) -> AssemblyGraph {
     let parts = &geometry.parts;
-    // A part of a later step comes later, unless the steps are relaxed and merged: what
-    // `b` would hit there orders them then, so the edge is kept (sequencing ignores it
-    // while the steps are kept apart).
-    let relevant = |b: usize, a: usize| a != b;
+    // Edges towards parts of later steps are kept too (see the module's comment): every
+    // other part counts.
     let mut edges = Vec::new();
     for (b, part) in parts.iter().enumerate() {
         for &a in &part.supporters {
@@ -119,18 +117,18 @@ fn assembly_graph(model: &Model, geometry: &AssemblyGeometry) -> AssemblyGraph {
         // A partner joined by no way that goes down cannot be joined by the tool once it
         // is in place: this part must come first.
         for join in part.joins.iter().filter(|j| !part.joins_down(j.other)) {
-            if relevant(b, join.other) {
+            if join.other != b {
                 edges.push(Edge { kind: EdgeKind::Blocks, from: b, to: join.other, grasp: None });
             }
         }
         for a in geometry.index.query(&part.sweep.aabb) {
-            if relevant(b, a) && !part.connected.contains(&a) && part.sweep.intersects(&parts[a].body) {
+            if a != b && !part.connected.contains(&a) && part.sweep.intersects(&parts[a].body) {
                 edges.push(Edge { kind: EdgeKind::Blocks, from: b, to: a, grasp: None });
             }
         }
         for option in &part.grasps {
             for a in geometry.index.query(&option.volume.aabb) {
-                if relevant(b, a) && option.volume.intersects(&parts[a].body) {
+                if a != b && option.volume.intersects(&parts[a].body) {
                     edges.push(Edge { kind: EdgeKind::Grasp, from: b, to: a, grasp: Some(option.grasp) });
                 }
             }

@@ -23,7 +23,6 @@ pub struct Body {
     pub aabb: Aabb,
     /// The shape's bounds in its own frame, turned with `pose`: a box around it for the
     /// separating-axis test before the exact one.
-    pub local: Aabb,
     obb: Obb,
     /// The part instance it belongs to, if any.
     pub instance: Option<usize>,
@@ -34,9 +33,8 @@ pub struct Body {
 impl Body {
     pub fn new(pose: Pose, shape: SharedShape) -> Body {
         let aabb = shape.compute_aabb(&pose);
-        let local = shape.compute_local_aabb();
-        let obb = Obb::new(&pose, &local);
-        Body { pose, shape, aabb, local, obb, instance: None, obstacle: None }
+        let obb = Obb::new(&pose, &shape.compute_local_aabb());
+        Body { pose, shape, aabb, obb, instance: None, obstacle: None }
     }
 
     pub fn of_obstacle(mut self, name: std::sync::Arc<str>) -> Body {
@@ -281,8 +279,9 @@ pub struct Scene<'a> {
     pub checks: Cell<u64>,
     /// Buffers reused by every check, so that a check allocates nothing.
     work: RefCell<Work>,
-    /// Each link shape, as the check places it.
-    shape_frames: Vec<Vec<ShapeFrame>>,
+    /// Each link shape's own bounds turned with its pose in the link's frame, and whether it
+    /// is a ball (found once, not by a downcast per check).
+    shape_frames: Vec<Vec<(Obb, bool)>>,
     /// Per link shape, in the order they are placed: the later link shapes it is tested
     /// against (another link, not allowed to touch it) as runs of one link each, and
     /// whether it is tested against the carried shapes (its link may not touch the tool).
@@ -320,29 +319,6 @@ struct Work {
     /// entry holds its shape, so the shape cannot be freed and another take its place while
     /// the entry lives.
     carried_bounds: Vec<(SharedShape, Aabb, bool)>,
-}
-
-/// A link shape as the check places it: its rotation in the link's frame as a matrix, its
-/// own bounds' centre in the link's frame and their half extents, and whether it is a ball
-/// (found once, not by a downcast per check).
-#[derive(Clone, Debug)]
-struct ShapeFrame {
-    rotation: Matrix3<f64>,
-    centre: Vector3<f64>,
-    half: Vector3<f64>,
-    ball: bool,
-}
-
-impl ShapeFrame {
-    fn new(pose: &Pose, shape: &SharedShape) -> ShapeFrame {
-        let local = shape.compute_local_aabb();
-        ShapeFrame {
-            rotation: *pose.rotation.to_rotation_matrix().matrix(),
-            centre: (pose * local.center()).coords,
-            half: local.half_extents(),
-            ball: shape.as_ball().is_some(),
-        }
-    }
 }
 
 /// Carried hulls whose bounds are remembered, at most (a scene sees a few tools and parts).
@@ -387,6 +363,11 @@ impl Obb {
             axes: *pose.rotation.to_rotation_matrix().matrix(),
             half: local.half_extents(),
         }
+    }
+
+    /// The box moved by the rigid motion `rotation`, `translation`.
+    fn turned(&self, rotation: &Matrix3<f64>, translation: &Vector3<f64>) -> Obb {
+        Obb { centre: rotation * self.centre + translation, axes: rotation * self.axes, half: self.half }
     }
 }
 
@@ -521,7 +502,12 @@ impl<'a> Scene<'a> {
             shape_frames: robot
                 .links
                 .iter()
-                .map(|l| l.shapes.iter().map(|(pose, shape)| ShapeFrame::new(pose, shape)).collect())
+                .map(|l| {
+                    let frame = |(pose, shape): &(Pose, SharedShape)| {
+                        (Obb::new(pose, &shape.compute_local_aabb()), shape.as_ball().is_some())
+                    };
+                    l.shapes.iter().map(frame).collect()
+                })
                 .collect(),
             spheres,
         }
@@ -572,9 +558,9 @@ impl<'a> Scene<'a> {
             let t = at.translation.vector;
             links_at.push(at);
             link_centres.push(rotation * self.link_spheres[l].0 + t);
-            for (k, f) in frames.iter().enumerate() {
-                let obb = Obb { centre: rotation * f.centre + t, axes: rotation * f.rotation, half: f.half };
-                placed.push((l, k, placed_bounds(&obb, f.ball), obb));
+            for (k, (in_link, ball)) in frames.iter().enumerate() {
+                let obb = in_link.turned(&rotation, &t);
+                placed.push((l, k, placed_bounds(&obb, *ball), obb));
             }
         }
         let flange = self.base * poses[self.robot.flange];
@@ -608,15 +594,9 @@ impl<'a> Scene<'a> {
             if owner < n {
                 if link_clear.is_none_or(|(link, _)| link != owner) {
                     let (centre, radius) = (link_centres[owner], self.link_spheres[owner].1);
-                    let around = crate::model::Aabb {
-                        min: centre - Vector3::repeat(radius),
-                        max: centre + Vector3::repeat(radius),
-                    };
-                    let mut near = |i: usize| {
-                        let o = &self.obstacles[i].aabb;
-                        (0..3).all(|d| o.mins[d] <= around.max[d] && around.min[d] <= o.maxs[d])
-                    };
-                    link_clear = Some((owner, !self.index.any(&around, &mut near)));
+                    let around = Aabb::from_half_extents(centre.into(), Vector3::repeat(radius));
+                    let mut near = |i: usize| self.obstacles[i].aabb.intersects(&around);
+                    link_clear = Some((owner, !self.index.any(&model_aabb(&around), &mut near)));
                 }
                 if link_clear.is_some_and(|(_, clear)| clear) {
                     continue;
