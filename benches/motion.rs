@@ -175,6 +175,18 @@ fn mbm_bench(c: &mut Criterion) {
         group.bench_function(format!("{name} spheres"), |b| {
             b.iter(|| states.iter().filter(|q| scene.collision(q, &none, &none).is_some()).count())
         });
+        let lanes = asmc::motion::spheres::LANES;
+        group.bench_function(format!("{name} spheres, {lanes} states at once"), |b| {
+            b.iter(|| {
+                states
+                    .chunks(lanes)
+                    .map(|chunk| {
+                        let chunk: Vec<&[f64]> = chunk.iter().map(|q| q.as_slice()).collect();
+                        scene.collisions(&chunk, &none, &none).count_ones()
+                    })
+                    .sum::<u32>()
+            })
+        });
         group.bench_function(format!("{name} parry"), |b| {
             b.iter(|| states.iter().filter(|q| scene.collision_exact(q, &none, &none).is_some()).count())
         });

@@ -235,3 +235,68 @@ fn a_cells_scene_supplies_obstacles_the_arm_must_not_hit() {
         "what stops the arm is named by its scene object: {stderr}"
     );
 }
+
+#[test]
+fn the_eight_lane_check_agrees_with_the_one_state_check_on_random_and_boundary_states() {
+    // SIMD vs scalar: f32 lanes with radii grown and shrunk by a margin, f64 for the
+    // states the margin leaves undecided. Random states, and states bisected to within
+    // 1e-7 rad of contact (where f32 alone would get answers wrong).
+    let Some(mbm) = mbm() else { return };
+    let robots = [
+        ("ur5", "ur5/ur5_spherized.urdf", "ur5/ur5.srdf", "base_link"),
+        ("panda", "panda/panda_spherized.urdf", "panda/panda.srdf", "panda_link0"),
+    ];
+    let lanes = asmc::motion::spheres::LANES;
+    for (name, robot, srdf, link) in robots {
+        let model = load(&mbm.join(robot), link);
+        let bench_robot = BenchRobot::new(&FsWorld, &model, &srdf_pairs(&mbm.join(srdf)), 1);
+        let mut all = problems(&mbm, name);
+        all.dedup_by(|a, b| a.family == b.family);
+        let mut rng = asmc::motion::rng::Rng::new(12);
+        let (mut boundary, mut checked) = (0, 0);
+        for problem in &all {
+            let scene = bench::scene_of(&bench_robot, problem);
+            let query = bench::query(&model, &problem.request).expect("a query");
+            let random = |rng: &mut asmc::motion::rng::Rng| {
+                let mut q = query.full.clone();
+                for &v in &query.planned {
+                    let var = &model.variables[v];
+                    q[v] = rng.range(var.lower, var.upper);
+                }
+                q
+            };
+            let hit = |q: &[f64]| scene.collision(q, &Vec::new(), &Vec::new()).is_some();
+            let mut states: Vec<Vec<f64>> = (0..100_000 / all.len()).map(|_| random(&mut rng)).collect();
+            // Pairs of a free and a colliding state, bisected to the contact between them.
+            let mut found = 0;
+            while found < 300 {
+                let (mut free, mut blocked) = (random(&mut rng), random(&mut rng));
+                if hit(&free) == hit(&blocked) {
+                    continue;
+                }
+                if hit(&free) {
+                    std::mem::swap(&mut free, &mut blocked);
+                }
+                for _ in 0..60 {
+                    let middle: Vec<f64> = free.iter().zip(&blocked).map(|(a, b)| (a + b) / 2.0).collect();
+                    if hit(&middle) { blocked = middle } else { free = middle }
+                }
+                states.push(free);
+                states.push(blocked);
+                found += 1;
+                boundary += 2;
+            }
+            for chunk in states.chunks(lanes) {
+                let chunk: Vec<&[f64]> = chunk.iter().map(|q| q.as_slice()).collect();
+                let together = scene.collisions(&chunk, &Vec::new(), &Vec::new());
+                for (l, q) in chunk.iter().enumerate() {
+                    assert_eq!(together >> l & 1 == 1, hit(q), "{name} {}: lane {l} of {q:?}", problem.family);
+                }
+                let any = !scene.all_valid(&chunk, &Vec::new(), &Vec::new());
+                assert_eq!(any, together != 0, "{name} {}: any of {chunk:?}", problem.family);
+                checked += chunk.len();
+            }
+        }
+        eprintln!("{name}: {checked} states agree, {boundary} of them within 1e-7 rad of contact");
+    }
+}

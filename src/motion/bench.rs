@@ -12,7 +12,7 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use parry3d_f64::shape::SharedShape;
 
 use super::rng::Rng;
-use super::rrt;
+use super::rrt::{self, Validity};
 use super::scene::{Body, Scene};
 use crate::cancel::Cancel;
 use crate::moveit::{MotionRequest, PlanningScene, Primitive};
@@ -214,15 +214,8 @@ pub struct Query {
 impl Query {
     /// A validity test of planned-joint configurations in `scene`: the other joints keep
     /// their values.
-    fn validity<'s>(&self, scene: &'s Scene<'_>) -> impl FnMut(&[f64]) -> bool + 's {
-        let mut work = self.full.clone();
-        let planned = self.planned.clone();
-        move |q: &[f64]| {
-            for (k, &v) in planned.iter().enumerate() {
-                work[v] = q[k];
-            }
-            scene.valid(&work, &Vec::new(), &Vec::new())
-        }
+    fn validity<'s>(&self, scene: &'s Scene<'s>) -> QueryValidity<'s> {
+        QueryValidity { scene, planned: self.planned.clone(), full: self.full.clone(), states: Vec::new() }
     }
 
     /// The full configuration at `q` of the planned joints.
@@ -232,6 +225,38 @@ impl Query {
             state[v] = q[k];
         }
         state
+    }
+}
+
+/// [`Query::validity`]: planned joints set into full configurations, one state or a
+/// batch at a time.
+struct QueryValidity<'s> {
+    scene: &'s Scene<'s>,
+    planned: Vec<usize>,
+    full: Vec<f64>,
+    /// Full configurations of a batch, one after another.
+    states: Vec<f64>,
+}
+
+impl rrt::Validity for QueryValidity<'_> {
+    fn valid(&mut self, q: &[f64]) -> bool {
+        for (k, &v) in self.planned.iter().enumerate() {
+            self.full[v] = q[k];
+        }
+        self.scene.valid(&self.full, &Vec::new(), &Vec::new())
+    }
+
+    fn all_valid(&mut self, states: &[&[f64]]) -> bool {
+        let dims = self.full.len();
+        self.states.clear();
+        for q in states {
+            for (k, &v) in self.planned.iter().enumerate() {
+                self.full[v] = q[k];
+            }
+            self.states.extend_from_slice(&self.full);
+        }
+        let full: Vec<&[f64]> = self.states.chunks_exact(dims).collect();
+        self.scene.all_valid(&full, &Vec::new(), &Vec::new())
     }
 }
 
@@ -276,7 +301,7 @@ pub fn path_is_free(bench: &BenchRobot, problem: &Problem, path: &[Vec<f64>], st
     let (start, goal) = (&query.start, &query.goal);
     path.first() == Some(start)
         && path.last() == Some(goal)
-        && valid(start)
+        && valid.valid(start)
         && path.windows(2).all(|pair| rrt::edge_valid(&pair[0], &pair[1], step, &mut valid))
 }
 
@@ -299,7 +324,7 @@ pub fn solve(bench: &BenchRobot, problem: &Problem, settings: &Settings) -> Resu
     let mut valid = query.validity(&scene);
     let names = |_: usize| String::new();
     for (which, q) in [("start", start), ("goal", goal)] {
-        if !valid(q) {
+        if !valid.valid(q) {
             let why = scene.explain(&query.full_at(q), &Vec::new(), &Vec::new(), &names).unwrap_or_default();
             outcome.status = Status::Invalid(format!("the {which} is not valid: {why}"));
             return Ok(outcome);

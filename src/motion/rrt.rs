@@ -147,22 +147,57 @@ pub struct Counts {
     pub iterations: u64,
 }
 
+/// A test of configurations, one at a time or several at once: a checker that does
+/// several together faster (SIMD across states, [`super::spheres`]) says so by
+/// overriding [`Validity::all_valid`]. Any `FnMut(&[f64]) -> bool` is one.
+pub trait Validity {
+    fn valid(&mut self, q: &[f64]) -> bool;
+
+    /// Whether every one of `states` is valid. The default tests them in order and stops
+    /// at the first invalid one.
+    fn all_valid(&mut self, states: &[&[f64]]) -> bool {
+        states.iter().all(|q| self.valid(q))
+    }
+}
+
+impl<F: FnMut(&[f64]) -> bool> Validity for F {
+    fn valid(&mut self, q: &[f64]) -> bool {
+        self(q)
+    }
+}
+
+/// How many states of an edge go to [`Validity::all_valid`] at once: the SIMD checker's
+/// lanes.
+pub const BATCH: usize = super::spheres::LANES;
+
 /// Whether the straight joint-space segment from `a` to `b` is valid, checked every
 /// `resolution` (the start, a node already known valid, excluded). The end goes first,
 /// then the points coarse to fine (every other point of the halved stride each round),
 /// as OMPL's motion validator bisects: an edge that collides is usually found out in a
-/// few checks, and the points checked, so the answer, are the same in any order.
-pub fn edge_valid(a: &[f64], b: &[f64], resolution: f64, valid: &mut dyn FnMut(&[f64]) -> bool) -> bool {
+/// few checks, and the points checked, so the answer, are the same in any order. The
+/// points go to the checker [`BATCH`] at a time in that order.
+pub fn edge_valid(a: &[f64], b: &[f64], resolution: f64, valid: &mut dyn Validity) -> bool {
     let steps = (distance(a, b) / resolution).ceil().max(1.0) as usize;
-    let mut q = vec![0.0; a.len()];
-    let mut check = |s: usize| {
-        let t = s as f64 / steps as f64;
-        for k in 0..a.len() {
-            q[k] = a[k] + (b[k] - a[k]) * t;
+    let dims = a.len();
+    let mut batch = vec![0.0; BATCH * dims];
+    let mut filled = 0;
+    let mut check = |s: Option<usize>, batch: &mut Vec<f64>| {
+        if let Some(s) = s {
+            let t = s as f64 / steps as f64;
+            let q = &mut batch[filled * dims..(filled + 1) * dims];
+            for k in 0..dims {
+                q[k] = a[k] + (b[k] - a[k]) * t;
+            }
+            filled += 1;
         }
-        valid(&q)
+        if filled == BATCH || (s.is_none() && filled > 0) {
+            let states: Vec<&[f64]> = batch[..filled * dims].chunks_exact(dims).collect();
+            filled = 0;
+            return valid.all_valid(&states);
+        }
+        true
     };
-    if !check(steps) {
+    if !check(Some(steps), &mut batch) {
         return false;
     }
     // Each point 1..steps has one largest power of two dividing it: the round it is
@@ -171,14 +206,14 @@ pub fn edge_valid(a: &[f64], b: &[f64], resolution: f64, valid: &mut dyn FnMut(&
     while stride >= 1 {
         let mut s = stride;
         while s < steps {
-            if !check(s) {
+            if !check(Some(s), &mut batch) {
                 return false;
             }
             s += 2 * stride;
         }
         stride /= 2;
     }
-    true
+    check(None, &mut batch)
 }
 
 enum Extend {
@@ -187,7 +222,7 @@ enum Extend {
     Trapped,
 }
 
-fn extend(tree: &mut Tree, target: &[f64], settings: &Settings, valid: &mut dyn FnMut(&[f64]) -> bool) -> Extend {
+fn extend(tree: &mut Tree, target: &[f64], settings: &Settings, valid: &mut dyn Validity) -> Extend {
     let near = tree.nearest(target);
     let from = tree.node(near).to_vec();
     let d = distance(&from, target);
@@ -212,7 +247,7 @@ pub fn plan(
     bounds: &[(f64, f64)],
     settings: &Settings,
     rng: &mut Rng,
-    valid: &mut dyn FnMut(&[f64]) -> bool,
+    valid: &mut dyn Validity,
     counts: &mut Counts,
 ) -> Option<Vec<Vec<f64>>> {
     if edge_valid(start, goal, settings.resolution, valid) {
@@ -276,7 +311,7 @@ mod tests {
         let a = [0.0, 0.0];
         let b = [1.0, 0.0];
         let mut seen = Vec::new();
-        assert!(edge_valid(&a, &b, 0.1, &mut |q| {
+        assert!(edge_valid(&a, &b, 0.1, &mut |q: &[f64]| {
             seen.push((q[0] * 10.0).round() as i64);
             true
         }));
@@ -287,8 +322,45 @@ mod tests {
         assert_eq!(sorted, (1..=10).collect::<Vec<_>>(), "every step once, the start excluded");
         // One bad point anywhere makes the edge invalid.
         for bad in 1..=10 {
-            assert!(!edge_valid(&a, &b, 0.1, &mut |q| (q[0] * 10.0).round() as i64 != bad));
+            assert!(!edge_valid(&a, &b, 0.1, &mut |q: &[f64]| (q[0] * 10.0).round() as i64 != bad));
         }
+    }
+
+    /// A checker that takes states in batches, as the SIMD one does.
+    struct Batches {
+        batches: Vec<Vec<i64>>,
+        bad: i64,
+    }
+
+    impl Validity for Batches {
+        fn valid(&mut self, _: &[f64]) -> bool {
+            unreachable!("an edge goes in batches")
+        }
+
+        fn all_valid(&mut self, states: &[&[f64]]) -> bool {
+            let steps: Vec<i64> = states.iter().map(|q| (q[0] * 100.0).round() as i64).collect();
+            let valid = !steps.contains(&self.bad);
+            self.batches.push(steps);
+            valid
+        }
+    }
+
+    #[test]
+    fn a_batch_checker_gets_an_edge_in_full_batches_in_bisection_order() {
+        let (a, b) = ([0.0, 0.0], [1.0, 0.0]);
+        let mut checker = Batches { batches: Vec::new(), bad: -1 };
+        assert!(edge_valid(&a, &b, 0.01, &mut checker));
+        let sizes: Vec<usize> = checker.batches.iter().map(Vec::len).collect();
+        assert!(sizes[..sizes.len() - 1].iter().all(|&n| n == BATCH), "{sizes:?}");
+        assert_eq!(&checker.batches[0][..3], &[100, 64, 32], "the end first, then coarse to fine");
+        let mut all: Vec<i64> = checker.batches.concat();
+        all.sort();
+        assert_eq!(all, (1..=100).collect::<Vec<_>>(), "every step once, the start excluded");
+        // A bad point in the third batch: the edge is invalid and nothing after it is asked.
+        let third = checker.batches[2][3];
+        let mut checker = Batches { batches: Vec::new(), bad: third };
+        assert!(!edge_valid(&a, &b, 0.01, &mut checker));
+        assert_eq!(checker.batches.len(), 3);
     }
 
     #[test]

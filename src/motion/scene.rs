@@ -533,6 +533,42 @@ impl<'a> Scene<'a> {
         self.collision_exact(q, tool, held)
     }
 
+    /// Which of `states` collide, bit `l` for `states[l]`: [`Scene::collision`] for each,
+    /// [`super::spheres::LANES`] at a time where the arm is of spheres and carries nothing.
+    pub fn collisions(&self, states: &[&[f64]], tool: &Attached, held: &Attached) -> u32 {
+        match &self.spheres {
+            Some((arm, work)) if tool.is_empty() && held.is_empty() => {
+                self.checks.set(self.checks.get() + states.len() as u64);
+                let mut work = work.borrow_mut();
+                let mut hits = 0;
+                for (k, chunk) in states.chunks(super::spheres::LANES).enumerate() {
+                    hits |= arm.collisions(chunk, &mut work) << (k * super::spheres::LANES);
+                }
+                hits
+            }
+            _ => states
+                .iter()
+                .enumerate()
+                .filter(|(_, q)| self.collision(q, tool, held).is_some())
+                .fold(0, |hits, (l, _)| hits | 1 << l),
+        }
+    }
+
+    /// Whether every one of `states` is valid ([`Scene::valid`]), stopping at the first
+    /// that is not; [`super::spheres::LANES`] at a time where [`Scene::collisions`] is.
+    pub fn all_valid(&self, states: &[&[f64]], tool: &Attached, held: &Attached) -> bool {
+        match &self.spheres {
+            Some((arm, work)) if tool.is_empty() && held.is_empty() => {
+                let mut work = work.borrow_mut();
+                states.chunks(super::spheres::LANES).all(|chunk| {
+                    self.checks.set(self.checks.get() + chunk.len() as u64);
+                    !arm.any_collision(chunk, &mut work)
+                })
+            }
+            _ => states.iter().all(|q| self.valid(q, tool, held)),
+        }
+    }
+
     /// [`Scene::collision`] through parry, shape by shape, for any arm: the reference the
     /// fast path is tested against.
     pub fn collision_exact(&self, q: &[f64], tool: &Attached, held: &Attached) -> Option<Contact> {

@@ -14,6 +14,9 @@ use super::robot::{Drive, JointKind, Robot};
 use super::scene::{Body, Contact, Owner};
 use crate::pose::Pose;
 
+mod lanes;
+pub use lanes::LANES;
+
 /// A rigid transform as a rotation matrix and a translation: composing two costs 36
 /// multiplications, half a quaternion product's work once points are moved by it.
 #[derive(Copy, Clone, Debug)]
@@ -192,6 +195,9 @@ pub struct SphereArm {
     /// of a link against the cell.
     solid_bounds: [Vec<f64>; 4],
     bodies: Vec<Body>,
+    /// The same arm and cell in f32, for checking [`LANES`] states at once; `None` where
+    /// f32 would not do (see [`lanes::LaneArm::new`]).
+    lanes: Option<lanes::LaneArm>,
 }
 
 /// Buffers a check writes into: one per thread.
@@ -204,6 +210,7 @@ pub struct Workspace {
     placed: Vec<bool>,
     /// Per solid, whether a body's bounding sphere meets the solid's.
     near: Vec<bool>,
+    lanes: lanes::LaneWork,
 }
 
 impl SphereArm {
@@ -262,6 +269,7 @@ impl SphereArm {
             solids: Vec::new(),
             solid_bounds: Default::default(),
             bodies: obstacles.to_vec(),
+            lanes: None,
         };
         // Links in the order of their frames, so that each frame's spheres are one run
         // of the arrays: a body is placed by one loop with one transform.
@@ -309,6 +317,7 @@ impl SphereArm {
             }
             arm.solid_bounds[3].push(radius);
         }
+        arm.lanes = lanes::LaneArm::new(&arm);
         Some(arm)
     }
 
@@ -373,18 +382,14 @@ impl SphereArm {
     /// What the arm at `q` hits first, if anything: a joint beyond its limits, an
     /// obstacle (by index), or itself.
     pub fn collision(&self, q: &[f64], work: &mut Workspace) -> Option<Contact> {
-        if let Some(k) = q
-            .iter()
-            .zip(&self.limits)
-            .position(|(v, &(lo, hi, continuous))| !continuous && (*v < lo - 1e-9 || *v > hi + 1e-9))
-        {
+        if let Some(k) = self.beyond_limits(q) {
             return Some(Contact::Limit(k));
         }
         if let Some(contact) = self.always {
             return Some(contact);
         }
         self.place(q, work);
-        let Workspace { frames, world, body_centres, placed, near } = work;
+        let Workspace { frames, world, body_centres, placed, near, .. } = work;
         let [bx, by, bz, br] = &self.solid_bounds;
         for (bi, body) in self.bodies_of_arm.iter().enumerate() {
             if body.fixed {
@@ -439,6 +444,68 @@ impl SphereArm {
             }
         }
         None
+    }
+
+    /// The first variable of `q` beyond its limits.
+    fn beyond_limits(&self, q: &[f64]) -> Option<usize> {
+        q.iter()
+            .zip(&self.limits)
+            .position(|(v, &(lo, hi, continuous))| !continuous && (*v < lo - 1e-9 || *v > hi + 1e-9))
+    }
+
+    /// Which of `states` (at most [`LANES`]) collide: bit `l` for `states[l]`, each the
+    /// answer of [`SphereArm::collision`]. The f32 lanes decide every state further than
+    /// their margin from contact, all at once; f64 decides the rest one by one.
+    pub fn collisions(&self, states: &[&[f64]], work: &mut Workspace) -> u32 {
+        self.lane_verdict(states, false, work)
+    }
+
+    /// Whether any of `states` (at most [`LANES`]) collides, as [`SphereArm::collisions`]
+    /// would say, stopping at the first one found.
+    pub fn any_collision(&self, states: &[&[f64]], work: &mut Workspace) -> bool {
+        self.lane_verdict(states, true, work) != 0
+    }
+
+    fn lane_verdict(&self, states: &[&[f64]], any: bool, work: &mut Workspace) -> u32 {
+        assert!(states.len() <= LANES, "at most {LANES} states at once");
+        let Some(lanes) = self.lanes.as_ref().filter(|_| !states.is_empty() && self.always.is_none()) else {
+            let mut hits = 0;
+            for (l, q) in states.iter().enumerate() {
+                if self.collision(q, work).is_some() {
+                    hits |= 1 << l;
+                    if any {
+                        break;
+                    }
+                }
+            }
+            return hits;
+        };
+        let mut limited = 0u32;
+        for (l, q) in states.iter().enumerate() {
+            if self.beyond_limits(q).is_some() {
+                limited |= 1 << l;
+            }
+        }
+        if any && limited != 0 {
+            return limited;
+        }
+        let (maybe, sure) = lanes.check(self, states, any, &mut work.lanes);
+        let mut hits = sure | limited;
+        if any && hits != 0 {
+            return hits;
+        }
+        let mut undecided = maybe & !hits;
+        while undecided != 0 {
+            let l = undecided.trailing_zeros() as usize;
+            undecided &= undecided - 1;
+            if self.collision(states[l], work).is_some() {
+                hits |= 1 << l;
+                if any {
+                    break;
+                }
+            }
+        }
+        hits
     }
 
     /// Forward kinematics into `work`: each frame and each body's bounding centre in the
@@ -624,10 +691,9 @@ mod tests {
         }
     }
 
-    /// The specialised kinematics (fixed joints folded, Rodrigues' products) places each
-    /// sphere where the robot's own kinematics does, within 1e-12 m.
-    #[test]
-    fn specialised_kinematics_agrees_with_the_robots_own() {
+    /// A robot with a tilted revolute axis, a fixed joint between moving ones and a
+    /// prismatic joint, its last link two spheres.
+    fn folded_robot() -> Robot {
         let urdf = r#"<robot name="r"><link name="base"/><link name="a"/><link name="b"/><link name="c"/>
             <link name="d"><collision><origin xyz="0.01 0.02 0.03"/><geometry><sphere radius="0.02"/></geometry></collision>
               <collision><origin xyz="0 0 0.1"/><geometry><sphere radius="0.03"/></geometry></collision></link>
@@ -644,6 +710,15 @@ mod tests {
         std::fs::write(&path, urdf).expect("written");
         let span = crate::source::Span::new(crate::source::FileId(0), 0, 0);
         let robot = Robot::load(&crate::source::FsWorld, &path, "d", span).expect("loads");
+        let _ = std::fs::remove_dir_all(&dir);
+        robot
+    }
+
+    /// The specialised kinematics (fixed joints folded, Rodrigues' products) places each
+    /// sphere where the robot's own kinematics does, within 1e-12 m.
+    #[test]
+    fn specialised_kinematics_agrees_with_the_robots_own() {
+        let robot = folded_robot();
         let base = Pose::from_parts(
             nalgebra::Translation3::new(0.3, -0.1, 0.02),
             UnitQuaternion::from_euler_angles(0.0, 0.0, 1.0),
@@ -662,7 +737,54 @@ mod tests {
                 assert!((a - b).norm() < 1e-12, "{a:?} vs {b:?} at {q:?}");
             }
         }
-        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    /// The f32 lanes place every sphere within [`lanes::PLACEMENT_BOUND`] of f64, on the
+    /// folded robot and on MotionBenchMaker's spherized UR5 and Panda (where
+    /// `../shared/data/mbm` is present), continuous joints included.
+    #[test]
+    fn lane_kinematics_agree_with_f64_within_the_bound() {
+        let mut robots = vec![("folded".to_string(), folded_robot())];
+        let mbm = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/mbm");
+        if mbm.is_dir() {
+            for (name, link) in [("ur5", "base_link"), ("panda", "panda_link0")] {
+                let span = crate::source::Span::new(crate::source::FileId(0), 0, 0);
+                let path = mbm.join(format!("{name}/{name}_spherized.urdf"));
+                robots.push((name.into(), Robot::load(&crate::source::FsWorld, &path, link, span).expect("loads")));
+            }
+        } else {
+            eprintln!("skipped the MotionBenchMaker robots: ../shared/data/mbm is absent");
+        }
+        let base = Pose::from_parts(
+            nalgebra::Translation3::new(0.8, -0.6, 0.4),
+            UnitQuaternion::from_euler_angles(0.1, -0.2, 2.0),
+        );
+        let mut rng = super::super::rng::Rng::new(4);
+        for (name, robot) in &robots {
+            let arm = SphereArm::new(robot, base, &[], &|_, _| true).expect("an arm of spheres");
+            let lanes = arm.lanes.as_ref().expect("f32 lanes");
+            let mut worst = 0.0f64;
+            for _ in 0..2000 {
+                let states: Vec<Vec<f64>> = (0..LANES)
+                    .map(|_| {
+                        robot
+                            .variables
+                            .iter()
+                            .map(|v| if v.continuous { rng.range(-20.0, 20.0) } else { rng.range(v.lower, v.upper) })
+                            .collect()
+                    })
+                    .collect();
+                let refs: Vec<&[f64]> = states.iter().map(|q| q.as_slice()).collect();
+                for (lane, q) in states.iter().enumerate() {
+                    let exact = arm.sphere_centres(q);
+                    for (ours, theirs) in lanes.sphere_centres(&arm, &refs, lane).iter().zip(&exact) {
+                        worst = worst.max((Vector3::from(*ours) - theirs.coords).norm());
+                    }
+                }
+            }
+            eprintln!("{name}: f32 places spheres within {worst:.2e} m of f64");
+            assert!(worst < lanes::PLACEMENT_BOUND, "{name}: {worst} m");
+        }
     }
 
     #[test]

@@ -10,7 +10,7 @@
 
 use super::ik::distance;
 use super::rng::Rng;
-use super::rrt::edge_valid;
+use super::rrt::{Validity, edge_valid};
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Point {
@@ -20,13 +20,7 @@ pub struct Point {
 }
 
 /// Replaces sub-paths by straight segments where those are valid, `attempts` times.
-pub fn shortcut(
-    path: &mut Vec<Vec<f64>>,
-    attempts: usize,
-    resolution: f64,
-    rng: &mut Rng,
-    valid: &mut dyn FnMut(&[f64]) -> bool,
-) {
+pub fn shortcut(path: &mut Vec<Vec<f64>>, attempts: usize, resolution: f64, rng: &mut Rng, valid: &mut dyn Validity) {
     for _ in 0..attempts {
         if path.len() < 3 {
             return;
@@ -45,13 +39,7 @@ pub fn shortcut(
 /// edges are valid at `resolution`. Afterwards waypoints that lie within `tolerance` of
 /// a straight edge joining their neighbours are dropped, where that edge is valid too.
 /// The ends never move, and no random choice is made.
-pub fn smooth(
-    path: &mut Vec<Vec<f64>>,
-    passes: usize,
-    tolerance: f64,
-    resolution: f64,
-    valid: &mut dyn FnMut(&[f64]) -> bool,
-) {
+pub fn smooth(path: &mut Vec<Vec<f64>>, passes: usize, tolerance: f64, resolution: f64, valid: &mut dyn Validity) {
     if path.len() < 3 {
         return;
     }
@@ -95,12 +83,7 @@ pub fn smooth(
 
 /// `path` with the waypoints dropped that lie within `tolerance` of a valid straight
 /// edge between the waypoints kept on either side of them.
-fn simplify(
-    path: &[Vec<f64>],
-    tolerance: f64,
-    resolution: f64,
-    valid: &mut dyn FnMut(&[f64]) -> bool,
-) -> Vec<Vec<f64>> {
+fn simplify(path: &[Vec<f64>], tolerance: f64, resolution: f64, valid: &mut dyn Validity) -> Vec<Vec<f64>> {
     let mut out = vec![path[0].clone()];
     let mut anchor = 0;
     while anchor + 1 < path.len() {
