@@ -64,7 +64,7 @@ struct KdTree {
     /// Per node: the left and right children.
     children: Vec<(Option<usize>, Option<usize>)>,
     /// The search stack, kept between queries so that a query allocates nothing.
-    stack: std::cell::Cell<Vec<(usize, usize)>>,
+    stack: std::cell::Cell<Vec<(usize, usize, f64)>>,
 }
 
 impl KdTree {
@@ -105,8 +105,14 @@ impl KdTree {
         let mut best = (f64::INFINITY, 0usize);
         let mut stack = self.stack.take();
         stack.clear();
-        stack.push((0usize, 0usize));
-        while let Some((at, depth)) = stack.pop() {
+        stack.push((0usize, 0usize, 0.0));
+        // Each entry keeps how far its side's splitting plane is: the near side is searched
+        // first, and by the time the far side comes off the stack the best may have come
+        // closer than that plane.
+        while let Some((at, depth, plane)) = stack.pop() {
+            if plane > best.0 {
+                continue;
+            }
             let (left, right) = self.children[at];
             let p = &coords[at * dims..(at + 1) * dims];
             let d: f64 = p.iter().zip(q).map(|(x, y)| (x - y) * (x - y)).sum();
@@ -116,14 +122,13 @@ impl KdTree {
             let axis = depth % dims;
             let diff = q[axis] - p[axis];
             let (near, far) = if diff < 0.0 { (left, right) } else { (right, left) };
-            // The far side only if the splitting plane is closer than the best so far.
             if let Some(f) = far
                 && diff * diff <= best.0
             {
-                stack.push((f, depth + 1));
+                stack.push((f, depth + 1, diff * diff));
             }
             if let Some(n) = near {
-                stack.push((n, depth + 1));
+                stack.push((n, depth + 1, 0.0));
             }
         }
         self.stack.set(stack);
@@ -366,17 +371,19 @@ mod tests {
     #[test]
     fn kd_tree_finds_the_nearest_point() {
         let mut rng = Rng::new(3);
-        let mut tree = Tree::new(vec![0.0, 0.0, 0.0]);
-        for _ in 0..500 {
-            let q = vec![rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)];
-            tree.add(q, 0);
-        }
-        for _ in 0..100 {
-            let q = vec![rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)];
-            let brute = (0..tree.len())
-                .min_by(|&x, &y| distance(tree.node(x), &q).total_cmp(&distance(tree.node(y), &q)))
-                .expect("nodes");
-            assert_eq!(distance(tree.node(tree.nearest(&q)), &q), distance(tree.node(brute), &q));
+        for dims in [3, 6] {
+            let random = |rng: &mut Rng| (0..dims).map(|_| rng.range(-1.0, 1.0)).collect::<Vec<f64>>();
+            let mut tree = Tree::new(vec![0.0; dims]);
+            for _ in 0..3000 {
+                tree.add(random(&mut rng), 0);
+            }
+            for _ in 0..300 {
+                let q = random(&mut rng);
+                let brute = (0..tree.len())
+                    .min_by(|&x, &y| distance(tree.node(x), &q).total_cmp(&distance(tree.node(y), &q)))
+                    .expect("nodes");
+                assert_eq!(tree.nearest(&q), brute, "{dims} dimensions");
+            }
         }
     }
 
