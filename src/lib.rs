@@ -18,6 +18,7 @@ pub mod generate;
 pub mod geometry;
 pub mod graph;
 pub mod ldraw;
+pub mod lsp;
 pub mod mesh;
 pub mod model;
 pub mod motion;

@@ -82,7 +82,7 @@ enum LdrawShape {
 static WORLD: std::sync::OnceLock<Box<dyn World + Send + Sync>> = std::sync::OnceLock::new();
 
 /// The file system, with the LDraw library the command line gave.
-fn world() -> &'static dyn World {
+fn world() -> &'static (dyn World + Send + Sync) {
     WORLD.get_or_init(|| Box::new(FsWorld)).as_ref()
 }
 
@@ -203,6 +203,10 @@ enum Command {
         #[arg(short, long)]
         output: Option<PathBuf>,
     },
+    /// Serve the Language Server Protocol over stdin and stdout: diagnostics while typing
+    /// (geometry and sequencing in the background, motion on save), hover, go to
+    /// definition, completion, outline, formatting and quick fixes.
+    Lsp,
     /// Explain a diagnostic code, e.g. `asmc explain E0301`.
     Explain { code: String },
     /// Benchmark the motion planner on MoveIt planning problems (MotionBenchMaker's
@@ -307,6 +311,13 @@ fn main() -> ExitCode {
             render(&file, plan.as_deref(), output.as_deref(), assembly.as_deref())
         }
         Command::Explain { code } => explain(&code),
+        Command::Lsp => match asmc::lsp::serve_stdio(world()) {
+            Ok(()) => 0,
+            Err(error) => {
+                err_line!("error: the language server stopped: {error}");
+                EXIT_USAGE
+            }
+        },
         Command::BenchMotion {
             robot,
             problems,

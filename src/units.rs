@@ -125,6 +125,17 @@ impl Dim {
         }
     }
 
+    /// The SI unit a quantity of this dimension is kept in: "m", "rad", "s", or "" for a
+    /// plain number.
+    pub fn si_unit(self) -> &'static str {
+        match self {
+            Dim::LENGTH => "m",
+            Dim::ANGLE => "rad",
+            Dim::TIME => "s",
+            _ => "",
+        }
+    }
+
     /// Units a user may write for this dimension, for help lines.
     pub fn example_units(self) -> &'static str {
         match self {

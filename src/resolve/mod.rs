@@ -132,6 +132,29 @@ impl Program {
         if item.module == self.entry { name } else { format!("{}::{}", module.name, name) }
     }
 
+    /// Every name `module` can use unqualified, sorted: its own items and imports (an
+    /// item, or `None` for a module) and the items its glob imports bring.
+    pub fn names_in_scope(&self, module: ModuleId) -> Vec<(String, Option<ItemRef>)> {
+        let scope = &self.module(module).scope;
+        let mut names: Vec<(String, Option<ItemRef>)> = scope
+            .names
+            .iter()
+            .filter_map(|(name, bound)| match bound.binding {
+                Binding::Item(item) => Some((name.clone(), Some(item))),
+                Binding::Module(_) => Some((name.clone(), None)),
+                Binding::Poisoned => None,
+            })
+            .collect();
+        for &glob in &scope.globs {
+            let target = self.module(glob);
+            names.extend(
+                target.locals.iter().map(|(name, &index)| (name.clone(), Some(ItemRef { module: glob, index }))),
+            );
+        }
+        names.sort_by(|a, b| a.0.cmp(&b.0));
+        names
+    }
+
     /// What `path` means in `module`.
     pub fn lookup(&self, module: ModuleId, path: &ast::Path) -> Lookup {
         let scope = &self.module(module).scope;
