@@ -6,7 +6,7 @@ use std::time::{Duration, Instant};
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use lsp_server::{Connection, Message, Notification, Request, RequestId};
-use serde_json::{Value, json};
+use serde_json::json;
 
 use asmc::source::FsWorld;
 
@@ -81,7 +81,7 @@ impl Session {
         let sent = Instant::now();
         let change = Notification::new("textDocument/didChange".into(), params);
         self.client.sender.send(Message::Notification(change)).expect("send");
-        self.wait(|m| m.method == "textDocument/publishDiagnostics" && m.params["version"] == Value::from(version));
+        self.wait(|m| m.method == "textDocument/publishDiagnostics" && m.params["version"] == version);
         let front = sent.elapsed();
         self.wait(|m| Session::pass_done(m, version));
         (front, sent.elapsed())

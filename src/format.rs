@@ -17,8 +17,15 @@ pub fn format_source(text: &str) -> Result<String, Vec<Diagnostic>> {
     if !errors.is_empty() {
         return Err(errors);
     }
-    let mut printer =
-        Printer { src: text, comments: comments(text), next_comment: 0, out: String::new(), indent: 0, last_end: 0 };
+    let mut printer = Printer {
+        src: text,
+        comments: comments(text),
+        next_comment: 0,
+        out: String::new(),
+        indent: 0,
+        last_end: 0,
+        comment_end: None,
+    };
     for item in &module.items {
         printer.node_start(item.span().start as usize);
         printer.item(item);
@@ -79,6 +86,9 @@ struct Printer<'a> {
     indent: usize,
     /// Source offset just past the last node or comment printed.
     last_end: usize,
+    /// The length of `out` just after the last comment printed: when nothing came after
+    /// it, the last line ends in a comment and cannot take another.
+    comment_end: Option<usize>,
 }
 
 impl Printer<'_> {
@@ -124,7 +134,8 @@ impl Printer<'_> {
             }
             let (start, end, own_line) = (comment.start, comment.end, comment.own_line);
             let text = self.src[start..end].trim_end().to_string();
-            if !own_line && self.out.ends_with('\n') && !self.out.trim().is_empty() {
+            let line_ends_in_comment = self.comment_end == Some(self.out.len());
+            if !own_line && self.out.ends_with('\n') && !self.out.trim().is_empty() && !line_ends_in_comment {
                 self.out.pop();
                 self.out.push(' ');
                 self.out.push_str(&text);
@@ -134,6 +145,7 @@ impl Printer<'_> {
                 self.line(&text);
             }
             self.last_end = end;
+            self.comment_end = Some(self.out.len());
             self.next_comment += 1;
         }
     }
@@ -349,6 +361,20 @@ mod tests {
     fn single_item_imports_keep_their_form() {
         let text = "use std::robots::kr5_sixx as arm\nuse \"cell.asm\"::bench\nuse std::lego::{brick_2x4, plate_6x6}\n";
         assert_eq!(fmt(text), text);
+    }
+
+    #[test]
+    fn a_trailing_comment_never_joins_another_comment() {
+        // Two comments that end lines of one statement (or follow another comment after
+        // a `;`) cannot both end its one formatted line: the second gets a line of its own.
+        let text = "part a {\n    shape box(1 mm, // width\n        2 mm, 3 mm) // depth\n}\n";
+        let expected = "part a {\n    shape box(1 mm, 2 mm, 3 mm) // width\n    // depth\n}\n";
+        assert_eq!(fmt(text), expected);
+        assert_eq!(fmt(expected), expected);
+        let text = "// one\n;// two\npart a {}\n";
+        let expected = "// one\n// two\npart a {}\n";
+        assert_eq!(fmt(text), expected);
+        assert_eq!(fmt(expected), expected);
     }
 
     #[test]

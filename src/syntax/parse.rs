@@ -429,6 +429,16 @@ impl Lower {
                 other => unreachable!("use tail is {other:?}"),
             },
         };
+        // A name after a space, `use std::robots ::kr5_sixx`, continues the path: the same
+        // as `use std::robots::kr5_sixx`, which is what the formatter writes.
+        let (module, tail) = match (module, tail) {
+            (ModuleRef::Std(mut path), UseTail::Single { item, alias }) => {
+                path.span = path.span.to(item.span);
+                path.segments.push(item);
+                (ModuleRef::Std(path), alias.map_or(UseTail::Module, UseTail::Alias))
+            }
+            other => other,
+        };
         // `use std::robots::kr5_sixx [as arm]` names one item of a module.
         let (module, tail) = match (module, tail) {
             (ModuleRef::Std(mut path), tail @ (UseTail::Module | UseTail::Alias(_)))
@@ -757,6 +767,32 @@ mod tests {
         let module = parse_ok("grasp top {\n    fallback\n    tool press\n}\n");
         let Item::Decl(decl) = &module.items[0] else { panic!() };
         assert_eq!(decl.body.as_ref().expect("body").stmts.len(), 2);
+    }
+
+    #[test]
+    fn a_space_before_the_last_name_of_a_use_parses_as_formatted() {
+        for (spaced, joined) in [
+            ("use std ::lego\n", "use std::lego\n"),
+            ("use std ::lego as bricks\n", "use std::lego as bricks\n"),
+            ("use std::lego ::brick_2x4 as b\n", "use std::lego::brick_2x4 as b\n"),
+            ("use std::lego::brick_2x4 ::x\n", "use std::lego::brick_2x4::x\n"),
+        ] {
+            let (Item::Use(spaced), Item::Use(joined)) = (&parse_ok(spaced).items[0], &parse_ok(joined).items[0])
+            else {
+                panic!("not uses")
+            };
+            assert_eq!(spaced.module_text(), joined.module_text());
+            let names = |tail: &UseTail| match tail {
+                UseTail::Module => "module".to_string(),
+                UseTail::Alias(a) => format!("module as {}", a.name),
+                UseTail::Single { item, alias } => format!("{} as {:?}", item.name, alias.as_ref().map(|a| &a.name)),
+                other => panic!("{other:?}"),
+            };
+            assert_eq!(names(&spaced.tail), names(&joined.tail));
+        }
+        // After a file name, `::name` is one item of the file, space or not.
+        let module = parse_ok("use \"pegs.asm\" ::peg\n");
+        assert!(matches!(&module.items[0], Item::Use(u) if matches!(&u.tail, UseTail::Single { .. })));
     }
 
     #[test]
