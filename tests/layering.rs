@@ -34,8 +34,9 @@ const ORDER: &[&str] = &[
     "motion",
     "verify::motion",
     "emit",
-    // Orchestration.
+    // Orchestration, and the language server over it.
     "driver",
+    "lsp",
     "generate",
     "fuzzing",
 ];

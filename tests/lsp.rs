@@ -19,7 +19,9 @@ struct Client {
     next_id: i64,
 }
 
-const PATIENCE: Duration = Duration::from_secs(60);
+// Generous: the compile with motion computes the arm's allowed-collision matrix afresh in
+// each test's cache, slowly in a debug build.
+const PATIENCE: Duration = Duration::from_secs(600);
 
 impl Client {
     fn start(cache: &Path) -> Client {
@@ -331,16 +333,15 @@ fn hover_definition_completion_symbols_and_formatting_answer() {
 
 #[test]
 fn a_newer_edit_cancels_the_running_sequencing_pass() {
-    // A build whose sequencing takes a while (a generated stack of 200 bricks), edited
-    // while its background pass runs: that pass is cancelled and its diagnostics never
-    // published; the newer text's pass finishes and is.
+    // A build whose sequencing takes a while (a generated stack of 3,000 bricks), edited
+    // right after it is opened, while its background pass runs: that pass is cancelled
+    // and its diagnostics never published; the newer text's pass finishes and is.
     let (dir, cache) = workspace();
     let mut client = Client::start(&cache);
     let path = dir.path().join("stack.asm");
-    let text = asmc::generate::reachable_brick_stack(200);
+    let text = asmc::generate::reachable_brick_stack(3_000);
     let file = uri(&path);
     client.open(&file, &text);
-    client.diagnostics(&file, 1, |_| true);
     client.notify(
         "textDocument/didChange",
         json!({ "textDocument": { "uri": file, "version": 2 }, "contentChanges": [{ "text": format!("{text}\n// edited\n") }] }),
@@ -348,19 +349,21 @@ fn a_newer_edit_cancels_the_running_sequencing_pass() {
     let logged = |version: i64, what: &'static str| {
         move |m: &Value| {
             m["method"] == "window/logMessage"
-                && m["params"]["message"]
-                    .as_str()
-                    .is_some_and(|t| t.contains(&format!("version {version}: geometry and sequencing {what}")))
+                && m["params"]["message"].as_str().is_some_and(|t| {
+                    t.contains(&format!("version {version}: geometry and sequencing {what}"))
+                        && !t.ends_with("not published")
+                })
         }
     };
     client.wait_for("version 1's pass cancelled", logged(1, "cancelled"));
-    client.wait_for("version 2's pass finished", logged(2, "finished"));
+    client.wait_for("version 2's pass finished", logged(2, "finished in"));
+    // Version 1's front-end diagnostics (none) went out before the edit; nothing after.
     let from_version_1 = client
         .seen
         .iter()
         .filter(|m| m["method"] == "textDocument/publishDiagnostics" && m["params"]["version"] == 1)
         .count();
-    assert_eq!(from_version_1, 0, "the cancelled pass published nothing: {:?}", client.seen);
+    assert_eq!(from_version_1, 1, "the front end's, and nothing from the cancelled pass: {:?}", client.seen);
     client.stop();
 }
 
@@ -397,5 +400,62 @@ fn the_stdlib_copy_for_definitions_is_not_written_outside_the_cache() {
     );
     let target = PathBuf::from(location["uri"].as_str().expect("a URI").trim_start_matches("file://"));
     assert!(target.starts_with(&cache), "{} is in {}", target.display(), cache.display());
+    client.stop();
+}
+
+#[test]
+fn an_unsaved_import_is_read_from_its_buffer_and_a_code_is_explained_on_hover() {
+    // `pegs.asm` on disk defines `peg`; its open buffer renames it. The importing file's
+    // diagnostics follow the buffer, not the disk, as soon as the buffer changes.
+    let (dir, cache) = workspace();
+    let mut client = Client::start(&cache);
+    let parts = dir.path().join("pegs.asm");
+    std::fs::write(&parts, "part peg {\n    shape box(8 mm, 8 mm, 9.6 mm) at (0, 0, 4.8 mm)\n}\n").expect("write");
+    let main = dir.path().join("main.asm");
+    let text = "use \"pegs.asm\"::peg\n\nassembly a {\n    step {\n        p: peg at (0, 0, 0)\n    }\n}\n";
+    std::fs::write(&main, text).expect("write");
+    let (parts_uri, main_uri) = (uri(&parts), uri(&main));
+    client.open(&main_uri, text);
+    assert!(client.diagnostics(&main_uri, 1, |_| true).is_empty(), "the file on disk defines `peg`");
+    client.open(&parts_uri, "part pin {\n    shape box(8 mm, 8 mm, 9.6 mm) at (0, 0, 4.8 mm)\n}\n");
+    // Opening (or editing) the imported file re-checks the file that imports it.
+    let found = client.diagnostics(&main_uri, 1, |d| !d.is_empty());
+    assert_eq!(codes(&found), ["E0306"], "{found:?}");
+    // Hover on the diagnostic explains its code.
+    let hover = client.request(
+        "textDocument/hover",
+        json!({ "textDocument": { "uri": main_uri }, "position": found[0]["range"]["start"] }),
+    );
+    let shown = hover["contents"]["value"].as_str().expect("markdown");
+    assert!(shown.contains("**E0306**"), "{shown}");
+    let explanation = std::process::Command::new(env!("CARGO_BIN_EXE_asmc")).args(["explain", "E0306"]).output();
+    let explanation = String::from_utf8(explanation.expect("asmc explain").stdout).expect("UTF-8");
+    let body = explanation.split("\n\n").nth(1).expect("an explanation").trim();
+    assert!(shown.contains(body), "the explanation `asmc explain` gives: {shown}");
+    client.stop();
+}
+
+#[test]
+fn saving_runs_the_compile_with_motion_and_publishes_what_it_finds() {
+    // The tower moved out of the arm's reach: geometry and sequencing have nothing to say
+    // without the robot; the compile with motion (on save) reports the reach.
+    let (dir, cache) = workspace();
+    let mut client = Client::start(&cache);
+    let path = dir.path().join("far.asm");
+    let text = TOWER.replace("assembly tower in bench at (420 mm, 0, 0)", "assembly tower in bench at (1200 mm, 0, 0)");
+    std::fs::write(&path, &text).expect("write");
+    let file = uri(&path);
+    client.open(&file, &text);
+    client.wait_for("the background pass", |m| {
+        m["method"] == "window/logMessage"
+            && m["params"]["message"]
+                .as_str()
+                .is_some_and(|t| t.contains("version 1: geometry and sequencing finished"))
+    });
+    assert!(client.diagnostics(&file, 1, |_| true).is_empty(), "nothing without the robot");
+    client.notify("textDocument/didSave", json!({ "textDocument": { "uri": file } }));
+    let found = client.diagnostics(&file, 1, |d| !d.is_empty());
+    assert!(codes(&found).iter().any(|c| c == "W0703"), "the reach: {found:?}");
+    assert!(found.iter().any(|d| d["message"].as_str().is_some_and(|m| m.contains("beyond the arm's reach"))));
     client.stop();
 }

@@ -79,12 +79,20 @@ struct Document {
     published: HashSet<String>,
     /// The running background pass, cancelled by the next change.
     pass: Option<Cancel>,
+    /// Counts the passes started: a pass's result is published only if no newer one
+    /// started since (the text, or a buffer it reads, changed).
+    passes: u64,
+    /// The files its last check read (itself and what it imports): a change to an open
+    /// one re-checks it.
+    reads: HashSet<PathBuf>,
 }
 
 /// What a background pass found.
 struct PassResult {
     uri: lsp::Uri,
     version: i32,
+    /// [`Document::passes`] when it started.
+    pass: u64,
     kind: PassKind,
     /// `None`: cancelled.
     diagnostics: Option<BTreeMap<PathBuf, Vec<lsp::Diagnostic>>>,
@@ -114,7 +122,7 @@ struct Server<'c> {
     documents: HashMap<String, Document>,
     results: Sender<PassResult>,
     /// When each running pass started, for the log.
-    started: HashMap<(String, i32, &'static str), Instant>,
+    started: HashMap<(String, u64), Instant>,
 }
 
 /// A URI kept as text, back as a URI (it was one).
@@ -230,6 +238,8 @@ impl Server<'_> {
                         diagnostics: Vec::new(),
                         published: HashSet::new(),
                         pass: None,
+                        passes: 0,
+                        reads: HashSet::new(),
                     },
                 );
                 self.changed(&document.uri);
@@ -285,13 +295,31 @@ impl Server<'_> {
         Overlay { world: self.world, buffers: self.buffers() }
     }
 
-    /// The document's text changed: the front end's diagnostics now, the rest in the
-    /// background.
+    /// The document's text changed: its front end's diagnostics now, the rest in the
+    /// background; and the same for the open documents that import it.
     fn changed(&mut self, uri: &lsp::Uri) {
+        let Some(path) = self.documents.get(uri.as_str()).map(|d| d.path.clone()) else { return };
+        self.check(uri);
+        let importers: Vec<lsp::Uri> = self
+            .documents
+            .iter()
+            .filter(|(key, d)| key.as_str() != uri.as_str() && d.reads.contains(&path))
+            .map(|(key, _)| parse_uri(key))
+            .collect();
+        for importer in importers {
+            self.check(&importer);
+        }
+    }
+
+    fn check(&mut self, uri: &lsp::Uri) {
         let Some(document) = self.documents.get(uri.as_str()) else { return };
         let checked = driver::check_text(&self.overlay(), &document.path, document.text.clone());
         let by_file = convert::diagnostics_by_file(&checked.diagnostics, &checked.program.sources);
         let version = document.version;
+        let reads = checked.program.sources.paths().map(Path::to_path_buf).collect();
+        if let Some(document) = self.documents.get_mut(uri.as_str()) {
+            document.reads = reads;
+        }
         self.publish_all(uri, by_file, version);
         self.start_pass(uri, PassKind::Plan);
     }
@@ -306,8 +334,10 @@ impl Server<'_> {
         }
         let cancel = Cancel::new();
         document.pass = Some(cancel.clone());
+        document.passes += 1;
+        let pass = document.passes;
         let (path, text, version) = (document.path.clone(), document.text.clone(), document.version);
-        self.started.insert((uri.as_str().to_string(), version, kind.describe()), Instant::now());
+        self.started.insert((uri.as_str().to_string(), pass), Instant::now());
         let results = self.results.clone();
         let uri = uri.clone();
         std::thread::spawn(move || {
@@ -324,22 +354,22 @@ impl Server<'_> {
             };
             let diagnostics = (!cancel.is_cancelled())
                 .then(|| convert::diagnostics_by_file(&checked.diagnostics, &checked.program.sources));
-            let _ = results.send(PassResult { uri, version, kind, diagnostics });
+            let _ = results.send(PassResult { uri, version, pass, kind, diagnostics });
         });
     }
 
     fn pass_finished(&mut self, result: PassResult) {
-        let key = (result.uri.as_str().to_string(), result.version, result.kind.describe());
+        let key = (result.uri.as_str().to_string(), result.pass);
         let took = self.started.remove(&key).map_or(0.0, |t| t.elapsed().as_secs_f64() * 1e3);
         let name = result.uri.as_str().to_string();
-        let current = self.documents.get(result.uri.as_str()).map(|d| d.version);
+        let current = self.documents.get(result.uri.as_str()).map(|d| d.passes);
         match result.diagnostics {
             None => self.log(format!(
                 "{name} version {}: {} cancelled after {took:.0} ms",
                 result.version,
                 result.kind.describe()
             )),
-            Some(by_file) if current == Some(result.version) => {
+            Some(by_file) if current == Some(result.pass) => {
                 self.log(format!(
                     "{name} version {}: {} finished in {took:.0} ms",
                     result.version,
@@ -348,7 +378,7 @@ impl Server<'_> {
                 self.publish_all(&result.uri, by_file, result.version);
             }
             Some(_) => self.log(format!(
-                "{name} version {}: {} finished in {took:.0} ms for an older text, not published",
+                "{name} version {}: {} finished in {took:.0} ms on older text, not published",
                 result.version,
                 result.kind.describe()
             )),
