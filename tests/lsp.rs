@@ -459,3 +459,44 @@ fn saving_runs_the_compile_with_motion_and_publishes_what_it_finds() {
     assert!(found.iter().any(|d| d["message"].as_str().is_some_and(|m| m.contains("beyond the arm's reach"))));
     client.stop();
 }
+
+#[test]
+fn bad_requests_get_errors_and_bad_edits_do_not_stop_the_server() {
+    let (dir, cache) = workspace();
+    let mut client = Client::start(&cache);
+    // Unknown method, malformed parameters: error responses, not a crash.
+    client.write(json!({ "jsonrpc": "2.0", "id": 900, "method": "textDocument/rename", "params": {} }));
+    client.write(json!({ "jsonrpc": "2.0", "id": 901, "method": "textDocument/hover", "params": { "nonsense": 1 } }));
+    for id in [900, 901] {
+        let deadline = Instant::now() + PATIENCE;
+        let answer = loop {
+            let message = client.next(deadline).expect("an answer");
+            if message["id"] == id {
+                break message;
+            }
+        };
+        assert!(answer["error"]["code"].is_i64(), "{answer}");
+    }
+    // Edits of a file never opened, and ranges past the end of the text, are taken in
+    // stride; the file's text stays what the edits make of it.
+    let file = uri(&dir.path().join("a.asm"));
+    client.notify(
+        "textDocument/didChange",
+        json!({ "textDocument": { "uri": uri(&dir.path().join("never.asm")), "version": 2 }, "contentChanges": [{ "text": "x" }] }),
+    );
+    client.open(&file, "const a = 1 mm\n");
+    client.diagnostics(&file, 1, |_| true);
+    client.notify(
+        "textDocument/didChange",
+        json!({
+            "textDocument": { "uri": file, "version": 2 },
+            "contentChanges": [{ "range": { "start": { "line": 40, "character": 3 }, "end": { "line": 2, "character": 0 } }, "text": "const b = 2 mm\n" }],
+        }),
+    );
+    assert!(client.diagnostics(&file, 2, |_| true).is_empty());
+    let symbols = client.request("textDocument/documentSymbol", json!({ "textDocument": { "uri": file } }));
+    let names: Vec<&str> =
+        symbols.as_array().expect("symbols").iter().map(|s| s["name"].as_str().expect("a name")).collect();
+    assert_eq!(names, ["a", "b"], "the edit past the end appended");
+    client.stop();
+}
