@@ -29,6 +29,7 @@ fn neovim_shows_the_diagnostics_of_a_file_it_opens() {
         .env("ASMC_CACHE_DIR", dir.path().join("cache"))
         .env("XDG_STATE_HOME", dir.path().join("state"))
         .env("XDG_CONFIG_HOME", dir.path().join("config"))
+        .env("XDG_CACHE_HOME", dir.path().join("cache"))
         .spawn()
         .expect("nvim starts");
     let deadline = Instant::now() + Duration::from_secs(120);
@@ -48,4 +49,12 @@ fn neovim_shows_the_diagnostics_of_a_file_it_opens() {
     ];
     expected.sort();
     assert_eq!(written.lines().collect::<Vec<_>>(), expected, "what Neovim shows");
+    // The server wrote nothing to stderr (Neovim logs it: in its cache folder up to 0.7,
+    // its state folder since), such as an error on the way out when the editor quits
+    // right after ending the session.
+    let log: String = ["cache/nvim/lsp.log", "state/nvim/lsp.log"]
+        .iter()
+        .filter_map(|p| std::fs::read_to_string(dir.path().join(p)).ok())
+        .collect();
+    assert!(!log.contains("\"stderr\""), "the server complained: {log}");
 }

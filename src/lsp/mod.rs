@@ -37,7 +37,11 @@ pub fn serve_stdio(world: SharedWorld) -> Result<(), String> {
     let (connection, threads) = Connection::stdio();
     serve(&connection, world)?;
     drop(connection);
-    threads.join().map_err(|e| format!("the connection's threads: {e}"))
+    // The session is over: an editor that quits as it ends one closes its pipes, or sends
+    // a last message after `exit`, and the reader or writer thread stops on that. Nothing
+    // is lost then.
+    let _ = threads.join();
+    Ok(())
 }
 
 /// Serves one client over `connection` (stdio, or in memory for tests).
@@ -178,7 +182,9 @@ impl Server<'_> {
                     let Ok(message) = message else { return Ok(()) };
                     match message {
                         Message::Request(request) => {
-                            if self.connection.handle_shutdown(&request).map_err(|e| e.to_string())? {
+                            // After `shutdown`, the client may quit before it sends `exit`
+                            // (an editor closing): the end of the session either way.
+                            if self.connection.handle_shutdown(&request).unwrap_or(true) {
                                 self.cancel_all();
                                 return Ok(());
                             }
