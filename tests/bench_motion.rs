@@ -108,14 +108,16 @@ fn problems_of_every_family_are_solved_and_each_path_is_free_at_the_recheck_step
     }
 }
 
+/// MotionBenchMaker's spherized robots: name, URDF, SRDF, base link.
+const SPHERIZED: &[(&str, &str, &str, &str)] = &[
+    ("ur5", "ur5/ur5_spherized.urdf", "ur5/ur5.srdf", "base_link"),
+    ("panda", "panda/panda_spherized.urdf", "panda/panda.srdf", "panda_link0"),
+];
+
 #[test]
 fn the_fast_sphere_check_agrees_with_parry_on_100k_random_states_per_robot() {
     let Some(mbm) = mbm() else { return };
-    let robots = [
-        ("ur5", "ur5/ur5_spherized.urdf", "ur5/ur5.srdf", "base_link"),
-        ("panda", "panda/panda_spherized.urdf", "panda/panda.srdf", "panda_link0"),
-    ];
-    for (name, robot, srdf, link) in robots {
+    for &(name, robot, srdf, link) in SPHERIZED {
         let model = load(&mbm.join(robot), link);
         let bench_robot = BenchRobot::new(&FsWorld, &model, &srdf_pairs(&mbm.join(srdf)), 1);
         // The first scene of each family.
@@ -239,15 +241,11 @@ fn a_cells_scene_supplies_obstacles_the_arm_must_not_hit() {
 #[test]
 fn the_eight_lane_check_agrees_with_the_one_state_check_on_random_and_boundary_states() {
     // SIMD vs scalar: f32 lanes with radii grown and shrunk by a margin, f64 for the
-    // states the margin leaves undecided. Random states, and states bisected to within
-    // 1e-7 rad of contact (where f32 alone would get answers wrong).
+    // states the margin leaves undecided. Random states, and pairs of states bisected 60
+    // times across contact (where f32 alone would get answers wrong).
     let Some(mbm) = mbm() else { return };
-    let robots = [
-        ("ur5", "ur5/ur5_spherized.urdf", "ur5/ur5.srdf", "base_link"),
-        ("panda", "panda/panda_spherized.urdf", "panda/panda.srdf", "panda_link0"),
-    ];
     let lanes = asmc::motion::spheres::LANES;
-    for (name, robot, srdf, link) in robots {
+    for &(name, robot, srdf, link) in SPHERIZED {
         let model = load(&mbm.join(robot), link);
         let bench_robot = BenchRobot::new(&FsWorld, &model, &srdf_pairs(&mbm.join(srdf)), 1);
         let mut all = problems(&mbm, name);
@@ -297,6 +295,6 @@ fn the_eight_lane_check_agrees_with_the_one_state_check_on_random_and_boundary_s
                 checked += chunk.len();
             }
         }
-        eprintln!("{name}: {checked} states agree, {boundary} of them within 1e-7 rad of contact");
+        eprintln!("{name}: {checked} states agree, {boundary} of them bisected to contact");
     }
 }

@@ -165,6 +165,18 @@ fn uri(path: &Path) -> String {
     format!("file://{}", path.display())
 }
 
+/// Accepts the server's log line for a geometry and sequencing pass of `version` that
+/// ended as `outcome` says (and, if it finished, was published).
+fn pass_logged(version: i64, outcome: &'static str) -> impl Fn(&Value) -> bool {
+    move |m: &Value| {
+        m["method"] == "window/logMessage"
+            && m["params"]["message"].as_str().is_some_and(|t| {
+                t.contains(&format!("version {version}: geometry and sequencing {outcome}"))
+                    && !t.ends_with("not published")
+            })
+    }
+}
+
 fn codes(diagnostics: &[Value]) -> Vec<String> {
     diagnostics.iter().map(|d| d["code"].as_str().unwrap_or("").to_string()).collect()
 }
@@ -216,12 +228,7 @@ fn diagnostics_come_with_codes_and_ranges_and_clear_when_the_file_is_fixed() {
         }),
     );
     assert!(client.diagnostics(&file, 2, |_| true).is_empty());
-    client.wait_for("the background pass of version 2", |m| {
-        m["method"] == "window/logMessage"
-            && m["params"]["message"]
-                .as_str()
-                .is_some_and(|t| t.contains("version 2: geometry and sequencing finished"))
-    });
+    client.wait_for("the background pass of version 2", pass_logged(2, "finished"));
     client.stop();
 }
 
@@ -237,10 +244,15 @@ fn geometry_and_sequencing_problems_arrive_from_the_background_pass() {
     let found = client.diagnostics(&file, 1, |d| !d.is_empty());
     assert!(found.iter().all(|d| d["source"] == "asmc"));
     let line = text.lines().position(|l| l.contains("f: brick_2x4")).expect("the line") as i64;
+    // The overlap names `a`, and `f` as its secondary label: relatedInformation.
     assert!(
-        found.iter().any(|d| d["range"]["start"]["line"] == line
-            || d["relatedInformation"].to_string().contains(&format!("\"line\":{line}"))),
-        "a diagnostic points at `f`: {found:?}"
+        found.iter().any(|d| d["code"] == "E0701"
+            && d["relatedInformation"].as_array().is_some_and(|related| related.iter().any(|r| {
+                r["location"]["uri"] == file
+                    && r["location"]["range"]["start"]["line"] == line
+                    && r["message"].as_str().is_some_and(|m| m.contains("overlaps"))
+            }))),
+        "an overlap points at `f`: {found:?}"
     );
     client.stop();
 }
@@ -346,17 +358,8 @@ fn a_newer_edit_cancels_the_running_sequencing_pass() {
         "textDocument/didChange",
         json!({ "textDocument": { "uri": file, "version": 2 }, "contentChanges": [{ "text": format!("{text}\n// edited\n") }] }),
     );
-    let logged = |version: i64, what: &'static str| {
-        move |m: &Value| {
-            m["method"] == "window/logMessage"
-                && m["params"]["message"].as_str().is_some_and(|t| {
-                    t.contains(&format!("version {version}: geometry and sequencing {what}"))
-                        && !t.ends_with("not published")
-                })
-        }
-    };
-    client.wait_for("version 1's pass cancelled", logged(1, "cancelled"));
-    client.wait_for("version 2's pass finished", logged(2, "finished in"));
+    client.wait_for("version 1's pass cancelled", pass_logged(1, "cancelled"));
+    client.wait_for("version 2's pass finished", pass_logged(2, "finished in"));
     // Version 1's front-end diagnostics (none) went out before the edit; nothing after.
     let from_version_1 = client
         .seen
@@ -446,12 +449,7 @@ fn saving_runs_the_compile_with_motion_and_publishes_what_it_finds() {
     std::fs::write(&path, &text).expect("write");
     let file = uri(&path);
     client.open(&file, &text);
-    client.wait_for("the background pass", |m| {
-        m["method"] == "window/logMessage"
-            && m["params"]["message"]
-                .as_str()
-                .is_some_and(|t| t.contains("version 1: geometry and sequencing finished"))
-    });
+    client.wait_for("the background pass", pass_logged(1, "finished"));
     assert!(client.diagnostics(&file, 1, |_| true).is_empty(), "nothing without the robot");
     client.notify("textDocument/didSave", json!({ "textDocument": { "uri": file } }));
     let found = client.diagnostics(&file, 1, |d| !d.is_empty());

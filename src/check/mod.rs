@@ -8,6 +8,7 @@ mod cell;
 mod eval;
 mod grasp;
 mod part;
+pub use part::bounds_of;
 mod plan;
 mod robot;
 mod tool;

@@ -5,11 +5,10 @@
 use std::collections::BTreeSet;
 
 use lsp_types as lsp;
-use nalgebra::Vector3;
 
 use super::convert::{offset_of, path_to_uri, position_of, range_of};
 use crate::driver::Checked;
-use crate::model::{Model, Shape};
+use crate::model::Model;
 use crate::resolve::{ItemRef, Lookup, Program};
 use crate::source::{SourceMap, Span};
 use crate::syntax::ast::{self, Decl, DeclKind, Expr, ExprKind, Item, Stmt};
@@ -320,15 +319,13 @@ fn describe_item(program: &Program, model: &Model, item: ItemRef) -> String {
         Item::Use(_) => String::new(),
     };
     let mut out = format!("{} `{name}`\n\n```asmc\n{header}\n```", program.item_kind(item).describe());
-    let qualified = |n: &str| n == name || n.ends_with(&format!("::{}", name.rsplit("::").next().unwrap_or(&name)));
     if let Item::Decl(d) = ast_item {
         match d.kind {
             DeclKind::Part => {
-                if let Some(part) = model.part_types.iter().find(|p| p.name == name).or_else(|| {
-                    let mut found = model.part_types.iter().filter(|p| qualified(&p.name));
-                    found.next().filter(|_| found.next().is_none())
-                }) && let Some(size) = size_of(&part.body)
-                {
+                // Checking names each part type by the item's qualified name.
+                let bounds = model.part_types.iter().find(|p| p.name == name).map(|p| crate::check::bounds_of(&p.body));
+                if let Some(bounds) = bounds.filter(|b| b.min.x <= b.max.x) {
+                    let size = bounds.extent();
                     out.push_str(&format!(
                         "\n\nsize {} × {} × {} mm",
                         trim(size.x * 1e3),
@@ -346,34 +343,6 @@ fn describe_item(program: &Program, model: &Model, item: ItemRef) -> String {
         }
     }
     out
-}
-
-/// The size of the box around a body's solids, where their shapes have one at hand.
-fn size_of(body: &[crate::model::Solid]) -> Option<Vector3<f64>> {
-    let mut min = Vector3::repeat(f64::INFINITY);
-    let mut max = Vector3::repeat(f64::NEG_INFINITY);
-    for solid in body {
-        let half = match &solid.shape {
-            Shape::Cuboid { half_extents } => *half_extents,
-            Shape::Sphere { radius } => Vector3::repeat(*radius),
-            Shape::Cylinder { radius, half_height } => Vector3::new(*radius, *radius, *half_height),
-            Shape::Hull { points } => {
-                for p in points {
-                    let q = solid.pose * p;
-                    min = min.inf(&q.coords);
-                    max = max.sup(&q.coords);
-                }
-                continue;
-            }
-            Shape::Mesh { .. } => return None,
-        };
-        let rotation = solid.pose.rotation.to_rotation_matrix();
-        let extent = rotation.matrix().abs() * half;
-        let centre = solid.pose.translation.vector;
-        min = min.inf(&(centre - extent));
-        max = max.sup(&(centre + extent));
-    }
-    (min.x <= max.x).then(|| max - min)
 }
 
 /// The keywords the language has, for completion.

@@ -67,7 +67,7 @@ pub fn serve(connection: &Connection, world: SharedWorld) -> Result<(), String> 
     let capabilities = serde_json::to_value(capabilities).map_err(|e| e.to_string())?;
     connection.initialize(capabilities).map_err(|e| format!("initialize: {e}"))?;
     let (results, finished) = crossbeam_channel::unbounded();
-    let mut server = Server { connection, world, documents: HashMap::new(), results, started: HashMap::new() };
+    let mut server = Server { connection, world, documents: HashMap::new(), results };
     server.run(&finished)
 }
 
@@ -86,9 +86,9 @@ struct Document {
     /// Counts the passes started: a pass's result is published only if no newer one
     /// started since (the text, or a buffer it reads, changed).
     passes: u64,
-    /// The files its last check read (itself and what it imports): a change to an open
-    /// one re-checks it.
-    reads: HashSet<PathBuf>,
+    /// The front end's last view of it, which requests are answered from; the files
+    /// it read (itself and its imports) say which changes re-check it.
+    checked: Option<Checked>,
 }
 
 /// What a background pass found.
@@ -100,6 +100,7 @@ struct PassResult {
     kind: PassKind,
     /// `None`: cancelled.
     diagnostics: Option<BTreeMap<PathBuf, Vec<lsp::Diagnostic>>>,
+    took: std::time::Duration,
 }
 
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -125,8 +126,6 @@ struct Server<'c> {
     /// By URI, as text: `lsp::Uri` caches its parts in cells, so it is no key.
     documents: HashMap<String, Document>,
     results: Sender<PassResult>,
-    /// When each running pass started, for the log.
-    started: HashMap<(String, u64), Instant>,
 }
 
 /// A URI kept as text, back as a URI (it was one).
@@ -245,7 +244,7 @@ impl Server<'_> {
                         published: HashSet::new(),
                         pass: None,
                         passes: 0,
-                        reads: HashSet::new(),
+                        checked: None,
                     },
                 );
                 self.changed(&document.uri);
@@ -309,7 +308,10 @@ impl Server<'_> {
         let importers: Vec<lsp::Uri> = self
             .documents
             .iter()
-            .filter(|(key, d)| key.as_str() != uri.as_str() && d.reads.contains(&path))
+            .filter(|(key, d)| {
+                key.as_str() != uri.as_str()
+                    && d.checked.as_ref().is_some_and(|c| c.program.sources.paths().any(|p| p == path))
+            })
             .map(|(key, _)| parse_uri(key))
             .collect();
         for importer in importers {
@@ -322,9 +324,8 @@ impl Server<'_> {
         let checked = driver::check_text(&self.overlay(), &document.path, document.text.clone());
         let by_file = convert::diagnostics_by_file(&checked.diagnostics, &checked.program.sources);
         let version = document.version;
-        let reads = checked.program.sources.paths().map(Path::to_path_buf).collect();
         if let Some(document) = self.documents.get_mut(uri.as_str()) {
-            document.reads = reads;
+            document.checked = Some(checked);
         }
         self.publish_all(uri, by_file, version);
         self.start_pass(uri, PassKind::Plan);
@@ -343,10 +344,10 @@ impl Server<'_> {
         document.passes += 1;
         let pass = document.passes;
         let (path, text, version) = (document.path.clone(), document.text.clone(), document.version);
-        self.started.insert((uri.as_str().to_string(), pass), Instant::now());
         let results = self.results.clone();
         let uri = uri.clone();
         std::thread::spawn(move || {
+            let started = Instant::now();
             let checked: Checked = match kind {
                 PassKind::Plan => driver::check_through_plan(&overlay, &path, text, &cancel),
                 PassKind::Motion => {
@@ -360,34 +361,24 @@ impl Server<'_> {
             };
             let diagnostics = (!cancel.is_cancelled())
                 .then(|| convert::diagnostics_by_file(&checked.diagnostics, &checked.program.sources));
-            let _ = results.send(PassResult { uri, version, pass, kind, diagnostics });
+            let _ = results.send(PassResult { uri, version, pass, kind, diagnostics, took: started.elapsed() });
         });
     }
 
     fn pass_finished(&mut self, result: PassResult) {
-        let key = (result.uri.as_str().to_string(), result.pass);
-        let took = self.started.remove(&key).map_or(0.0, |t| t.elapsed().as_secs_f64() * 1e3);
-        let name = result.uri.as_str().to_string();
         let current = self.documents.get(result.uri.as_str()).map(|d| d.passes);
-        match result.diagnostics {
-            None => self.log(format!(
-                "{name} version {}: {} cancelled after {took:.0} ms",
-                result.version,
-                result.kind.describe()
-            )),
-            Some(by_file) if current == Some(result.pass) => {
-                self.log(format!(
-                    "{name} version {}: {} finished in {took:.0} ms",
-                    result.version,
-                    result.kind.describe()
-                ));
-                self.publish_all(&result.uri, by_file, result.version);
-            }
-            Some(_) => self.log(format!(
-                "{name} version {}: {} finished in {took:.0} ms on older text, not published",
-                result.version,
-                result.kind.describe()
-            )),
+        let took = result.took.as_secs_f64() * 1e3;
+        let outcome = match &result.diagnostics {
+            None => format!("cancelled after {took:.0} ms"),
+            Some(_) if current == Some(result.pass) => format!("finished in {took:.0} ms"),
+            Some(_) => format!("finished in {took:.0} ms on older text, not published"),
+        };
+        let (name, kind) = (result.uri.as_str(), result.kind.describe());
+        self.log(format!("{name} version {}: {kind} {outcome}", result.version));
+        if let Some(by_file) = result.diagnostics
+            && current == Some(result.pass)
+        {
+            self.publish_all(&result.uri, by_file, result.version);
         }
     }
 
@@ -439,9 +430,9 @@ impl Server<'_> {
     }
 
     /// The front end's view of an open document, for a request about it.
-    fn checked(&self, uri: &lsp::Uri) -> Option<(Checked, &Document)> {
+    fn checked(&self, uri: &lsp::Uri) -> Option<(&Checked, &Document)> {
         let document = self.documents.get(uri.as_str())?;
-        Some((driver::check_text(&self.overlay(), &document.path, document.text.clone()), document))
+        Some((document.checked.as_ref()?, document))
     }
 
     fn request(&mut self, request: Request) {
@@ -464,7 +455,7 @@ impl Server<'_> {
         match method.as_str() {
             DocumentSymbolRequest::METHOD => {
                 let p = params!(lsp::DocumentSymbolParams);
-                let symbols = self.checked(&p.text_document.uri).map(|(c, _)| features::symbols(&c));
+                let symbols = self.checked(&p.text_document.uri).map(|(c, _)| features::symbols(c));
                 self.respond(id, symbols.map(lsp::DocumentSymbolResponse::Nested));
             }
             GotoDefinition::METHOD => {
@@ -472,7 +463,7 @@ impl Server<'_> {
                 let at = p.text_document_position_params;
                 let found = self
                     .checked(&at.text_document.uri)
-                    .and_then(|(c, d)| features::definition(&c, &d.text, at.position));
+                    .and_then(|(c, d)| features::definition(c, &d.text, at.position));
                 self.respond(id, found.map(lsp::GotoDefinitionResponse::Scalar));
             }
             HoverRequest::METHOD => {
@@ -480,7 +471,7 @@ impl Server<'_> {
                 let at = p.text_document_position_params;
                 let hover = self
                     .checked(&at.text_document.uri)
-                    .and_then(|(c, d)| features::hover(&c, &d.text, at.position, &d.diagnostics));
+                    .and_then(|(c, d)| features::hover(c, &d.text, at.position, &d.diagnostics));
                 self.respond(id, hover);
             }
             Completion::METHOD => {
@@ -488,7 +479,7 @@ impl Server<'_> {
                 let at = p.text_document_position;
                 let items = self
                     .checked(&at.text_document.uri)
-                    .map(|(c, d)| features::completion(&c, &d.text, at.position))
+                    .map(|(c, d)| features::completion(c, &d.text, at.position))
                     .unwrap_or_default();
                 self.respond(id, lsp::CompletionResponse::Array(items));
             }

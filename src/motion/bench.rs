@@ -248,15 +248,23 @@ impl rrt::Validity for QueryValidity<'_> {
 
     fn all_valid(&mut self, states: &[&[f64]]) -> bool {
         let dims = self.full.len();
-        self.states.clear();
-        for q in states {
-            for (k, &v) in self.planned.iter().enumerate() {
-                self.full[v] = q[k];
+        for chunk in states.chunks(rrt::BATCH) {
+            self.states.clear();
+            for q in chunk {
+                for (k, &v) in self.planned.iter().enumerate() {
+                    self.full[v] = q[k];
+                }
+                self.states.extend_from_slice(&self.full);
             }
-            self.states.extend_from_slice(&self.full);
+            let mut full: [&[f64]; rrt::BATCH] = [&[]; rrt::BATCH];
+            for (slot, q) in full.iter_mut().zip(self.states.chunks_exact(dims)) {
+                *slot = q;
+            }
+            if !self.scene.all_valid(&full[..chunk.len()], &Vec::new(), &Vec::new()) {
+                return false;
+            }
         }
-        let full: Vec<&[f64]> = self.states.chunks_exact(dims).collect();
-        self.scene.all_valid(&full, &Vec::new(), &Vec::new())
+        true
     }
 }
 

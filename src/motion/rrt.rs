@@ -183,42 +183,30 @@ pub const BATCH: usize = super::spheres::LANES;
 /// points go to the checker [`BATCH`] at a time in that order.
 pub fn edge_valid(a: &[f64], b: &[f64], resolution: f64, valid: &mut dyn Validity) -> bool {
     let steps = (distance(a, b) / resolution).ceil().max(1.0) as usize;
-    let dims = a.len();
-    let mut batch = vec![0.0; BATCH * dims];
-    let mut filled = 0;
-    let mut check = |s: Option<usize>, batch: &mut Vec<f64>| {
-        if let Some(s) = s {
-            let t = s as f64 / steps as f64;
-            let q = &mut batch[filled * dims..(filled + 1) * dims];
-            for k in 0..dims {
-                q[k] = a[k] + (b[k] - a[k]) * t;
-            }
-            filled += 1;
-        }
-        if filled == BATCH || (s.is_none() && filled > 0) {
-            let states: Vec<&[f64]> = batch[..filled * dims].chunks_exact(dims).collect();
-            filled = 0;
-            return valid.all_valid(&states);
-        }
-        true
-    };
-    if !check(Some(steps), &mut batch) {
-        return false;
-    }
+    let mut order = Vec::with_capacity(steps);
+    order.push(steps);
     // Each point 1..steps has one largest power of two dividing it: the round it is
     // checked in.
     let mut stride = steps.next_power_of_two() / 2;
     while stride >= 1 {
-        let mut s = stride;
-        while s < steps {
-            if !check(Some(s), &mut batch) {
-                return false;
-            }
-            s += 2 * stride;
-        }
+        order.extend((stride..steps).step_by(2 * stride));
         stride /= 2;
     }
-    check(None, &mut batch)
+    let dims = a.len();
+    let mut batch = vec![0.0; BATCH * dims];
+    order.chunks(BATCH).all(|chunk| {
+        for (q, &s) in batch.chunks_exact_mut(dims).zip(chunk) {
+            let t = s as f64 / steps as f64;
+            for k in 0..dims {
+                q[k] = a[k] + (b[k] - a[k]) * t;
+            }
+        }
+        let mut states: [&[f64]; BATCH] = [&[]; BATCH];
+        for (slot, q) in states.iter_mut().zip(batch.chunks_exact(dims)) {
+            *slot = q;
+        }
+        valid.all_valid(&states[..chunk.len()])
+    })
 }
 
 enum Extend {

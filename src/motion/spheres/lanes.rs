@@ -72,12 +72,7 @@ impl LaneFrame {
     /// A point the same in every lane.
     #[inline(always)]
     fn apply_scalar(&self, p: &[f32; 3]) -> [L; 3] {
-        let a = &self.r;
-        [
-            a[0] * p[0] + a[1] * p[1] + a[2] * p[2] + self.t[0],
-            a[3] * p[0] + a[4] * p[1] + a[5] * p[2] + self.t[1],
-            a[6] * p[0] + a[7] * p[1] + a[8] * p[2] + self.t[2],
-        ]
+        self.apply(&p.map(L::splat))
     }
 }
 
@@ -88,7 +83,8 @@ struct LaneJoint {
     translation: [f32; 3],
     ok: [f32; 9],
     ok2: [f32; 9],
-    axis: [f32; 3],
+    /// A prismatic joint's axis in its parent's frame (the origin's rotation applied).
+    slide: [f32; 3],
     prismatic: bool,
     drive: Drive,
 }
@@ -279,7 +275,7 @@ impl LaneArm {
                     translation: vector(&j.origin.translation),
                     ok: matrix(&j.ok),
                     ok2: matrix(&j.ok2),
-                    axis: vector(&j.axis),
+                    slide: vector(&(j.origin.rotation * j.axis)),
                     prismatic: j.prismatic,
                     drive: j.drive,
                 })
@@ -320,13 +316,7 @@ impl LaneArm {
             let value = L::new(*value);
             let local = if j.prismatic {
                 let r = j.rotation.map(L::splat);
-                let t = [0, 1, 2].map(|i| {
-                    L::splat(j.translation[i])
-                        + (L::splat(j.rotation[3 * i] * j.axis[0])
-                            + L::splat(j.rotation[3 * i + 1] * j.axis[1])
-                            + L::splat(j.rotation[3 * i + 2] * j.axis[2]))
-                            * value
-                });
+                let t = [0, 1, 2].map(|i| L::splat(j.translation[i]) + value * j.slide[i]);
                 LaneFrame { r, t }
             } else {
                 let (s, c) = value.sin_cos();
