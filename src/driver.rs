@@ -327,6 +327,14 @@ pub fn analyze(world: &dyn World, checked: &mut Checked) -> Option<Analyzed> {
     Some(Analyzed { geometry, graph })
 }
 
+/// The geometry of the chosen root whatever its diagnostics say (they are dropped): to
+/// draw a build that fails, overlapping or floating parts included. `None` without a root.
+pub fn geometry_of(world: &dyn World, checked: &Checked) -> Option<crate::geometry::Geometry> {
+    let root = checked.model.root?;
+    let mut ignored = Diagnostics::default();
+    Some(crate::geometry::build(&checked.model, root, world, &mut ignored))
+}
+
 /// Adds every view the geometry lacks, with its graph, and says whether it added any: a
 /// plan may build in views that only the second pass of [`plan_with`] sets up (a plan
 /// file read back, say).

@@ -195,6 +195,27 @@ enum Command {
         #[arg(long)]
         assembly: Option<String>,
     },
+    /// Write the build as one self-contained HTML page that opens offline in any browser:
+    /// the cell, the robot moving along its trajectories, the tool opening and closing, every
+    /// part in its shape and colour, with a timeline (play, step, scrub) and a panel for the
+    /// current action. A compile that fails writes the page too, showing where it stops.
+    View {
+        file: PathBuf,
+        /// Show this plan file instead of compiling one.
+        #[arg(long)]
+        plan: Option<PathBuf>,
+        /// Where to write the page, `NAME.html` (default: standard output).
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+        #[arg(long)]
+        assembly: Option<String>,
+        /// Plan no trajectories: the page shows the order without the robot moving.
+        #[arg(long)]
+        no_motion: bool,
+        /// As `asmc compile --relax-steps`.
+        #[arg(long)]
+        relax_steps: bool,
+    },
     /// Translate an LDraw model (.ldr, .mpd) into a formatted .asm file: one assembly per
     /// model file, with its steps, placed in the standard workbench cell.
     Import {
@@ -309,6 +330,10 @@ fn main() -> ExitCode {
         }
         Command::Render { file, plan, output, assembly } => {
             render(&file, plan.as_deref(), output.as_deref(), assembly.as_deref())
+        }
+        Command::View { file, plan, output, assembly, no_motion, relax_steps } => {
+            let args = ViewArgs { plan, assembly, no_motion, relax_steps };
+            view(&file, output.as_deref(), &args)
         }
         Command::Explain { code } => explain(&code),
         Command::Lsp => match asmc::lsp::serve_stdio(world()) {
@@ -633,6 +658,131 @@ fn render(file: &Path, plan: Option<&Path>, output: Option<&Path>, assembly: Opt
     let (Some(analyzed), Some(sequence)) = (compiled.analyzed(), sequence) else { return EXIT_INPUT };
     let text = asmc::emit::svg::render(&checked.model, &analyzed.geometry, sequence);
     write_output(output, &text, &checked.program.sources)
+}
+
+/// What `asmc view` was asked for, beside its file and output.
+struct ViewArgs {
+    plan: Option<PathBuf>,
+    assembly: Option<String>,
+    no_motion: bool,
+    relax_steps: bool,
+}
+
+fn view(file: &Path, output: Option<&Path>, args: &ViewArgs) -> u8 {
+    if let Some(path) = output
+        && !path.extension().is_some_and(|e| e.eq_ignore_ascii_case("html") || e.eq_ignore_ascii_case("htm"))
+    {
+        err_line!(
+            "error: `asmc view` writes an HTML page; give `-o {}.html` (for a drawing, `asmc render -o FILE.svg`)",
+            path.with_extension("").display()
+        );
+        return EXIT_USAGE;
+    }
+    let from_file = match &args.plan {
+        Some(plan) => {
+            let text = match read_source(plan) {
+                Ok(text) => text,
+                Err(error) => {
+                    io_error(plan, &error, MessageFormat::Human);
+                    return EXIT_USAGE;
+                }
+            };
+            match serde_json::from_str::<plan_doc::PlanDoc>(&text) {
+                Ok(doc) => Some(doc),
+                Err(error) => {
+                    err_line!("error[{}]: {} is not an asmc plan: {error}", Code::Io.as_str(), plan.display());
+                    return EXIT_USAGE;
+                }
+            }
+        }
+        None => None,
+    };
+    let until = if from_file.is_some() {
+        Until::Graph
+    } else if args.no_motion {
+        Until::Plan
+    } else {
+        Until::Motion
+    };
+    let options = driver::CompileOptions {
+        assembly: args.assembly.clone(),
+        relax_steps: args.relax_steps,
+        until,
+        ..Default::default()
+    };
+    let mut compiled = match compile_file(file, &options, MessageFormat::Human, &|_| {}) {
+        Ok(compiled) => compiled,
+        Err(code) => return code,
+    };
+    if from_file.is_some() {
+        compiled.turn_every_way(world());
+    }
+    // A build that failed to sequence, or whose geometry has errors, still has parts to show.
+    let drawn = match compiled.analyzed() {
+        Some(_) => None,
+        None => driver::geometry_of(world(), &compiled.checked),
+    };
+    let checked = &compiled.checked;
+    let mut extra = Vec::new();
+    let read_back = from_file.as_ref().and_then(|doc| match plan_doc::sequence_from_doc(&checked.model, doc) {
+        Ok(sequence) => Some(sequence),
+        Err(errors) => {
+            extra = errors;
+            None
+        }
+    });
+    report(checked, &extra, MessageFormat::Human);
+    let Some(geometry) = compiled.analyzed().map(|a| &a.geometry).or(drawn.as_ref()) else {
+        err_line!("error: nothing to show: {} has errors before its geometry", file.display());
+        return EXIT_INPUT;
+    };
+    let sequence = read_back.as_ref().or(compiled.planned.as_ref().map(|p| &p.sequence));
+    let made_doc = match (&from_file, &compiled.planned) {
+        (None, Some(planned)) => {
+            let mut doc = plan_doc::plan_doc(
+                &checked.model,
+                &planned.analyzed.geometry,
+                &planned.sequence,
+                &checked.program.sources,
+                &file.display().to_string(),
+            );
+            if let Some(motions) = &compiled.motions {
+                plan_doc::add_motions(&mut doc, motions);
+            }
+            Some(doc)
+        }
+        _ => None,
+    };
+    let robot = view_robot(&checked.model);
+    let diagnostics: Vec<Diagnostic> = checked.diagnostics.iter().chain(&extra).cloned().collect();
+    let input = asmc::emit::view::ViewInput {
+        model: &checked.model,
+        geometry,
+        sequence: if extra.is_empty() { sequence } else { None },
+        doc: from_file.as_ref().or(made_doc.as_ref()),
+        robot: robot.as_ref(),
+        sources: &checked.program.sources,
+        diagnostics: &diagnostics,
+        library: world().ldraw_library(),
+        source: file.display().to_string(),
+    };
+    let page = asmc::emit::view::page(&input);
+    let code = write_output(output, &page, &checked.program.sources);
+    if code != 0 {
+        return code;
+    }
+    if let Some(path) = output {
+        err_line!("wrote {} ({:.1} MB)", path.display(), page.len() as f64 / 1e6);
+    }
+    if checked.has_errors() || !extra.is_empty() { EXIT_INPUT } else { 0 }
+}
+
+/// The root cell's robot, to draw; a robot that does not load is drawn as nothing (its
+/// diagnostics come from the compile).
+fn view_robot(model: &asmc::model::Model) -> Option<asmc::robot::Robot> {
+    let (cell, _) = model.root.and_then(|r| model.assembly(r).placement)?;
+    let declared = model.robot(model.cell(cell).robot);
+    asmc::robot::Robot::from_urdf(world(), &declared.urdf, &declared.description, &declared.flange, declared.span).ok()
 }
 
 fn cell_grasp_names(model: &asmc::model::Model) -> Vec<String> {

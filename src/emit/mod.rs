@@ -5,3 +5,4 @@ pub mod graph_doc;
 pub mod model_json;
 pub mod plan_doc;
 pub mod svg;
+pub mod view;

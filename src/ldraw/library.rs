@@ -119,6 +119,8 @@ pub struct Library {
     connectors: super::connectors::Cache,
     /// Each part's body as boxes ([`Library::solid`]).
     solids: HashMap<String, Option<Rc<[Extent]>>>,
+    /// Each file's faces as drawn ([`Library::drawn_faces`]).
+    drawn: HashMap<String, Option<Rc<[Triangle]>>>,
 }
 
 impl Library {
@@ -134,6 +136,7 @@ impl Library {
             shadow: None,
             connectors: Default::default(),
             solids: HashMap::new(),
+            drawn: HashMap::new(),
         }
     }
 
@@ -312,6 +315,46 @@ impl Library {
         let shape = Rc::new(shape);
         self.shapes.insert(key.to_string(), Some(shape.clone()));
         Some(shape)
+    }
+
+    /// Every face of file `key` and of the files it uses, top studs included, in its LDraw
+    /// frame (LDU): what a viewer draws. Quads are split in two; a file that is missing,
+    /// nests too deep or uses itself contributes nothing. `None` if `key` itself is missing.
+    pub fn drawn_faces(&mut self, key: &str) -> Option<Rc<[Triangle]>> {
+        let mut in_progress = Vec::new();
+        self.draw(key, &mut in_progress)
+    }
+
+    fn draw(&mut self, key: &str, in_progress: &mut Vec<String>) -> Option<Rc<[Triangle]>> {
+        if let Some(known) = self.drawn.get(key) {
+            return known.clone();
+        }
+        if in_progress.iter().any(|k| k == key) || in_progress.len() >= MAX_DEPTH {
+            return None;
+        }
+        let file = self.load(key)?;
+        in_progress.push(key.to_string());
+        let mut faces: Vec<Triangle> = Vec::new();
+        for line in &file.lines {
+            match line {
+                Line::Points(points) if points.len() >= 3 => {
+                    faces.push([points[0], points[1], points[2]]);
+                    if let Some(&fourth) = points.get(3) {
+                        faces.push([points[0], points[2], fourth]);
+                    }
+                }
+                Line::Ref(r) => {
+                    if let Some(child) = self.draw(&r.key, in_progress) {
+                        faces.extend(child.iter().map(|t| t.map(|p| r.matrix * p + r.offset)));
+                    }
+                }
+                Line::Points(_) | Line::Step => {}
+            }
+        }
+        in_progress.pop();
+        let faces: Rc<[Triangle]> = Rc::from(faces);
+        self.drawn.insert(key.to_string(), Some(faces.clone()));
+        Some(faces)
     }
 
     /// The body of part `key` as a few boxes in its LDraw frame (see `solid.rs`): closer
