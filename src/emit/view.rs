@@ -551,8 +551,9 @@ impl<'a> Builder<'a> {
     }
 
     fn ldraw_line(&self, span: crate::source::Span) -> Option<LdrawLine> {
+        // The model's spans of LDraw instances point at their type-1 lines already.
         let original = self.input.sources.original(span);
-        if original == span {
+        if !crate::ldraw::is_ldraw_path(&self.input.sources.get(original.file).path) {
             return None;
         }
         LdrawLine::parse(self.input.sources.text(original))
@@ -649,15 +650,22 @@ impl<'a> Builder<'a> {
                     ("subassembly", model.assembly(s).name.clone())
                 }
             };
-            let option = &geo.parts[action.instance].grasps[action.option];
+            // A plan read from a file names its grasps, not the options they are.
+            let grasps = &geo.parts[action.instance].grasps;
+            let option = grasps.get(action.option).or_else(|| grasps.iter().find(|o| o.grasp == action.grasp));
             let tool_id = model.grasp(action.grasp).tool;
             let tool = model.tool(tool_id);
-            let closed_width = match option.contacts.as_slice() {
-                [a, b] => (a - b).norm().min(option.opening),
-                _ => option.opening,
+            let (open, closed) = match option {
+                Some(option) => {
+                    // The fingers close from the opening they were planned at onto the part.
+                    let closed_width = match option.contacts.as_slice() {
+                        [a, b] => (a - b).norm().min(option.opening),
+                        _ => option.opening,
+                    };
+                    (Some(self.tool_state(tool, option.opening)), Some(self.tool_state(tool, closed_width)))
+                }
+                None => (None, None),
             };
-            let open = self.tool_state(tool, option.opening);
-            let closed = self.tool_state(tool, closed_width);
             if action.fallback {
                 self.doc.counts.fallbacks += 1;
             }
@@ -675,9 +683,9 @@ impl<'a> Builder<'a> {
                 line,
                 orientation: action.orientation.name(),
                 frame,
-                tool: Some(tool_id.0 as usize),
-                open: Some(open),
-                closed: Some(closed),
+                tool: open.map(|_| tool_id.0 as usize),
+                open,
+                closed,
                 trajectory: None,
             });
         }
@@ -1020,4 +1028,138 @@ fn base64(bytes: &[u8]) -> String {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn base64_is_the_standard_one() {
+        let cases =
+            [("", ""), ("f", "Zg=="), ("fo", "Zm8="), ("foo", "Zm9v"), ("foob", "Zm9vYg=="), ("fooba", "Zm9vYmE=")];
+        for (text, expected) in cases {
+            assert_eq!(base64(text.as_bytes()), expected, "{text}");
+        }
+        assert_eq!(base64(&[0xff, 0xfe, 0xfd]), "//79");
+    }
+
+    fn unpack(doc: &MeshDoc) -> (Vec<[f64; 3]>, Vec<u32>) {
+        let decode = |text: &str| -> Vec<u8> {
+            const ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+            let values: Vec<u32> = text
+                .bytes()
+                .filter(|&b| b != b'=')
+                .map(|b| ALPHABET.iter().position(|&a| a == b).expect("base64") as u32)
+                .collect();
+            let mut out = Vec::new();
+            for chunk in values.chunks(4) {
+                let n = chunk.iter().enumerate().fold(0, |n, (k, v)| n | (v << (18 - 6 * k)));
+                out.extend([(n >> 16) as u8, (n >> 8) as u8, n as u8].into_iter().take(chunk.len() - 1));
+            }
+            out
+        };
+        let q: Vec<u16> = decode(&doc.positions).chunks(2).map(|c| u16::from_le_bytes([c[0], c[1]])).collect();
+        let points =
+            q.chunks(3).map(|c| [0, 1, 2].map(|i| doc.min[i] + f64::from(c[i]) / 65535.0 * doc.size[i])).collect();
+        let bytes = decode(&doc.indices);
+        let indices = if doc.wide {
+            bytes.chunks(4).map(|c| u32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect()
+        } else {
+            bytes.chunks(2).map(|c| u32::from(u16::from_le_bytes([c[0], c[1]]))).collect()
+        };
+        (points, indices)
+    }
+
+    #[test]
+    fn a_packed_mesh_shares_vertices_and_keeps_them_within_its_quantum() {
+        let cube = shape_triangles(&SharedShape::cuboid(0.5, 0.25, 2.0));
+        let doc = pack(&cube);
+        let (points, indices) = unpack(&doc);
+        assert_eq!(points.len(), 8, "a cube has eight corners");
+        assert_eq!(indices.len(), cube.len() * 3);
+        for (triangle, corners) in cube.iter().zip(indices.chunks(3)) {
+            for (p, &i) in triangle.iter().zip(corners) {
+                let q = points[i as usize];
+                for axis in 0..3 {
+                    assert!((p[axis] - q[axis]).abs() <= doc.size[axis] / 65535.0, "{p:?} came back as {q:?}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_mesh_of_over_65535_vertices_has_wide_indices() {
+        let triangles: Vec<[Point3<f64>; 3]> = (0..30_000)
+            .map(|k| {
+                let x = f64::from(k);
+                [Point3::new(x, 0.0, 0.0), Point3::new(x, 1.0, 0.0), Point3::new(x, 0.0, 1.0)]
+            })
+            .collect();
+        let doc = pack(&triangles);
+        assert!(doc.wide);
+        let (points, indices) = unpack(&doc);
+        assert_eq!(points.len(), 90_000);
+        assert_eq!(indices.iter().max(), Some(&89_999));
+    }
+
+    #[test]
+    fn nothing_inserted_ends_its_script_or_is_filled_in_again() {
+        let mut doc = view_doc_for_test();
+        doc.title = "</script><b>{{data}}</b>".to_string();
+        doc.source = "</script><!-- {{three}}".to_string();
+        let page = html(&doc);
+        let data_start = page.find(r#"<script id="asmc-data" type="application/json">"#).unwrap();
+        let data = &page[data_start..];
+        let data = &data[..data.find("</script>").unwrap()];
+        assert!(data.contains(r#"<\/script><b>{{data}}<\/b>"#), "{data}");
+        assert!(data.contains(r#"<\/script><\!-- {{three}}"#), "{data}");
+        assert!(page.contains("<title>&lt;/script&gt;&lt;b&gt;{{data}}&lt;/b&gt; · asmc</title>"));
+        assert_eq!(page.matches("<script").count(), page.matches("</script>").count());
+    }
+
+    fn view_doc_for_test() -> ViewDoc {
+        ViewDoc {
+            format: "asmc-view",
+            version: 1,
+            title: String::new(),
+            source: String::new(),
+            meshes: Vec::new(),
+            cell: Vec::new(),
+            feeder: [0.0; 16],
+            turnover: None,
+            robot: None,
+            tools: Vec::new(),
+            assemblies: Vec::new(),
+            actions: Vec::new(),
+            tool_states: Vec::new(),
+            counts: Counts::default(),
+            diagnostics: Vec::new(),
+            failure: None,
+        }
+    }
+
+    #[test]
+    fn an_ldraw_line_gives_its_colour_matrix_and_file() {
+        let line = LdrawLine::parse("1 71 10 -24 40 0 0 1 0 1 0 -1 0 0 Parts\\3023.DAT").expect("a type-1 line");
+        assert_eq!(line.colour, "71");
+        assert_eq!(line.key, "parts/3023.dat");
+        assert_eq!(line.matrix, Matrix3::new(0.0, 0.0, 1.0, 0.0, 1.0, 0.0, -1.0, 0.0, 0.0));
+        let spaced = LdrawLine::parse("1 16 0 0 0 1 0 0 0 1 0 0 0 1 10174 - subModel-1.ldr").expect("a submodel");
+        assert_eq!(spaced.key, "10174 - submodel-1.ldr");
+        for bad in ["", "2 24 0 0 0 1 1 1", "1 71 0 0 0 1 0 0 0 1 0 0 0 1", "1 71 0 0 0 1 0 0 0 1 0 0 NaN 1 a.dat"] {
+            assert!(LdrawLine::parse(bad).is_none(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn colours_come_from_ldconfig_and_direct_colours_from_their_code() {
+        let table = ldraw_colours(
+            "0 !COLOUR Black CODE 0 VALUE #1B2A34 EDGE #808080\n0 !COLOUR Trans_Clear CODE 47 VALUE #FCFCFC EDGE #C3C3C3 ALPHA 128\n0 // comment",
+        );
+        assert_eq!(table.get("0").map(String::as_str), Some("#1b2a34"));
+        assert_eq!(table.get("47").map(String::as_str), Some("#fcfcfc"));
+        assert_eq!(table.len(), 2);
+        assert_ne!(declared_colour("std::lego::brick_2x4"), declared_colour("std::lego::plate_6x6"));
+    }
 }

@@ -384,11 +384,11 @@
   const bounds = new T.Box3();
   groups.forEach(function (g) { bounds.expandByObject(g); });
   if (bounds.isEmpty()) bounds.setFromObject(scene);
+  // The assembly and the feeder fill the view; the robot is around them.
   const focus = new T.Box3().copy(bounds);
   focus.expandByPoint(new T.Vector3().setFromMatrixPosition(feeder.matrix));
-  for (const g of linkGroups) focus.expandByPoint(new T.Vector3().setFromMatrixPosition(g.matrixWorld));
-  const target = bounds.getCenter(new T.Vector3());
-  const radius = Math.max(0.05, focus.getSize(new T.Vector3()).length() * 0.55);
+  const target = focus.getCenter(new T.Vector3());
+  const radius = Math.max(0.08, focus.getSize(new T.Vector3()).length() * 0.6);
   const orbit = { azimuth: -Math.PI / 3, elevation: 0.55, distance: radius / Math.sin(Math.PI * 20 / 180) };
   function placeCamera() {
     const c = Math.cos(orbit.elevation);
@@ -512,7 +512,12 @@
   window.addEventListener('resize', resize);
   placeCamera();
   resize();
-  if (options.has('action')) toAction(Number(options.get('action')));
+  // `#action=K`: the end of action K (from 0, as the plan numbers them); `&at=F`: the
+  // fraction F of its way through instead.
+  if (options.has('action') && options.has('at')) {
+    const k = Math.min(data.actions.length - 1, Math.max(0, Number(options.get('action'))));
+    seek(starts[k] + durations[k] * Math.min(0.999, Math.max(0, Number(options.get('at')))));
+  } else if (options.has('action')) toAction(Number(options.get('action')));
   else seek(total);
   if (measuring) { seek(0); setPlaying(true); }
   report({});
