@@ -3,6 +3,7 @@
 'use strict';
 (function () {
   const T = window.THREE;
+  const scriptStarted = performance.now();
   const data = JSON.parse(document.getElementById('asmc-data').textContent);
   const statusElement = document.getElementById('asmc-status');
   const options = new URLSearchParams(location.hash.replace(/^#/, ''));
@@ -33,15 +34,15 @@
   function material(colour, opacity) {
     const key = colour + '/' + (opacity || 1);
     if (!materials.has(key)) {
-      const m = new T.MeshStandardMaterial({ color: new T.Color(colour), flatShading: true, side: T.DoubleSide, roughness: 0.6, metalness: 0.0 });
+      const m = new T.MeshLambertMaterial({ color: new T.Color(colour), flatShading: true, side: T.DoubleSide });
       if (opacity && opacity < 1) { m.transparent = true; m.opacity = opacity; m.depthWrite = false; }
       materials.set(key, m);
     }
     return materials.get(key);
   }
-  const highlight = new T.MeshStandardMaterial({ color: 0xffd23f, emissive: 0x6b4f00, flatShading: true, side: T.DoubleSide, roughness: 0.5 });
-  const blockedMaterial = new T.MeshStandardMaterial({ color: 0xe53935, emissive: 0x400000, flatShading: true, side: T.DoubleSide, transparent: true, opacity: 0.75 });
-  const ghostMaterial = new T.MeshStandardMaterial({ color: 0x9aa3ad, flatShading: true, side: T.DoubleSide, transparent: true, opacity: 0.18, depthWrite: false });
+  const highlight = new T.MeshLambertMaterial({ color: 0xffd23f, emissive: 0x6b4f00, flatShading: true, side: T.DoubleSide });
+  const blockedMaterial = new T.MeshLambertMaterial({ color: 0xe53935, emissive: 0x400000, flatShading: true, side: T.DoubleSide, transparent: true, opacity: 0.75 });
+  const ghostMaterial = new T.MeshLambertMaterial({ color: 0x9aa3ad, flatShading: true, side: T.DoubleSide, transparent: true, opacity: 0.18, depthWrite: false });
 
   function fixed(object, array) {
     object.matrixAutoUpdate = false;
@@ -372,6 +373,7 @@
     box.appendChild(list);
   }
 
+  const sceneBuilt = performance.now();
   // ---- The view: a camera orbiting the assembly.
   const container = document.getElementById('view');
   const renderer = new T.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
@@ -384,11 +386,9 @@
   const bounds = new T.Box3();
   groups.forEach(function (g) { bounds.expandByObject(g); });
   if (bounds.isEmpty()) bounds.setFromObject(scene);
-  // The assembly and the feeder fill the view; the robot is around them.
-  const focus = new T.Box3().copy(bounds);
-  focus.expandByPoint(new T.Vector3().setFromMatrixPosition(feeder.matrix));
-  const target = focus.getCenter(new T.Vector3());
-  const radius = Math.max(0.08, focus.getSize(new T.Vector3()).length() * 0.6);
+  // The finished assembly fills the view: a brick is a brick, not a speck on the table.
+  const target = bounds.getCenter(new T.Vector3());
+  const radius = Math.max(0.06, bounds.getSize(new T.Vector3()).length() * 0.9);
   const orbit = { azimuth: -Math.PI / 3, elevation: 0.55, distance: radius / Math.sin(Math.PI * 20 / 180) };
   function placeCamera() {
     const c = Math.cos(orbit.elevation);
@@ -495,7 +495,9 @@
     if (firstFrame) {
       firstFrame = false;
       renderer.getContext().finish();
-      report({ ready: true, first_frame_ms: Math.round(performance.now()) });
+      // Milliseconds since the page began to load: three.js and the data read, the scene
+      // built, the first frame drawn.
+      report({ ready: true, script_ms: Math.round(scriptStarted), scene_ms: Math.round(sceneBuilt), first_frame_ms: Math.round(performance.now()) });
     }
     if (measuring) {
       renderer.getContext().finish();
@@ -520,5 +522,7 @@
   } else if (options.has('action')) toAction(Number(options.get('action')));
   else seek(total);
   if (measuring) { seek(0); setPlaying(true); }
+  // The first frame now, not at the next animation frame: the page is ready when it opens.
+  frame(performance.now());
   report({});
 })();
