@@ -107,6 +107,8 @@ pub struct Compiled {
     analyzed: Option<Analyzed>,
     /// The verified build order, if sequencing got that far and succeeded.
     pub planned: Option<Planned>,
+    /// How far the build got, where sequencing stopped at a step that no order builds.
+    pub stopped: Option<Stopped>,
     /// The verified trajectories, if motion was asked for and succeeded.
     pub motions: Option<crate::motion::Motions>,
     /// When each stage ended.
@@ -128,7 +130,8 @@ impl Compiled {
 
     /// The geometry and graph, if the compile got that far without errors in them.
     pub fn analyzed(&self) -> Option<&Analyzed> {
-        self.analyzed.as_ref().or(self.planned.as_ref().map(|p| &p.analyzed)).filter(|_| !self.cancelled)
+        let later = self.planned.as_ref().map(|p| &p.analyzed).or(self.stopped.as_ref().map(|s| &s.analyzed));
+        self.analyzed.as_ref().or(later).filter(|_| !self.cancelled)
     }
 
     /// The plan to write: there is one, motions too if they were asked for, and no error.
@@ -156,8 +159,16 @@ pub fn compile(
     let mut timings = Timings { check: started.elapsed().as_secs_f64(), ..Timings::default() };
     let cancel = &options.cancel;
     let motion_asked = options.until == Until::Motion;
-    let mut out =
-        Compiled { checked, analyzed: None, planned: None, motions: None, timings, cancelled: false, motion_asked };
+    let mut out = Compiled {
+        checked,
+        analyzed: None,
+        planned: None,
+        stopped: None,
+        motions: None,
+        timings,
+        cancelled: false,
+        motion_asked,
+    };
     if out.checked.has_errors() || cancel.is_cancelled() || options.until == Until::Check {
         out.cancelled = cancel.is_cancelled();
         return out;
@@ -186,7 +197,10 @@ pub fn compile(
     timings.robot = started.elapsed().as_secs_f64();
     let how = Sequencing { sequencer, relax_steps: options.relax_steps, arm: arm.as_ref(), cancel: cancel.clone() };
     if !cancel.is_cancelled() {
-        out.planned = plan_with(world, &mut out.checked, &how);
+        match sequence_and_verify(world, &mut out.checked, &how) {
+            Ok(planned) => out.planned = Some(planned),
+            Err(stopped) => out.stopped = stopped.map(|s| *s),
+        }
     }
     timings.sequence = started.elapsed().as_secs_f64();
     if let (Some(arm), Some(planned)) = (&arm, &out.planned)
@@ -199,6 +213,7 @@ pub fn compile(
     if cancel.is_cancelled() {
         out.cancelled = true;
         out.planned = None;
+        out.stopped = None;
         out.motions = None;
     }
     timings.total = started.elapsed().as_secs_f64();
@@ -354,6 +369,17 @@ pub struct Planned {
     pub sequence: crate::sequence::Sequence,
 }
 
+/// A build that sequencing could not finish (E0801, E0805): `sequence` holds the actions of
+/// the steps built before each step that no order builds, and those steps in
+/// `sequence.infeasible`. It is not verified: it says how far the build gets, for a
+/// drawing.
+pub struct Stopped {
+    /// The geometry and graph the sequencer ran on.
+    pub analyzed: Analyzed,
+    /// Each assembly's actions up to the step that stops it, and the steps that do.
+    pub sequence: crate::sequence::Sequence,
+}
+
 /// How to sequence, over the file's `plan` block.
 #[derive(Clone, Default)]
 pub struct Sequencing<'a> {
@@ -381,11 +407,21 @@ pub fn plan_for_arm(world: &dyn World, checked: &mut Checked, arm: &crate::motio
 
 /// [`plan`] as `how` says.
 pub fn plan_with(world: &dyn World, checked: &mut Checked, how: &Sequencing) -> Option<Planned> {
+    sequence_and_verify(world, checked, how).ok()
+}
+
+/// [`plan_with`], and where it plans nothing because some step cannot be built, how far
+/// the build got.
+fn sequence_and_verify(
+    world: &dyn World,
+    checked: &mut Checked,
+    how: &Sequencing,
+) -> Result<Planned, Option<Box<Stopped>>> {
     let relax = how.relax_steps || checked.model.plan.relax_steps;
     let cancel = &how.cancel;
-    let mut analyzed = analyze(world, checked)?;
+    let mut analyzed = analyze(world, checked).ok_or(None)?;
     if cancel.is_cancelled() {
-        return None;
+        return Err(None);
     }
     let reach_of = |geometry: &crate::geometry::Geometry| match how.arm {
         Some(arm) => crate::motion::reach(arm, &checked.model, geometry),
@@ -395,7 +431,7 @@ pub fn plan_with(world: &dyn World, checked: &mut Checked, how: &Sequencing) -> 
     let warnings = crate::geometry::never_usable(&checked.model, &analyzed.geometry, Some(&reach));
     checked.diagnostics.extend(warnings);
     if checked.has_errors() {
-        return None;
+        return Err(None);
     }
     let model = &checked.model;
     let which = how.sequencer.clone().unwrap_or_else(|| model.plan.sequencer.clone());
@@ -419,7 +455,7 @@ pub fn plan_with(world: &dyn World, checked: &mut Checked, how: &Sequencing) -> 
         sequence = sequence_on(&analyzed, &reach);
     }
     if cancel.is_cancelled() {
-        return None;
+        return Err(None);
     }
     if !sequence.infeasible.is_empty() && !relax {
         // Would crossing step boundaries help? Say so (with the crossings) only if it does.
@@ -479,7 +515,13 @@ pub fn plan_with(world: &dyn World, checked: &mut Checked, how: &Sequencing) -> 
     }
     let failed = !diagnostics.is_empty();
     checked.diagnostics.extend(diagnostics);
-    if failed { None } else { Some(Planned { analyzed, sequence }) }
+    if !failed {
+        Ok(Planned { analyzed, sequence })
+    } else if !sequence.infeasible.is_empty() {
+        Err(Some(Box::new(Stopped { analyzed, sequence })))
+    } else {
+        Err(None)
+    }
 }
 
 /// Motion for every action of a verified plan, itself verified: `None` (with the

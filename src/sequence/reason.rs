@@ -179,6 +179,13 @@ fn listed(names: &[String]) -> String {
 }
 
 impl Infeasible {
+    /// Each part of the set with what stands in its way, in the words of the diagnostic's
+    /// labels: for a drawing of the step, which has no source lines to point at.
+    pub fn reasons(&self, model: &Model) -> Vec<(usize, String)> {
+        let assembly = model.assembly(self.assembly);
+        self.parts.iter().map(|(i, reasons)| (*i, describe_all(*i, reasons, model, assembly))).collect()
+    }
+
     /// E0801 (proved), E0805 (budget) or, for greedy, E0801 saying greedy is stuck: the
     /// first part is the primary label, the others of the set and the parts of other steps
     /// that block them are secondary labels.
