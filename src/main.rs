@@ -184,12 +184,32 @@ enum Command {
         #[arg(long, value_enum, default_value = "human")]
         message_format: MessageFormat,
     },
-    /// Draw the build as SVG, one top-down panel per action.
+    /// Draw the build as SVG: a panel per action of the plan, numbered as its actions.
+    ///
+    /// Each panel shows the assembly as it sits on its fixture for that action (turned
+    /// over after a turnover), in its own frame: from above (top: x to the right, y up)
+    /// and, below that, from the front (front: x to the right, z up, heights in mm at the
+    /// left), the two views sharing x. Every build panel is drawn to one scale, given by
+    /// the bar at its foot, and parts are drawn as their bounding boxes: the parts placed
+    /// before the action grey, the part it places blue (red where its grasp is a
+    /// fallback), the grasp's contacts on it as a line between the fingers or the point a
+    /// press pushes on, the cell's table and fixtures near the assembly tan. A turnover
+    /// has a panel of its own. The titles name the assembly (a subassembly with where it
+    /// goes: `turret for west`), the step, the part, its type and the grasp. A panel
+    /// before them shows the cell from above at its own scale: the table, fixtures, robot,
+    /// feeder, turnover station, the assembly and where subassemblies are built.
+    ///
+    /// Where a step cannot be built (E0801, E0805), the drawing goes as far as the build
+    /// does: the steps before it, then a panel of that step with the parts that cannot go
+    /// in dashed red, those still to place dotted, and what stops each. The diagnostics
+    /// are printed and the exit code is 1, but the drawing is written.
     Render {
         file: PathBuf,
         /// Draw this plan file instead of compiling one.
         #[arg(long)]
         plan: Option<PathBuf>,
+        /// Where to write the SVG (default: standard output). SVG is the only format;
+        /// for a PNG, convert it (`rsvg-convert -o build.png build.svg`).
         #[arg(short, long)]
         output: Option<PathBuf>,
         #[arg(long)]
@@ -620,7 +640,22 @@ fn compile_model(file: &Path, output: Option<&Path>, options: &CompileOptions, f
     write_output(output, &to_json(&doc), &checked.program.sources)
 }
 
+/// The formats `asmc render` writes, by the extension of `-o`.
+const RENDER_FORMATS: &[&str] = &["svg"];
+
 fn render(file: &Path, plan: Option<&Path>, output: Option<&Path>, assembly: Option<&str>) -> u8 {
+    // A path without an extension (`/dev/stdout`, a pipe) takes the SVG as it is.
+    if let Some(extension) = output.and_then(Path::extension) {
+        let extension = extension.to_string_lossy();
+        if !RENDER_FORMATS.contains(&extension.to_ascii_lowercase().as_str()) {
+            err_line!(
+                "error: `asmc render` cannot write `.{extension}`: the formats it writes are {}; give `-o FILE.svg`",
+                RENDER_FORMATS.iter().map(|f| format!("`.{f}`")).collect::<Vec<_>>().join(", ")
+            );
+            err_line!("  help: for a PNG, convert the SVG: `rsvg-convert -o build.png build.svg`");
+            return EXIT_USAGE;
+        }
+    }
     let doc: Option<plan_doc::PlanDoc> = match plan {
         None => None,
         Some(path) => match read_source(path)
@@ -655,9 +690,22 @@ fn render(file: &Path, plan: Option<&Path>, output: Option<&Path>, assembly: Opt
     };
     report(checked, &[], MessageFormat::Human);
     let sequence = from_doc.as_ref().or(compiled.plan().map(|planned| &planned.sequence));
-    let (Some(analyzed), Some(sequence)) = (compiled.analyzed(), sequence) else { return EXIT_INPUT };
-    let text = asmc::emit::svg::render(&checked.model, &analyzed.geometry, sequence);
-    write_output(output, &text, &checked.program.sources)
+    if let (Some(analyzed), Some(sequence)) = (compiled.analyzed(), sequence) {
+        let text = asmc::emit::svg::render(&checked.model, &analyzed.geometry, sequence);
+        return write_output(output, &text, &checked.program.sources);
+    }
+    // A step no order builds: the drawing shows how far the build gets, and the run
+    // still fails.
+    let Some(stopped) = compiled.stopped.as_ref().filter(|_| doc.is_none()) else { return EXIT_INPUT };
+    let text = asmc::emit::svg::render(&checked.model, &stopped.analyzed.geometry, &stopped.sequence);
+    match write_output(output, &text, &checked.program.sources) {
+        0 => {
+            let to = output.map(|p| format!(" in {}", p.display())).unwrap_or_default();
+            err_line!("render: the drawing{to} shows the build up to the step that cannot be built");
+            EXIT_INPUT
+        }
+        code => code,
+    }
 }
 
 /// What `asmc view` was asked for, beside its file and output.

@@ -293,8 +293,8 @@ fn render_draws_one_panel_per_action_and_marks_fallbacks() {
     let doc: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&plan).expect("plan")).expect("JSON");
     let actions = doc["actions"].as_array().expect("actions");
     let fallbacks = actions.iter().filter(|a| a["fallback"] == true).count();
-    assert_eq!(text.matches("<g>").count(), actions.len());
-    assert_eq!(text.matches(">fallback</text>").count(), fallbacks);
+    assert_eq!(text.matches(r#"<g class="panel""#).count(), actions.len());
+    assert_eq!(text.matches(" (fallback)</text>").count(), fallbacks);
     // Drawing a plan file gives the same picture as drawing the compiled plan.
     let from_file = dir.path().join("from_file.svg");
     let out = asmc(&[
@@ -307,6 +307,77 @@ fn render_draws_one_panel_per_action_and_marks_fallbacks() {
     ]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     assert_eq!(std::fs::read_to_string(&from_file).expect("svg"), text);
+}
+
+#[test]
+fn render_draws_every_example_one_panel_per_action_of_its_plan() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    for file in examples() {
+        let path = file.to_str().expect("utf-8 path");
+        let name = file.file_stem().and_then(|s| s.to_str()).expect("a name");
+        let svg = dir.path().join(format!("{name}.svg"));
+        let out = asmc(&["render", path, "-o", svg.to_str().expect("utf-8")]);
+        assert_eq!(out.status.code(), Some(0), "{name}: {}", stderr(&out));
+        let text = std::fs::read_to_string(&svg).expect("svg");
+        assert!(roxmltree::Document::parse(&text).is_ok(), "{name}: well-formed XML");
+        let plan = dir.path().join(format!("{name}.json"));
+        let made = asmc(&["compile", "--no-motion", path, "-o", plan.to_str().expect("utf-8")]);
+        assert_eq!(made.status.code(), Some(0), "{name}: {}", stderr(&made));
+        let doc: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&plan).expect("plan")).expect("JSON");
+        let actions = doc["actions"].as_array().expect("actions");
+        assert_eq!(text.matches(r#"<g class="panel""#).count(), actions.len(), "{name}");
+        let turnovers = actions.iter().filter(|a| a["kind"] == "turn_over").count();
+        assert_eq!(text.matches(" · turn over</text>").count(), turnovers, "{name}");
+        // One scale bar, drawn in every panel.
+        assert_eq!(text.matches(r#"<g id="bar">"#).count(), 1, "{name}");
+        assert_eq!(text.matches(r##"<use href="#bar""##).count(), actions.len(), "{name}");
+        assert!(text.contains(r#"<g class="cell""#) && text.contains(">feeder</text>"), "{name}: the cell");
+    }
+}
+
+#[test]
+fn render_writes_svg_only_and_says_so() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let png = dir.path().join("tower.png");
+    let out = asmc(&["render", "examples/tower.asm", "-o", png.to_str().expect("utf-8")]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    let text = stderr(&out);
+    assert!(text.contains("cannot write `.png`") && text.contains("`.svg`"), "{text}");
+    assert!(text.contains("rsvg-convert"), "how to get a PNG: {text}");
+    assert!(!png.exists(), "nothing written");
+    // The extension is the format, in any case.
+    let svg = dir.path().join("tower.SVG");
+    let out = asmc(&["render", "examples/tower.asm", "-o", svg.to_str().expect("utf-8")]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(std::fs::read_to_string(&svg).expect("svg").starts_with("<svg "));
+}
+
+#[test]
+fn render_draws_a_build_that_stops_up_to_the_step_and_fails() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let svg = dir.path().join("boxed.svg");
+    let input = "tests/ui/infeasible_boxed_in.asm";
+    let out = asmc(&["render", input, "-o", svg.to_str().expect("utf-8")]);
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    let errors = stderr(&out);
+    assert!(errors.contains("E0801"), "the diagnostics are printed: {errors}");
+    assert!(errors.contains("up to the step that cannot be built"), "{errors}");
+    let text = std::fs::read_to_string(&svg).expect("the drawing is written");
+    assert!(roxmltree::Document::parse(&text).is_ok());
+    // The plate of step 1 is placed; `mid`, `west` and `south` (instances 1, 2, 5) cannot
+    // go in, each dashed in the top view of the step's panel and named in its note.
+    assert_eq!(text.matches(r#"<g class="panel""#).count(), 2);
+    assert!(text.contains(">place plate: plate_6x6 · pinch_x</text>"), "{text}");
+    for (i, name) in [(1, "mid"), (2, "west"), (5, "south")] {
+        assert!(text.contains(&format!(r##"<use href="#t0-{i}" class="b"/>"##)), "{name}: {text}");
+        assert!(text.contains(&format!(". `{name}`: ")), "{name}'s reasons: {text}");
+    }
+    for i in [0, 3, 4] {
+        assert!(!text.contains(&format!(r##"<use href="#t0-{i}" class="b"/>"##)), "instance {i}");
+    }
+    assert!(text.contains(">cannot be built (E0801)</text>"));
+    assert!(text.contains("the build stops at step 2 &quot;ring&quot; of boxed, after 1 placement"), "{text}");
 }
 
 #[test]
