@@ -201,8 +201,8 @@ enum Command {
     ///
     /// Where a step cannot be built (E0801, E0805), the drawing goes as far as the build
     /// does: the steps before it, then a panel of that step with the parts that cannot go
-    /// in dashed red, those still to place dotted, and what stops each. The diagnostics
-    /// are printed and the exit code is 1, but the drawing is written.
+    /// in dashed red and numbered, those still to place dotted, and beside them what stops
+    /// each. The diagnostics are printed and the exit code is 1, but the drawing is written.
     Render {
         file: PathBuf,
         /// Draw this plan file instead of compiling one.

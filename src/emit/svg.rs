@@ -86,8 +86,8 @@ enum Kind<'a> {
     Place(usize),
     /// The assembly turned over at the station.
     Turn,
-    /// The subassembly placed as `instance` (a path like `west`), turned over before it is
-    /// picked up.
+    /// The subassembly (placed where [`Panel::path`] says) turned over at the station
+    /// before it is picked up.
     TurnPicked,
     /// The step that cannot be built.
     Blocked(&'a Infeasible),
