@@ -766,9 +766,9 @@ fn view(file: &Path, output: Option<&Path>, args: &ViewArgs) -> u8 {
         compiled.turn_every_way(world());
     }
     // A build that failed to sequence, or whose geometry has errors, still has parts to show.
-    let drawn = match compiled.analyzed() {
-        Some(_) => None,
-        None => driver::geometry_of(world(), &compiled.checked),
+    let drawn = match (compiled.analyzed(), &compiled.stopped) {
+        (None, None) => driver::geometry_of(world(), &compiled.checked),
+        _ => None,
     };
     let checked = &compiled.checked;
     let mut extra = Vec::new();
@@ -780,11 +780,18 @@ fn view(file: &Path, output: Option<&Path>, args: &ViewArgs) -> u8 {
         }
     });
     report(checked, &extra, MessageFormat::Human);
-    let Some(geometry) = compiled.analyzed().map(|a| &a.geometry).or(drawn.as_ref()) else {
+    let Some(geometry) = compiled
+        .analyzed()
+        .map(|a| &a.geometry)
+        .or(compiled.stopped.as_ref().map(|s| &s.analyzed.geometry))
+        .or(drawn.as_ref())
+    else {
         err_line!("error: nothing to show: {} has errors before its geometry", file.display());
         return EXIT_INPUT;
     };
-    let sequence = read_back.as_ref().or(compiled.planned.as_ref().map(|p| &p.sequence));
+    let stopped = compiled.stopped.as_ref().filter(|_| read_back.is_none() && compiled.planned.is_none());
+    let sequence =
+        read_back.as_ref().or(compiled.planned.as_ref().map(|p| &p.sequence)).or(stopped.map(|s| &s.sequence));
     let made_doc = match (&from_file, &compiled.planned) {
         (None, Some(planned)) => {
             let mut doc = plan_doc::plan_doc(
@@ -807,6 +814,7 @@ fn view(file: &Path, output: Option<&Path>, args: &ViewArgs) -> u8 {
         model: &checked.model,
         geometry,
         sequence: if extra.is_empty() { sequence } else { None },
+        stopped: stopped.is_some(),
         doc: from_file.as_ref().or(made_doc.as_ref()),
         robot: robot.as_ref(),
         sources: &checked.program.sources,

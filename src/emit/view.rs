@@ -209,8 +209,11 @@ pub struct DiagnosticView {
 pub struct ViewInput<'a> {
     pub model: &'a Model,
     pub geometry: &'a Geometry,
-    /// The build order; `None` when sequencing failed.
+    /// The build order; `None` when sequencing failed before any step.
     pub sequence: Option<&'a Sequence>,
+    /// `sequence` stops at a step no order builds (`driver::Compiled::stopped`): the
+    /// parts the errors name are shown where they would go.
+    pub stopped: bool,
     /// The plan document, for its trajectories.
     pub doc: Option<&'a PlanDoc>,
     pub robot: Option<&'a Robot>,
@@ -281,8 +284,11 @@ pub fn view_doc(input: &ViewInput) -> ViewDoc {
             Some(sequence) => {
                 let pose = builder.cell_t_root;
                 builder.walk(sequence, root, index, pose, 0);
+                if input.stopped {
+                    builder.failed(root, index, false);
+                }
             }
-            None => builder.failed(root, index),
+            None => builder.failed(root, index, true),
         }
     }
     builder.trajectories();
@@ -691,9 +697,9 @@ impl<'a> Builder<'a> {
         }
     }
 
-    /// Without a plan: every part where it goes, the steps before the first one an error
-    /// names shown as built, and the parts the errors name marked.
-    fn failed(&mut self, root: AssemblyId, index: usize) {
+    /// The parts the errors name, marked; without a plan (`guess_built`) also the parts of
+    /// the steps before the first one an error names, shown as built.
+    fn failed(&mut self, root: AssemblyId, index: usize, guess_built: bool) {
         let mut by_span: HashMap<crate::source::Span, (usize, usize)> = HashMap::new();
         self.spans_of(root, index, &mut by_span);
         let errors: Vec<&Diagnostic> =
@@ -713,7 +719,7 @@ impl<'a> Builder<'a> {
             m
         });
         let mut built = Vec::new();
-        for (a, assembly) in self.doc.assemblies.iter().enumerate() {
+        for (a, assembly) in self.doc.assemblies.iter().enumerate().filter(|_| guess_built) {
             let limit = first_blocked.get(&a).copied().unwrap_or(usize::MAX);
             for (i, item) in assembly.items.iter().enumerate() {
                 if item.step < limit && !blocked.contains(&(a, i)) {

@@ -256,8 +256,8 @@
       objects.forEach(function (object, i) {
         const isPart = data.assemblies[a].items[i].mesh !== null && data.assemblies[a].items[i].mesh !== undefined;
         let on;
-        if (failure) on = built.has(a + '/' + i) || blocked.has(a + '/' + i);
-        else on = placedBy[a][i] <= k;
+        if (failure && !data.actions.length) on = built.has(a + '/' + i) || blocked.has(a + '/' + i);
+        else on = placedBy[a][i] <= k || blocked.has(a + '/' + i);
         if (isPart) {
           object.visible = on;
           object.material = blocked.has(a + '/' + i) ? blockedMaterial : object.userData.base;
@@ -360,7 +360,9 @@
     const box = document.getElementById('failure');
     box.hidden = false;
     box.appendChild(text('p', failure
-      ? 'The build cannot be planned. Shown: the steps before the first one an error names, and the parts the errors name in red.'
+      ? (data.actions.length
+        ? 'The build stops: the actions up to the step no order builds, and the parts the errors name in red.'
+        : 'The build cannot be planned. Shown: the steps before the first one an error names, and the parts the errors name in red.')
       : 'The plan has errors: see below.'));
     const list = document.createElement('ul');
     for (const d of data.diagnostics) {
