@@ -217,6 +217,31 @@
     return frame;
   }
 
+  // Each built assembly's centre in its own frame, subassemblies included.
+  function boxOf(a) {
+    const box = new T.Box3();
+    data.assemblies[a].items.forEach(function (item) {
+      const placed = new T.Matrix4().fromArray(item.matrix);
+      if (item.mesh !== null && item.mesh !== undefined) {
+        const g = geometries[item.mesh];
+        if (!g.boundingBox) g.computeBoundingBox();
+        box.union(g.boundingBox.clone().applyMatrix4(placed));
+      } else if (item.assembly !== null && item.assembly !== undefined) {
+        const inner = boxOf(item.assembly);
+        if (!inner.isEmpty()) box.union(inner.applyMatrix4(placed));
+      }
+    });
+    return box;
+  }
+  const centres = data.assemblies.map(function (_, a) {
+    const box = boxOf(a);
+    return box.isEmpty() ? new T.Vector3() : box.getCenter(new T.Vector3());
+  });
+  const target = new T.Vector3();
+  // Off once the user moves the view; a double click turns it on again.
+  let follow = false;
+  let camera = null;
+
   let shown = { action: -1, time: 0 };
   // What tests read: the page's own account of what it shows.
   const status = { ready: false, parts: data.counts.parts, actions: data.actions.length, turnovers: data.counts.turnovers, fallbacks: data.counts.fallbacks, triangles: data.counts.triangles, failed: !!failure };
@@ -310,6 +335,12 @@
     if (robot) setRobot(action && action.trajectory ? configurationAt(action.trajectory, t) : restingConfiguration(k));
     setTool(action && action.kind !== 'turn_over' ? action : null, closed, action && action.fallback);
     scene.updateMatrixWorld(true);
+    if (follow) {
+      // The camera follows the assembly being built: a subassembly on its own fixture too.
+      const a = action ? action.assembly : 0;
+      target.copy(centres[a]).applyMatrix4(groups[a].matrixWorld);
+      placeCamera();
+    }
     panel(k);
     report({ visible_parts: visible });
   }
@@ -381,7 +412,7 @@
   const renderer = new T.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
   renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
   container.appendChild(renderer.domElement);
-  const camera = new T.PerspectiveCamera(40, 1, 0.002, 50);
+  camera = new T.PerspectiveCamera(40, 1, 0.002, 50);
   camera.up.set(0, 0, 1);
   // Frame the finished assembly, with the robot's base and the feeder in view.
   show(data.actions.length - 1, Infinity);
@@ -389,9 +420,11 @@
   groups.forEach(function (g) { bounds.expandByObject(g); });
   if (bounds.isEmpty()) bounds.setFromObject(scene);
   // The finished assembly fills the view: a brick is a brick, not a speck on the table.
-  const target = bounds.getCenter(new T.Vector3());
+  target.copy(bounds.getCenter(new T.Vector3()));
   const radius = Math.max(0.06, bounds.getSize(new T.Vector3()).length() * 0.9);
-  const orbit = { azimuth: -Math.PI / 3, elevation: 0.55, distance: radius / Math.sin(Math.PI * 20 / 180) };
+  // `#zoom=F`: F times closer (below 1, further) than the assembly's own size calls for.
+  const zoom = Math.min(20, Math.max(0.02, Number(options.get('zoom') || 1)));
+  const orbit = { azimuth: -Math.PI / 3, elevation: 0.55, distance: radius / Math.sin(Math.PI * 20 / 180) / zoom };
   function placeCamera() {
     const c = Math.cos(orbit.elevation);
     camera.position.set(target.x + orbit.distance * c * Math.cos(orbit.azimuth), target.y + orbit.distance * c * Math.sin(orbit.azimuth), target.z + orbit.distance * Math.sin(orbit.elevation));
@@ -408,11 +441,13 @@
   renderer.domElement.addEventListener('pointerdown', function (e) { drag = { x: e.clientX, y: e.clientY, pan: e.button !== 0 || e.shiftKey }; renderer.domElement.setPointerCapture(e.pointerId); });
   renderer.domElement.addEventListener('pointerup', function () { drag = null; });
   renderer.domElement.addEventListener('contextmenu', function (e) { e.preventDefault(); });
+  renderer.domElement.addEventListener('dblclick', function () { follow = true; show(shown.action, shown.time); requestRender(); });
   renderer.domElement.addEventListener('pointermove', function (e) {
     if (!drag) return;
     const dx = e.clientX - drag.x, dy = e.clientY - drag.y;
     drag.x = e.clientX; drag.y = e.clientY;
     if (drag.pan) {
+      follow = false;
       const scaleBy = orbit.distance / container.clientHeight;
       const right = new T.Vector3().setFromMatrixColumn(camera.matrixWorld, 0);
       const up = new T.Vector3().setFromMatrixColumn(camera.matrixWorld, 1);
@@ -515,6 +550,7 @@
   }
   window.addEventListener('resize', resize);
   placeCamera();
+  follow = true;
   resize();
   // `#action=K`: the end of action K (from 0, as the plan numbers them); `&at=F`: the
   // fraction F of its way through instead.
