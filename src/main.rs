@@ -8,7 +8,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 
 use asmc::diag::{self, Code, Diagnostic, Severity};
 use asmc::driver::{self, Checked, Until};
-use asmc::emit::{model_json, plan_doc};
+use asmc::emit::{ldraw_doc, model_json, plan_doc};
 use asmc::format;
 use asmc::source::{Configured, FsWorld, LdrawBody, SourceMap, World};
 
@@ -107,6 +107,10 @@ enum Emit {
     PlanText,
     /// The checked, resolved model as JSON.
     Model,
+    /// The verified plan as LDraw building instructions (an MPD file): one step per action
+    /// in the robot's order, each subassembly a submodel of its own placed where it joins,
+    /// each turnover a `0 ROTSTEP`; a part of an LDraw model keeps its own line.
+    Ldraw,
 }
 
 #[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
@@ -613,11 +617,28 @@ fn compile(file: &Path, output: Option<&Path>, options: &CompileOptions, format:
         let points: usize = motions.actions.iter().map(|a| a.points.len()).sum();
         err_line!("planned motions: {} trajectories, {points} points, verified", motions.actions.len());
     }
-    let text = if options.emit == Emit::PlanText {
-        let grasps = cell_grasp_names(&checked.model);
-        plan_doc::plan_text(&checked.model, &doc, &checked.program.sources, &grasps)
-    } else {
-        to_json(&doc)
+    let text = match options.emit {
+        Emit::PlanText => {
+            let grasps = cell_grasp_names(&checked.model);
+            plan_doc::plan_text(&checked.model, &doc, &checked.program.sources, &grasps)
+        }
+        Emit::Ldraw => match ldraw_doc::ldraw_doc(&checked.model, &doc, &checked.program.sources) {
+            Ok(instructions) => {
+                for (part, count) in &instructions.unnumbered {
+                    err_line!(
+                        "warning: `{part}` has no LDraw number: {count} instance{} written as comment{}, not drawn\n  help: give the part `ldraw \"NUMBER\"` to draw it",
+                        plural(*count),
+                        plural(*count)
+                    );
+                }
+                instructions.text
+            }
+            Err(errors) => {
+                report(checked, &errors, format);
+                return EXIT_INPUT;
+            }
+        },
+        Emit::Plan | Emit::Model => to_json(&doc),
     };
     write_output(output, &text, &checked.program.sources)
 }

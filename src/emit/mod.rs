@@ -2,6 +2,7 @@
 //! output types; the model itself stays free to change.
 
 pub mod graph_doc;
+pub mod ldraw_doc;
 pub mod model_json;
 pub mod plan_doc;
 pub mod svg;

@@ -25,7 +25,7 @@ pub const MAX_SUBMODEL_DEPTH: usize = 128;
 pub const LDU: f64 = 0.0004;
 
 /// LDraw to asmc axes: x stays, LDraw's z becomes y, LDraw's −y (up) becomes z.
-fn axes() -> Matrix3<f64> {
+pub fn axes() -> Matrix3<f64> {
     Matrix3::new(1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, -1.0, 0.0)
 }
 

@@ -19,6 +19,10 @@ pub enum Mode<'a> {
     Standalone { cell: &'a str, cell_module: &'a str, x: f64 },
 }
 
+/// How the text begins: a file that begins so was made from an LDraw model, and its
+/// `ldraw_NUMBER` parts are in the LDraw parts' own frames (turned +z up).
+pub const IMPORTED: &str = "// Imported from the LDraw file `";
+
 pub struct Written {
     pub text: String,
     /// Byte ranges of the text and the LDraw lines they stand for.
@@ -58,7 +62,7 @@ fn box_at(min: &Vector3<f64>, max: &Vector3<f64>) -> String {
 pub fn write(lowered: &Lowered, source_name: &str, mode: &Mode) -> Written {
     let mut text = String::new();
     let mut origins = Vec::new();
-    let _ = writeln!(text, "// Imported from the LDraw file `{source_name}` by `asmc import`.");
+    let _ = writeln!(text, "{IMPORTED}{source_name}` by `asmc import`.");
     let _ = writeln!(text, "// Each LDraw file is an assembly with its own steps; a submodel is placed as one unit.");
     let _ = writeln!(text, "// Positions are in the assembly's frame: +z up, the lowest part on z = 0.");
     text.push('\n');
