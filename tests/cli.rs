@@ -249,6 +249,63 @@ fn every_example_compiles_to_a_plan_that_verifies() {
 }
 
 #[test]
+fn ldraw_instructions_of_an_example_read_back_as_its_parts() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let out_file = dir.path().join("tower.mpd");
+    let out_path = out_file.to_str().expect("utf-8");
+    let out = asmc(&["compile", "--no-motion", "examples/tower.asm", "--emit", "ldraw", "-o", out_path]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(!stderr(&out).contains("warning"), "every part has an LDraw number: {}", stderr(&out));
+    let text = std::fs::read_to_string(&out_file).expect("written");
+    assert!(text.starts_with("0 FILE tower.ldr\n0 tower\n"), "{text}");
+    assert!(text.contains("0 // asmc: building instructions of examples/tower.asm"), "{text}");
+    // One step per action, each a part with its LDraw number, LDU and −y up: the 6x6 plate
+    // (3958) lies on z = 0, its top (LDraw's origin of a plate) one plate, 8 LDU, up.
+    let steps = common::ldraw_steps(&text);
+    assert_eq!(
+        steps.iter().map(|s| s.actions.clone()).collect::<Vec<_>>(),
+        (0..7).map(|k| vec![k]).collect::<Vec<_>>()
+    );
+    assert!(steps.iter().all(|s| s.lines.len() == 1 && s.end == "0 STEP"));
+    assert_eq!(steps[0].lines[0], "1 71 0 -8 0 1 0 0 0 1 0 0 0 1 3958.dat");
+    let mut numbers: Vec<&str> = steps.iter().map(|s| s.lines[0].rsplit(' ').next().expect("a file")).collect();
+    numbers.sort_unstable();
+    assert_eq!(numbers, ["3001.dat", "3001.dat", "3001.dat", "3003.dat", "3003.dat", "3004.dat", "3958.dat"]);
+    // Read back, the instructions are the tower: its parts at its poses.
+    let placed = |path: &std::path::Path| {
+        let text = std::fs::read_to_string(path).expect("readable");
+        let checked = asmc::driver::check_text(&asmc::source::FsWorld, path, text);
+        assert!(checked.diagnostics.is_empty(), "{}: {:?}", path.display(), checked.diagnostics[0].message);
+        let mut out = Vec::new();
+        common::flat_poses(&checked.model, checked.model.root.expect("a root"), asmc::pose::Pose::identity(), &mut out);
+        out
+    };
+    let tower = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/tower.asm");
+    assert_eq!(common::same_up_to_a_shift(&placed(&tower), &placed(&out_file)), Ok(()));
+    let again =
+        asmc(&["compile", "--no-motion", out_path, "-o", dir.path().join("again.json").to_str().expect("utf-8")]);
+    assert!(stderr(&again).contains("planned 7 actions"), "{}", stderr(&again));
+    // Parts with no LDraw number are named in a comment where they go, and the user is told.
+    let pegs = asmc(&["compile", "--no-motion", "examples/pegs.asm", "--emit", "ldraw"]);
+    assert_eq!(pegs.status.code(), Some(0), "{}", stderr(&pegs));
+    assert!(
+        stderr(&pegs).contains("warning: `peg_30` has no LDraw number: 4 instances written as comments"),
+        "{}",
+        stderr(&pegs)
+    );
+    let text = String::from_utf8_lossy(&pegs.stdout);
+    let steps = common::ldraw_steps(&text);
+    assert_eq!(steps.len(), 9);
+    assert!(
+        steps.iter().all(|s| s.lines.len() == 1 && s.lines[0].ends_with("has no LDraw number: not drawn")),
+        "{text}"
+    );
+    // Same input, same output.
+    let twice = asmc(&["compile", "--no-motion", "examples/pegs.asm", "--emit", "ldraw"]);
+    assert_eq!(twice.stdout, pegs.stdout);
+}
+
+#[test]
 fn graph_exports_json_and_dot() {
     let json = asmc(&["graph", "examples/tower.asm", "--format", "json"]);
     assert_eq!(json.status.code(), Some(0), "{}", stderr(&json));

@@ -2,6 +2,8 @@
 //! `../shared/data/ldraw-parts` (the parts library) beside the project, and are skipped
 //! where that folder is absent (a user's own clone); CI always has it.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -318,6 +320,204 @@ fn cli_compiles_and_verifies_an_mpd_file() {
     assert_eq!(bare.status.code(), Some(1));
     let stderr = String::from_utf8_lossy(&bare.stderr);
     assert!(stderr.contains("E0902") && stderr.contains("LDraw part `4600` not found"), "{stderr}");
+}
+
+/// `asmc` with the shared parts and shadow libraries, whatever the environment says.
+fn asmc_with_libraries(shared: &Path) -> Command {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_asmc"));
+    command
+        .arg("--ldraw-library")
+        .arg(shared.join("ldraw-parts"))
+        .arg("--ldraw-shadow")
+        .arg(shared.join("ldraw-shadow"))
+        .env_remove("LDRAWDIR")
+        .env_remove("LDRAW_SHADOW")
+        .env("NO_COLOR", "1");
+    command
+}
+
+fn succeeds(output: std::process::Output) -> String {
+    let stderr = String::from_utf8_lossy(&output.stderr).into_owned();
+    assert!(output.status.success(), "{stderr}");
+    stderr
+}
+
+#[test]
+fn ldraw_instructions_keep_the_models_lines_in_the_plans_order() {
+    // The tractor has submodels in submodels, one built twice, and turnovers of its own and
+    // of the submodels it places.
+    let Some(shared) = shared() else { return };
+    let dir = tempfile::tempdir().expect("temp dir");
+    let model = shared.join("ldraw/cbots_tractor.mpd");
+    let (plan, out) = (dir.path().join("plan.json"), dir.path().join("tractor.mpd"));
+    let compile = |emit: &str, input: &Path, output: &Path| {
+        succeeds(
+            asmc_with_libraries(&shared)
+                .args(["compile", "--no-motion", "--emit", emit])
+                .arg(input)
+                .arg("-o")
+                .arg(output)
+                .output()
+                .expect("runs"),
+        )
+    };
+    compile("plan", &model, &plan);
+    compile("ldraw", &model, &out);
+    let doc: asmc::emit::plan_doc::PlanDoc =
+        serde_json::from_str(&std::fs::read_to_string(&plan).expect("plan")).expect("a plan");
+    let source = String::from_utf8_lossy(&std::fs::read(&model).expect("model")).into_owned();
+    let text = std::fs::read_to_string(&out).expect("instructions");
+    // Every part as the source places it: its file, colour, matrix and position.
+    let parts = common::ldraw_parts(&text);
+    assert_eq!(parts.len(), 20);
+    assert_eq!(parts, common::ldraw_parts(&source));
+    // One step per action: each of the plan's actions is named once, a submodel's steps
+    // name each copy's, and every section goes in the plan's order.
+    let steps = common::ldraw_steps(&text);
+    let mut named: Vec<usize> = steps.iter().flat_map(|s| s.actions.iter().copied()).collect();
+    named.sort_unstable();
+    assert_eq!(named, (0..doc.actions.len()).collect::<Vec<_>>());
+    let terminators = text.lines().filter(|l| *l == "0 STEP" || l.starts_with("0 ROTSTEP")).count();
+    assert_eq!(terminators, steps.len());
+    let sections: Vec<&str> = text.lines().filter_map(|l| l.strip_prefix("0 FILE ")).collect();
+    assert_eq!(
+        sections,
+        [
+            "full_assembly.ldr",
+            "chassis.ldr",
+            "rear_axle.ldr",
+            "rear_wheel_and_tire.ldr",
+            "front_axle.ldr",
+            "front_wheel_and_tire.ldr"
+        ]
+    );
+    for section in &sections {
+        let firsts: Vec<usize> = steps.iter().filter(|s| s.section == *section).map(|s| s.actions[0]).collect();
+        assert!(firsts.windows(2).all(|w| w[0] < w[1]), "{section}: {firsts:?}");
+    }
+    let wheel: Vec<&Vec<usize>> =
+        steps.iter().filter(|s| s.section == "rear_wheel_and_tire.ldr").map(|s| &s.actions).collect();
+    assert_eq!(wheel, [&vec![8, 11], &vec![9, 12]], "the rear wheel is built twice");
+    for step in &steps {
+        let action = &doc.actions[step.actions[0]];
+        let source_line = source.lines().nth(action.source.line - 1).expect("the action's line").trim();
+        match (action.kind.as_str(), action.part.is_empty()) {
+            // A placement is its own line of the source, in the section of its assembly.
+            ("part" | "subassembly", _) => assert_eq!(step.lines, [source_line], "action {}", action.index),
+            // The tractor itself turned over: the view turns with it, back to the usual
+            // view when it is upright again.
+            ("turn_over", true) => {
+                assert!(step.lines.is_empty());
+                let expected = if action.orientation == "+z up" { "0 ROTSTEP END" } else { "0 ROTSTEP 180 0 0 REL" };
+                assert_eq!(step.end, expected, "action {}", action.index);
+            }
+            // A submodel turned before it is placed: a step of its parent, whose view stays.
+            (kind, named) => {
+                assert_eq!((kind, named), ("turn_over", false));
+                assert_eq!((step.lines.len(), step.end.as_str()), (0, "0 STEP"), "action {}", action.index);
+            }
+        }
+    }
+    // The tractor is built upside down first: the step placing the chassis shows it so.
+    let chassis = steps.iter().find(|s| s.lines.iter().any(|l| l.ends_with(" chassis.ldr"))).expect("the chassis");
+    assert_eq!(chassis.end, "0 ROTSTEP 180 0 0 REL");
+    // asmc reads the instructions cleanly, and builds the same parts from them.
+    let check = succeeds(asmc_with_libraries(&shared).arg("check").arg(&out).output().expect("runs"));
+    assert_eq!(check, "");
+    let again = dir.path().join("again.mpd");
+    compile("ldraw", &out, &again);
+    let again = std::fs::read_to_string(&again).expect("instructions");
+    assert_eq!(common::ldraw_parts(&again), parts);
+    assert_eq!(common::ldraw_steps(&again).len(), steps.len());
+    // Imported as `.asm`, its parts are written from their poses, in the LDraw parts' own
+    // frames: the same matrices and positions, the model moved as a whole.
+    let imported = dir.path().join("tractor.asm");
+    succeeds(asmc_with_libraries(&shared).arg("import").arg(&model).arg("-o").arg(&imported).output().expect("runs"));
+    let from_asm = dir.path().join("from_asm.mpd");
+    compile("ldraw", &imported, &from_asm);
+    let placements = |parts: Vec<common::LdrawPart>| {
+        let mut numbers: Vec<[i64; 12]> = parts.into_iter().map(|(_, _, numbers)| numbers).collect();
+        let corner: Vec<i64> = (9..12).map(|k| numbers.iter().map(|n| n[k]).min().unwrap_or(0)).collect();
+        for n in &mut numbers {
+            for k in 0..3 {
+                n[9 + k] -= corner[k];
+            }
+        }
+        numbers.sort_unstable();
+        numbers
+    };
+    let written = common::ldraw_parts(&std::fs::read_to_string(&from_asm).expect("instructions"));
+    assert_eq!(placements(written), placements(parts));
+}
+
+#[test]
+fn ldraw_instructions_give_a_mirrored_submodel_its_own_build() {
+    // A tower placed as itself and mirrored is two assemblies built apart: the file keeps
+    // its name and its lines, and the mirrored build is a section of its own with the
+    // same lines, which the mirrored placement names.
+    let dir = tempfile::tempdir().expect("temp dir");
+    let model = dir.path().join("two.mpd");
+    let source = "0 FILE main.ldr\n0 Two towers\n1 4 0 0 0 1 0 0 0 1 0 0 0 1 3958.dat\n0 STEP\n\
+         1 1 -40 -24 10 1 0 0 0 1 0 0 0 1 tower.ldr\n1 2 40 -24 10 -1 0 0 0 1 0 0 0 1 tower.ldr\n0 STEP\n\
+         0 FILE tower.ldr\n0 Tower\n1 16 0 0 0 1 0 0 0 1 0 0 0 1 3004.dat\n0 STEP\n1 14 10 -24 0 1 0 0 0 1 0 0 0 1 3005.dat\n";
+    std::fs::write(&model, source).expect("write");
+    let out = dir.path().join("out.mpd");
+    let asmc = || {
+        let mut command = Command::new(env!("CARGO_BIN_EXE_asmc"));
+        command.env_remove("LDRAWDIR").env_remove("LDRAW_SHADOW");
+        command
+    };
+    let run = |input: &Path, output: &Path| {
+        succeeds(
+            asmc()
+                .args(["compile", "--no-motion", "--emit", "ldraw"])
+                .arg(input)
+                .arg("-o")
+                .arg(output)
+                .output()
+                .expect("runs"),
+        )
+    };
+    run(&model, &out);
+    let text = std::fs::read_to_string(&out).expect("instructions");
+    assert_eq!(common::ldraw_parts(&text), common::ldraw_parts(source));
+    let sections: Vec<&str> = text.lines().filter_map(|l| l.strip_prefix("0 FILE ")).collect();
+    assert_eq!(sections, ["main.ldr", "tower.ldr", "tower_mirrored.ldr"]);
+    assert!(text.contains("\n1 1 -40 -24 10 1 0 0 0 1 0 0 0 1 tower.ldr\n"), "{text}");
+    assert!(text.contains("\n1 2 40 -24 10 -1 0 0 0 1 0 0 0 1 tower_mirrored.ldr\n"), "{text}");
+    let steps = common::ldraw_steps(&text);
+    assert_eq!(steps.len(), 7, "a plate, two towers of two bricks, and their placements");
+    for tower in ["tower.ldr", "tower_mirrored.ldr"] {
+        let lines: Vec<&str> =
+            steps.iter().filter(|s| s.section == tower).flat_map(|s| s.lines.iter().map(String::as_str)).collect();
+        assert_eq!(
+            lines,
+            ["1 16 0 0 0 1 0 0 0 1 0 0 0 1 3004.dat", "1 14 10 -24 0 1 0 0 0 1 0 0 0 1 3005.dat"],
+            "{tower}"
+        );
+    }
+    // An `.asm` assembly that places the LDraw tower as a subassembly writes its line from
+    // its pose, and the tower's section as the file: the bricks land where the model has them.
+    let pair = dir.path().join("pair.asm");
+    let pair_text = "use ldraw \"two.mpd\"::tower\nuse std::lego::plate_6x6\nuse std::cells::workbench\n\n\
+         assembly pair in workbench at (400 mm, 0, 0) {\n    step {\n        base: plate_6x6 at (0, 0, 0)\n    }\n    step {\n\
+         left: tower at (-16 mm, 4 mm, 3.2 mm)\n        right: tower at (16 mm, -4 mm, 3.2 mm) rot 180 deg\n    }\n}\n";
+    std::fs::write(&pair, pair_text).expect("write");
+    let pair_out = dir.path().join("pair.mpd");
+    run(&pair, &pair_out);
+    let written = std::fs::read_to_string(&pair_out).expect("instructions");
+    let sections: Vec<&str> = written.lines().filter_map(|l| l.strip_prefix("0 FILE ")).collect();
+    assert_eq!(sections, ["pair.ldr", "tower.ldr"], "{written}");
+    let placed = |checked: &Checked| {
+        let mut out = Vec::new();
+        common::flat_poses(&checked.model, checked.model.root.expect("root"), asmc::pose::Pose::identity(), &mut out);
+        out
+    };
+    let world = FsWorld;
+    let original = placed(&driver::check_text(&world, &pair, pair_text.to_string()));
+    let read_back = placed(&driver::check_text(&world, &pair_out, written.clone()));
+    assert_eq!(original.len(), 5);
+    assert_eq!(common::same_up_to_a_shift(&original, &read_back), Ok(()), "{written}");
 }
 
 // ---------------------------------------------------------------------------------------
