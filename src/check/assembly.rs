@@ -43,6 +43,8 @@ struct Source<'a> {
     outer: Vec<NestedDef<'a>>,
     /// The enclosing assembly's grid, for nested definitions.
     grid: Option<[f64; 3]>,
+    /// Statements of its item had syntax errors: it is checked, but not used.
+    incomplete: bool,
 }
 
 /// An instance while its assembly is being lowered.
@@ -67,6 +69,7 @@ impl<'p> Checker<'p> {
             base: decl.base.as_ref(),
             outer: Vec::new(),
             grid: None,
+            incomplete: decl.incomplete.is_some(),
         };
         self.assembly(source, None)
     }
@@ -107,7 +110,7 @@ impl<'p> Checker<'p> {
             return None;
         }
         self.assembly_stack.push(key);
-        let id = self.lower_assembly(&source);
+        let id = self.lower_assembly(&source).filter(|_| !source.incomplete);
         self.assembly_stack.pop();
         self.assemblies.insert(key, id);
         id
@@ -621,6 +624,8 @@ impl<'p> Checker<'p> {
                 base: None,
                 outer: scope[..=position].to_vec(),
                 grid: def.grid,
+                // Part of its enclosing item, which is not used if this is incomplete.
+                incomplete: false,
             };
             return self.assembly(nested, Some(ty.span)).map(InstanceKind::Subassembly);
         }
@@ -656,6 +661,7 @@ impl<'p> Checker<'p> {
             base: decl.base.as_ref(),
             outer: Vec::new(),
             grid: None,
+            incomplete: decl.incomplete.is_some(),
         };
         self.assembly(nested, Some(ty.span)).map(InstanceKind::Subassembly)
     }

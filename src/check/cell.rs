@@ -125,8 +125,9 @@ impl Checker<'_> {
             turnover,
             span,
         });
-        self.cells.insert(item, Some(id));
-        Some(id)
+        let id = self.complete(item, id);
+        self.cells.insert(item, id);
+        id
     }
 
     /// A tool that is the robot's own hand (`root` the robot's `hand`, in the robot's URDF)

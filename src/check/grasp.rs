@@ -151,8 +151,9 @@ impl Checker<'_> {
             parts,
             span,
         });
-        self.grasps.insert(item, Some(id));
-        Some(id)
+        let id = self.complete(item, id);
+        self.grasps.insert(item, id);
+        id
     }
 
     fn grasp_kind(&mut self, decl: &ast::Decl, span: Span) -> Option<GraspKind> {

@@ -32,6 +32,41 @@ pub fn check(program: &Program, world: &dyn World, diagnostics: &mut Diagnostics
     checker.model
 }
 
+/// Whether a diagnostic of `code` about `named` (the text it points at), inside a
+/// declaration whose statements with syntax errors are left out, holds whatever those
+/// statements said: a fault of a statement that is there (a value, a kind, a name that
+/// none of the missing ones mentions) or of several that are, and not what the
+/// declaration lacks (a property, a part's step, a limit another statement sets).
+fn holds_without(code: Code, named: &str, missing: &ast::Incomplete) -> bool {
+    match code {
+        Code::UnknownName | Code::StepUnknownPart => !missing.words.iter().any(|w| w == named),
+        Code::UnknownProperty
+        | Code::DuplicateProperty
+        | Code::BadArguments
+        | Code::UnknownKind
+        | Code::MisplacedStatement
+        | Code::DuplicateDefinition
+        | Code::UnknownModule
+        | Code::WrongKind
+        | Code::UnknownImport
+        | Code::AmbiguousName
+        | Code::UnitMismatch
+        | Code::MissingUnit
+        | Code::NonPositive
+        | Code::NotFinite
+        | Code::TypeMismatch
+        | Code::ConstCycle
+        | Code::PartInTwoSteps
+        | Code::BeforeCycle
+        | Code::BeforeAgainstSteps
+        | Code::RecursiveAssembly
+        | Code::DuplicateInstance
+        | Code::FileNotFound
+        | Code::BadUrdf => true,
+        _ => false,
+    }
+}
+
 /// How deep constants may refer to constants and assemblies contain assemblies: chains
 /// beyond this are reported instead of exhausting the stack.
 pub const MAX_DEPTH: usize = 128;
@@ -60,6 +95,9 @@ pub struct Checker<'p> {
     /// Part types being made from templates, innermost last, with the span of the
     /// template's use.
     instantiating: Vec<(Span, String)>,
+    /// Declarations some statements of which had syntax errors, with what is known of
+    /// those statements.
+    incomplete: Vec<(Span, &'p ast::Incomplete)>,
 }
 
 impl<'p> Checker<'p> {
@@ -80,10 +118,33 @@ impl<'p> Checker<'p> {
             assemblies: HashMap::new(),
             assembly_stack: Vec::new(),
             instantiating: Vec::new(),
+            incomplete: program
+                .modules
+                .iter()
+                .flat_map(|m| &m.ast.items)
+                .filter_map(|item| match item {
+                    ast::Item::Decl(d) => d.incomplete.as_ref().map(|i| (d.span, i)),
+                    _ => None,
+                })
+                .collect(),
         }
     }
 
+    /// `id`, unless the declaration `item` is incomplete: then it is checked but not used,
+    /// and what uses it says nothing more (its syntax errors were reported).
+    pub fn complete<T>(&self, item: ItemRef, id: T) -> Option<T> {
+        Some(id).filter(|_| self.decl(item).incomplete.is_none())
+    }
+
     pub fn report(&mut self, mut diagnostic: Diagnostic) {
+        let primary = diagnostic.primary.span;
+        let within = |span: &Span| span.file == primary.file && span.start <= primary.start && primary.end <= span.end;
+        if let Some((_, missing)) = self.incomplete.iter().find(|(span, _)| within(span)) {
+            let named = self.program.sources.text(primary).rsplit("::").next().unwrap_or("");
+            if !holds_without(diagnostic.code, named, missing) {
+                return;
+            }
+        }
         // An error inside a template body is the user's arguments' doing: point at them.
         if let Some((span, name)) = self.instantiating.last() {
             diagnostic = diagnostic

@@ -55,6 +55,11 @@ impl Checker<'_> {
         if let Some(base) = &decl.base {
             let template = self.resolve_decl(module, &base.path, DeclKind::Part)?;
             let template_decl = self.decl(template);
+            if template_decl.incomplete.is_some() {
+                // Made from statements that are not all there, the part would lack what
+                // they say: the template's syntax errors are its errors.
+                return None;
+            }
             let Some(params) = &template_decl.params else {
                 self.report(
                     Diagnostic::new(
@@ -104,8 +109,9 @@ impl Checker<'_> {
             bounds,
             span: self.program.sources.original(name_span),
         });
-        self.parts.insert(item, Some(id));
-        Some(id)
+        let id = self.complete(item, id);
+        self.parts.insert(item, id);
+        id
     }
 
     /// The part type named by `path`, which must not be a template.

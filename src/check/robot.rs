@@ -207,8 +207,9 @@ impl Checker<'_> {
             span,
         });
         self.robot_joints.insert(id, joints);
-        self.robots.insert(item, Some(id));
-        Some(id)
+        let id = self.complete(item, id);
+        self.robots.insert(item, id);
+        id
     }
 
     /// `text`, the URDF file `path` that `span` names, validated ([`crate::robot::validate`])

@@ -57,8 +57,9 @@ impl Checker<'_> {
             flange_t_tcp: mount * Pose::translation(0.0, 0.0, length),
             span: name_span,
         });
-        self.tools.insert(item, Some(id));
-        Some(id)
+        let id = self.complete(item, id);
+        self.tools.insert(item, id);
+        id
     }
 
     fn tool_mount(&mut self, env: Env, decl: &ast::Decl) -> Option<Pose> {

@@ -47,9 +47,12 @@ macro_rules! codes {
 codes! {
     Syntax = "E0101", Error, "syntax error",
         "The text does not follow the grammar of the language. The label points at the first \
-         token that could not be read and says what was expected there. The compiler skips to \
-         the next top-level item (a line that starts with `part`, `tool`, `assembly`, ...) and \
-         goes on, so one typo does not hide the errors after it.";
+         token that could not be read and says what was expected there. The compiler goes on at \
+         the next statement of the block (the next line, or after the next `;`), and the item's \
+         other statements are still checked; where a bracket is never closed it goes on at the \
+         next top-level item (a line that starts with `part`, `tool`, `assembly`, ...). So one \
+         typo does not hide the errors after it. What the item lacks because of the error (a \
+         property on the line that could not be read) is not reported until it is fixed.";
     NotSource = "E0102", Error, "not an asmc or LDraw file",
         "A file given to asmc, or named by `use`, is not of the kind it should be: `use \"...\"` \
          imports `.asm` files, `use ldraw \"...\"` LDraw models (`.ldr`, `.mpd`, `.dat`), and a \

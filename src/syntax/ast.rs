@@ -166,7 +166,17 @@ pub struct Decl {
     pub base: Option<Base>,
     pub placement: Option<InClause>,
     pub body: Option<Block>,
+    /// Set when statements of the body had syntax errors: they are left out, so what the
+    /// item lacks is not to be reported, nor is the item to be used.
+    pub incomplete: Option<Incomplete>,
     pub span: Span,
+}
+
+/// What is known of the statements of a declaration that could not be read.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Incomplete {
+    /// Every word they contain: any name one of them may have declared.
+    pub words: Vec<String>,
 }
 
 #[derive(Clone, Debug, PartialEq)]

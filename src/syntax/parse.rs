@@ -1,9 +1,10 @@
 //! pest pairs to the syntax tree, with recovery: after a syntax error the parser
-//! resumes at the next top-level item, so one file reports many errors.
+//! resumes at the next top-level item, and within the item at the next statement of its
+//! block, so one file reports many errors and keeps the statements that parse.
 
 use pest::Parser;
 use pest::error::{ErrorVariant, InputLocation};
-use pest::iterators::Pair;
+use pest::iterators::{Pair, Pairs};
 use pest::pratt_parser::{Assoc, Op, PrattParser};
 use std::cell::RefCell;
 use std::sync::LazyLock;
@@ -68,43 +69,77 @@ fn nesting_too_deep(text: &str) -> Option<usize> {
     None
 }
 
-/// The brackets of `text` with their offsets, skipping strings and `//` comments: the
-/// one lexical scan that recovery, limits and messages share.
-fn brackets(text: &str) -> impl Iterator<Item = (usize, char)> + '_ {
+/// What a character outside comments is to the structure of the text.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+enum Lexeme {
+    Open(char),
+    Close(char),
+    Newline,
+    Semicolon,
+    Comma,
+    /// Any other character of code, strings included (their brackets are text).
+    Code,
+}
+
+/// The characters of `text` that are not whitespace or comments, with their offsets and
+/// what each is: the one lexical scan that recovery, limits and messages share.
+fn lexemes(text: &str) -> impl Iterator<Item = (usize, Lexeme)> + '_ {
+    let mut chars = text.char_indices().peekable();
     let mut in_string = false;
     let mut in_comment = false;
-    let mut previous = '\0';
     let mut escaped = false;
-    text.char_indices().filter_map(move |(i, c)| {
-        let was_escaped = std::mem::take(&mut escaped);
-        let before = std::mem::replace(&mut previous, c);
-        if c == '\n' {
-            in_string = false;
-            in_comment = false;
-            return None;
-        }
-        if in_comment {
-            return None;
-        }
-        if in_string {
-            match c {
-                '\\' if !was_escaped => escaped = true,
-                '"' if !was_escaped => in_string = false,
-                _ => {}
+    std::iter::from_fn(move || {
+        loop {
+            let (i, c) = chars.next()?;
+            if c == '\n' {
+                // Neither a string nor a comment goes on past the end of its line.
+                in_string = false;
+                in_comment = false;
+                escaped = false;
+                return Some((i, Lexeme::Newline));
             }
-            return None;
+            if in_comment {
+                continue;
+            }
+            if in_string {
+                match c {
+                    '\\' if !escaped => escaped = true,
+                    '"' if !escaped => in_string = false,
+                    _ => escaped = false,
+                }
+                return Some((i, Lexeme::Code));
+            }
+            let lexeme = match c {
+                '"' => {
+                    in_string = true;
+                    Lexeme::Code
+                }
+                '/' if chars.peek().is_some_and(|&(_, next)| next == '/') => {
+                    in_comment = true;
+                    continue;
+                }
+                '{' | '(' | '[' => Lexeme::Open(c),
+                '}' | ')' | ']' => Lexeme::Close(c),
+                ';' => Lexeme::Semicolon,
+                ',' => Lexeme::Comma,
+                ' ' | '\t' | '\r' | '\u{feff}' => continue,
+                _ => Lexeme::Code,
+            };
+            return Some((i, lexeme));
         }
-        match c {
-            '"' => in_string = true,
-            '/' if before == '/' => in_comment = true,
-            '{' | '(' | '[' | '}' | ')' | ']' => return Some((i, c)),
-            _ => {}
-        }
-        None
     })
 }
 
-/// Splits the text at the starts of top-level items and parses each chunk alone.
+/// The brackets of `text` with their offsets, skipping strings and `//` comments.
+fn brackets(text: &str) -> impl Iterator<Item = (usize, char)> + '_ {
+    lexemes(text).filter_map(|(i, lexeme)| match lexeme {
+        Lexeme::Open(c) | Lexeme::Close(c) => Some((i, c)),
+        _ => None,
+    })
+}
+
+/// Splits the text at the starts of top-level items and parses each chunk alone; a chunk
+/// with an error is salvaged statement by statement.
 fn recover(file: FileId, text: &str, first_error: pest::error::Error<Rule>) -> (Module, Vec<Diagnostic>) {
     let mut items = Vec::new();
     let mut errors = Vec::new();
@@ -122,8 +157,15 @@ fn recover(file: FileId, text: &str, first_error: pest::error::Error<Rule>) -> (
                 errors.extend(lower.errors.into_inner());
             }
             Err(error) => {
-                errors.push(syntax_diagnostic(file, chunk, start, &error));
-                unparsed_names.extend(declared_name(file, chunk, start));
+                let at = start + error_offset(&error);
+                let whole = syntax_diagnostic(file, chunk, start, &error);
+                let mut salvage =
+                    Salvage { file, text, first: Some((at, whole)), errors: Vec::new(), words: Vec::new() };
+                match salvage.item(start, end) {
+                    Some(decl) => items.push(Item::Decl(decl)),
+                    None => unparsed_names.extend(declared_name(file, chunk, start)),
+                }
+                errors.extend(salvage.errors);
             }
         }
     }
@@ -133,6 +175,254 @@ fn recover(file: FileId, text: &str, first_error: pest::error::Error<Rule>) -> (
         items.clear();
     }
     (Module { file, items, unparsed_names }, errors)
+}
+
+fn error_offset(error: &pest::error::Error<Rule>) -> usize {
+    match error.location {
+        InputLocation::Pos(p) => p,
+        InputLocation::Span((s, _)) => s,
+    }
+}
+
+/// Reads an item with a syntax error again piece by piece: its header, then each
+/// statement of its block, and of the blocks of those, on its own. Each statement with
+/// an error is reported; the others make a declaration marked incomplete. Only an item
+/// whose brackets all match is split, so a missing bracket is still one error.
+struct Salvage<'t> {
+    file: FileId,
+    text: &'t str,
+    /// The error the parse of the whole item found, at its offset: it had the context of
+    /// the item, so it is reported in place of the error of the piece that holds it.
+    first: Option<(usize, Diagnostic)>,
+    errors: Vec<Diagnostic>,
+    /// The words of the statements left out.
+    words: Vec<String>,
+}
+
+impl Salvage<'_> {
+    /// The declaration of the item `start..end`, if its header parses; its errors are in
+    /// `self.errors` in any case.
+    fn item(&mut self, start: usize, end: usize) -> Option<Decl> {
+        let chunk = &self.text[start..end];
+        let declares = DeclKind::from_keyword(&first_word(chunk)).is_some();
+        let Some((open, close)) = block_of(chunk).filter(|_| declares) else {
+            self.errors.extend(self.first.take().map(|(_, d)| d));
+            return None;
+        };
+        let (open, close) = (start + open, start + close);
+        let head = match AsmParser::parse(Rule::decl_head, &self.text[start..open]) {
+            Ok(mut pairs) => Some(pairs.next().expect("grammar: decl_head")),
+            Err(error) => {
+                self.piece_error(start, open, error);
+                None
+            }
+        };
+        let stmts = self.block(open, close);
+        if self.errors.is_empty() {
+            // Each piece parses alone, but not all together: the item's own error says
+            // why, and the item is not read.
+            self.errors.extend(self.first.take().map(|(_, whole)| whole));
+            return None;
+        }
+        // pest places an error where a rule last failed, which can be a statement before
+        // the one a piece's own parse shows is wrong: then that error is not the truth.
+        self.first = None;
+        let head = head?;
+        let lower = Lower { file: self.file, base: start, errors: RefCell::new(Vec::new()) };
+        let body = Block { stmts, span: Span::new(self.file, open, close + 1) };
+        let mut decl = lower.decl_parts(head.into_inner(), Some(body));
+        decl.span = decl.kind_span.to(Span::new(self.file, close, close + 1));
+        decl.incomplete = Some(Incomplete { words: std::mem::take(&mut self.words) });
+        self.errors.extend(lower.errors.into_inner());
+        Some(decl)
+    }
+
+    /// The statements of the block whose braces are at `open` and `close` that parse.
+    fn block(&mut self, open: usize, close: usize) -> Vec<Stmt> {
+        let inside = open + 1;
+        statements(&self.text[inside..close])
+            .into_iter()
+            .filter_map(|(start, end)| self.statement(inside + start, inside + end))
+            .collect()
+    }
+
+    fn statement(&mut self, start: usize, end: usize) -> Option<Stmt> {
+        let piece = &self.text[start..end];
+        let error = match AsmParser::parse(Rule::stmt_alone, piece) {
+            Ok(mut pairs) => {
+                let stmt = pairs.next().and_then(|p| p.into_inner().next()).expect("grammar: stmt_alone");
+                let lower = Lower { file: self.file, base: start, errors: RefCell::new(Vec::new()) };
+                let stmt = lower.stmt(stmt);
+                self.errors.extend(lower.errors.into_inner());
+                return Some(stmt);
+            }
+            Err(error) => error,
+        };
+        // A statement with a block of its own (`step "base" { ... }`): its head, then
+        // each statement of the block.
+        let Some((open, close)) = block_of(piece) else {
+            self.piece_error(start, end, error);
+            return None;
+        };
+        let (open, close) = (start + open, start + close);
+        match AsmParser::parse(Rule::prop_head, &self.text[start..open]) {
+            Ok(mut pairs) => {
+                let head = pairs.next().expect("grammar: prop_head");
+                let stmts = self.block(open, close);
+                let lower = Lower { file: self.file, base: start, errors: RefCell::new(Vec::new()) };
+                let block = Block { stmts, span: Span::new(self.file, open, close + 1) };
+                let stmt = lower.prop(head.into_inner(), Some(block), Span::new(self.file, start, close + 1));
+                self.errors.extend(lower.errors.into_inner());
+                Some(stmt)
+            }
+            Err(head_error) => {
+                // The statement's own error is the better one where it is in the head:
+                // the head alone ends where the statement goes on.
+                let error = if start + error_offset(&error) < open { error } else { head_error };
+                self.piece_error(start, open, error);
+                self.block(open, close);
+                None
+            }
+        }
+    }
+
+    /// Reports the error of the piece `start..end`, and keeps its words.
+    fn piece_error(&mut self, start: usize, end: usize, error: pest::error::Error<Rule>) {
+        let diagnostic = match self.first.take_if(|(at, _)| (start..=end).contains(at)) {
+            Some((_, whole)) => whole,
+            None => syntax_diagnostic(self.file, &self.text[start..], start, &at_end_of_statement(error)),
+        };
+        self.errors.push(diagnostic);
+        self.words.extend(words(&self.text[start..end]));
+    }
+}
+
+/// A piece was parsed alone, so the end of its text is where the statement ends, not the
+/// end of the file: what the piece expected there is said without it.
+fn at_end_of_statement(mut error: pest::error::Error<Rule>) -> pest::error::Error<Rule> {
+    if let ErrorVariant::ParsingError { positives, .. } = &mut error.variant
+        && positives.contains(&Rule::EOI)
+    {
+        positives.retain(|r| *r != Rule::EOI);
+        if positives.is_empty() {
+            error.variant = ErrorVariant::CustomError { message: "the end of the statement".to_string() };
+        }
+    }
+    error
+}
+
+/// The block of a one-line head: the offsets of its `{` and of the matching `}`, where
+/// every bracket up to there matches and only line ends follow. `None` for text of
+/// another shape.
+fn block_of(text: &str) -> Option<(usize, usize)> {
+    let mut lexemes = lexemes(text);
+    let mut open = Vec::new();
+    let mut started = false;
+    let brace = loop {
+        let (i, lexeme) = lexemes.next()?;
+        match lexeme {
+            Lexeme::Newline | Lexeme::Semicolon if !started => {}
+            Lexeme::Newline if !open.is_empty() => {}
+            Lexeme::Newline | Lexeme::Semicolon => return None,
+            Lexeme::Open('{') if open.is_empty() => break i,
+            Lexeme::Open(c) => {
+                started = true;
+                open.push(c);
+            }
+            Lexeme::Close(c) => {
+                if open.pop().map(closing) != Some(c) {
+                    return None;
+                }
+            }
+            Lexeme::Comma | Lexeme::Code => started = true,
+        }
+    };
+    let mut open = vec!['{'];
+    let close = loop {
+        let (i, lexeme) = lexemes.next()?;
+        match lexeme {
+            Lexeme::Open(c) => open.push(c),
+            Lexeme::Close(c) => {
+                if open.pop().map(closing) != Some(c) {
+                    return None;
+                }
+                if open.is_empty() {
+                    break i;
+                }
+            }
+            _ => {}
+        }
+    };
+    lexemes.all(|(_, l)| matches!(l, Lexeme::Newline | Lexeme::Semicolon)).then_some((brace, close))
+}
+
+/// Where the statements of a block's inside (whose brackets match) are: each from its
+/// first character to the line end or `;` outside brackets that ends it. A line that
+/// ends in `,` goes on, as a list of values does.
+fn statements(inside: &str) -> Vec<(usize, usize)> {
+    let mut pieces = Vec::new();
+    let mut depth = 0usize;
+    let mut start = None;
+    let mut after_comma = false;
+    for (i, lexeme) in lexemes(inside) {
+        let ends_statement = match lexeme {
+            Lexeme::Newline => depth == 0 && !after_comma,
+            Lexeme::Semicolon => depth == 0,
+            _ => false,
+        };
+        match lexeme {
+            Lexeme::Open(_) => depth += 1,
+            Lexeme::Close(_) => depth = depth.saturating_sub(1),
+            _ => {}
+        }
+        if ends_statement {
+            pieces.extend(start.take().map(|s| (s, i)));
+        } else if lexeme != Lexeme::Newline {
+            start.get_or_insert(i);
+        }
+        if lexeme != Lexeme::Newline {
+            after_comma = lexeme == Lexeme::Comma && depth == 0;
+        }
+    }
+    pieces.extend(start.map(|s| (s, inside.len())));
+    pieces
+}
+
+/// The words of `text` outside comments (and inside strings, which may hold a name too).
+fn words(text: &str) -> Vec<String> {
+    let mut words = Vec::new();
+    let mut word = String::new();
+    let mut in_string = false;
+    let mut chars = text.chars().peekable();
+    while let Some(c) = chars.next() {
+        if c.is_ascii_alphanumeric() || c == '_' {
+            word.push(c);
+            continue;
+        }
+        if !word.is_empty() && !word.starts_with(|c: char| c.is_ascii_digit()) {
+            words.push(std::mem::take(&mut word));
+        }
+        word.clear();
+        match c {
+            '"' => in_string = !in_string,
+            '\\' if in_string => {
+                chars.next();
+            }
+            '\n' => in_string = false,
+            '/' if !in_string && chars.peek() == Some(&'/') => while chars.next_if(|&c| c != '\n').is_some() {},
+            _ => {}
+        }
+    }
+    if !word.is_empty() && !word.starts_with(|c: char| c.is_ascii_digit()) {
+        words.push(word);
+    }
+    words
+}
+
+/// The word a chunk starts with, after blank lines and comments.
+fn first_word(chunk: &str) -> String {
+    let code = chunk.lines().map(str::trim_start).find(|l| !l.is_empty() && !l.starts_with("//")).unwrap_or("");
+    code.chars().take_while(|c| c.is_ascii_alphanumeric() || *c == '_').collect()
 }
 
 /// The name a chunk that failed to parse declares: `part NAME ...`, `const NAME = ...`.
@@ -194,7 +484,7 @@ fn syntax_diagnostic(file: FileId, chunk: &str, base: usize, error: &pest::error
         let code = l.split("//").next().unwrap_or("");
         code.trim().is_empty()
     });
-    if rest_is_blank && let Some(&(bracket, at)) = open.last() {
+    if rest_is_blank && let Some((bracket, at)) = never_closed(&chunk[..start]) {
         let close = closing(bracket);
         return Diagnostic::new(
             Code::Syntax,
@@ -216,6 +506,11 @@ fn syntax_diagnostic(file: FileId, chunk: &str, base: usize, error: &pest::error
         && bracket != '{'
         && expected.contains("an operator")
     {
+        if let ErrorVariant::ParsingError { positives, .. } = &error.variant {
+            // The comma that ends a one-element tuple is said first already.
+            let others: Vec<Rule> = positives.iter().copied().filter(|r| *r != Rule::tuple_comma).collect();
+            expected = describe_expected(&others);
+        }
         expected = format!("`,` or `{}` (or {expected})", closing(bracket));
     }
     let span = Span::new(file, base + start, base + token_end);
@@ -243,6 +538,34 @@ fn open_brackets(text: &str) -> Vec<(char, usize)> {
         }
     }
     stack
+}
+
+/// The bracket of `text` that is never closed. A `}` that begins its line indented as the
+/// line of an outer `{` is, and less than the brackets opened since, is taken to close
+/// that `{`: the one it skips is what lacks its end (a step's `}`, not the assembly's).
+fn never_closed(text: &str) -> Option<(char, usize)> {
+    let line_start = |at: usize| text[..at].rfind('\n').map_or(0, |i| i + 1);
+    let indent = |at: usize| text[line_start(at)..].chars().take_while(|c| matches!(c, ' ' | '\t')).count();
+    let mut stack: Vec<(char, usize, usize)> = Vec::new();
+    let mut skipped = None;
+    for (i, c) in brackets(text) {
+        if matches!(c, '{' | '(' | '[') {
+            stack.push((c, i, indent(i)));
+            continue;
+        }
+        if c == '}' && skipped.is_none() && text[line_start(i)..i].trim().is_empty() {
+            let depth = indent(i);
+            if let Some(outer) = stack.iter().rposition(|&(b, _, d)| b == '{' && d == depth)
+                && outer + 1 < stack.len()
+                && stack[outer + 1..].iter().all(|&(_, _, d)| d > depth)
+            {
+                skipped = stack.last().map(|&(b, at, _)| (b, at));
+                stack.truncate(outer + 1);
+            }
+        }
+        stack.pop();
+    }
+    skipped.or(stack.last().map(|&(b, at, _)| (b, at)))
 }
 
 fn syntax_help(chunk: &str, at: usize) -> String {
@@ -299,13 +622,19 @@ fn rule_name(rule: Rule) -> &'static str {
         Rule::use_one => "`::name`",
         Rule::use_alias | Rule::kw_as => "`as`",
         Rule::const_item | Rule::kw_const => "`const`",
-        Rule::decl | Rule::decl_kw => "a declaration",
+        Rule::decl | Rule::decl_kw | Rule::decl_head => "a declaration",
         Rule::params => "parameters",
         Rule::param => "a parameter",
         Rule::base => "`:` and a kind",
         Rule::in_clause | Rule::kw_in => "`in`",
         Rule::block => "`{`",
-        Rule::stmt | Rule::prop | Rule::instance | Rule::call_stmt | Rule::before => "a statement",
+        Rule::stmt
+        | Rule::prop
+        | Rule::instance
+        | Rule::call_stmt
+        | Rule::before
+        | Rule::stmt_alone
+        | Rule::prop_head => "a statement",
         Rule::values => "a value",
         Rule::pose => "a pose",
         Rule::at | Rule::kw_at => "`at`",
@@ -464,17 +793,26 @@ impl Lower {
 
     fn decl(&self, pair: Pair<Rule>) -> Decl {
         let span = self.span(&pair);
+        let mut decl = self.decl_parts(pair.into_inner(), None);
+        decl.span = span;
+        decl
+    }
+
+    /// A declaration from the pairs of its header (and block), or of a `decl_head` and
+    /// the block salvaged for it; its span is the keyword's until the caller sets it.
+    fn decl_parts(&self, parts: Pairs<Rule>, body: Option<Block>) -> Decl {
         let mut decl = Decl {
             kind: DeclKind::Part,
-            kind_span: span,
+            kind_span: Span::new(self.file, self.base, self.base),
             name: None,
             params: None,
             base: None,
             placement: None,
-            body: None,
-            span,
+            body,
+            incomplete: None,
+            span: Span::new(self.file, self.base, self.base),
         };
-        for inner in pair.into_inner() {
+        for inner in parts {
             match inner.as_rule() {
                 Rule::decl_kw => {
                     decl.kind = DeclKind::from_keyword(inner.as_str()).expect("grammar: decl keyword");
@@ -504,9 +842,11 @@ impl Lower {
                     decl.placement = Some(InClause { cell: cell.expect("grammar: in clause cell"), pose, span });
                 }
                 Rule::block => decl.body = Some(self.block(inner)),
+                Rule::EOI => {}
                 other => unreachable!("decl has {other:?}"),
             }
         }
+        decl.span = decl.kind_span;
         decl
     }
 
@@ -555,24 +895,27 @@ impl Lower {
                 let pose = inner.next().map(|p| self.pose(p)).unwrap_or_default();
                 Stmt::Call { call, pose, span }
             }
-            Rule::prop => {
-                let mut inner = pair.into_inner();
-                let key = self.ident(inner.next().expect("grammar: prop key"));
-                let mut values = Vec::new();
-                let mut pose = Pose::default();
-                let mut block = None;
-                for rest in inner {
-                    match rest.as_rule() {
-                        Rule::values => values = rest.into_inner().map(|e| self.expr(e)).collect(),
-                        Rule::pose => pose = self.pose(rest),
-                        Rule::block => block = Some(self.block(rest)),
-                        other => unreachable!("prop has {other:?}"),
-                    }
-                }
-                Stmt::Prop { key, values, pose, block, span }
-            }
+            Rule::prop => self.prop(pair.into_inner(), None, span),
             other => unreachable!("statement is {other:?}"),
         }
+    }
+
+    /// A property from its pairs (with its block), or from a `prop_head` and the block
+    /// salvaged for it.
+    fn prop(&self, mut parts: Pairs<Rule>, mut block: Option<Block>, span: Span) -> Stmt {
+        let key = self.ident(parts.next().expect("grammar: prop key"));
+        let mut values = Vec::new();
+        let mut pose = Pose::default();
+        for rest in parts {
+            match rest.as_rule() {
+                Rule::values => values = rest.into_inner().map(|e| self.expr(e)).collect(),
+                Rule::pose => pose = self.pose(rest),
+                Rule::block => block = Some(self.block(rest)),
+                Rule::EOI => {}
+                other => unreachable!("prop has {other:?}"),
+            }
+        }
+        Stmt::Prop { key, values, pose, block, span }
     }
 
     fn pose(&self, pair: Pair<Rule>) -> Pose {
@@ -800,8 +1143,83 @@ mod tests {
         let text = "part a {\n    shape box(1 mm 2 mm)\n}\npart b {\n    shape box(1 mm, 1 mm, 1 mm)\n}\npart c {\n    frame = 3\n}\n";
         let (module, errors) = parse(FileId(0), text);
         assert_eq!(errors.len(), 2, "{errors:#?}");
-        assert_eq!(module.items.len(), 1);
         assert!(errors.iter().all(|e| e.code == Code::Syntax));
+        // `a` and `c` are kept without the statement that has the error, marked incomplete.
+        let incomplete: Vec<bool> =
+            module.items.iter().map(|item| matches!(item, Item::Decl(d) if d.incomplete.is_some())).collect();
+        assert_eq!(incomplete, [true, false, true]);
+    }
+
+    fn decl_of(module: &Module, index: usize) -> &Decl {
+        match &module.items[index] {
+            Item::Decl(d) => d,
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn every_statement_with_an_error_is_reported_and_the_others_kept() {
+        let text = "assembly t {\n    a: b at (0 0)\n    c: b at (0, 0); d: b = 1\n    step \"s\" {\n        c\n        e before\n    }\n    f: b at (1, 2)\n}\n";
+        let (module, errors) = parse(FileId(0), text);
+        let at: Vec<&str> = errors.iter().map(|e| &text[e.primary.span.range()]).collect();
+        assert_eq!(at, ["0", "=", "\n"], "{errors:#?}");
+        let decl = decl_of(&module, 0);
+        assert_eq!(decl.name.as_ref().map(|n| n.name.as_str()), Some("t"));
+        assert_eq!(&text[decl.span.range()], text.trim_end());
+        let stmts = &decl.body.as_ref().expect("body").stmts;
+        let kept: Vec<&str> = stmts.iter().map(|s| &text[s.span().range()]).collect();
+        assert_eq!(kept, ["c: b at (0, 0)", "step \"s\" {\n        c\n        e before\n    }", "f: b at (1, 2)"]);
+        let Stmt::Prop { block: Some(step), .. } = &stmts[1] else { panic!("{:?}", stmts[1]) };
+        assert_eq!(step.stmts.len(), 1);
+        // Every name the lost statements mention, so that none is reported as unknown.
+        let words = &decl.incomplete.as_ref().expect("incomplete").words;
+        assert_eq!(words, &["a", "b", "at", "d", "b", "e", "before"]);
+    }
+
+    #[test]
+    fn a_statement_that_ends_too_early_or_goes_on_says_so() {
+        let text = "part p {\n    shape box(1 mm, 1 mm, 1 mm)\n    x before y z\n    frame = 1\n}\n";
+        let (module, errors) = parse(FileId(0), text);
+        let messages: Vec<&str> = errors.iter().map(|e| e.message.as_str()).collect();
+        assert_eq!(
+            messages,
+            [
+                "expected the end of the statement, found `z`",
+                "expected `before`, `{`, a pose or an expression, found `=`"
+            ]
+        );
+        assert_eq!(decl_of(&module, 0).body.as_ref().expect("body").stmts.len(), 1);
+    }
+
+    #[test]
+    fn an_unmatched_bracket_inside_an_item_is_one_error() {
+        for text in [
+            "part p {\n    shape box(1 mm, 1 mm\n    frame = 1\n}\npart q {\n    x = 1\n}\n",
+            "assembly t {\n    step {\n        a\n    a: b at (0, 0)\n    x = 1\n}\n",
+        ] {
+            let (module, errors) = parse(FileId(0), text);
+            assert_eq!(errors.len(), if text.contains("part q") { 2 } else { 1 }, "{text}: {errors:#?}");
+            assert!(module.items.iter().all(|item| matches!(item, Item::Decl(d) if d.incomplete.is_some())));
+        }
+    }
+
+    #[test]
+    fn a_missing_close_brace_is_blamed_on_the_block_its_indentation_leaves_open() {
+        let text = "assembly t {\n    a: b at (0, 0)\n    step {\n        a\n}\n";
+        let (_, errors) = parse(FileId(0), text);
+        assert_eq!(errors.len(), 1, "{errors:#?}");
+        assert_eq!(errors[0].message, "`{` is never closed");
+        assert_eq!(errors[0].primary.span.start as usize, text.find("step {").expect("step") + 5);
+        // Indented as nothing open, the `}` closes the innermost brace.
+        assert_eq!(never_closed("a {\n  b {\n  c\n    }\n"), Some(('{', 2)));
+    }
+
+    #[test]
+    fn only_declarations_are_read_piece_by_piece() {
+        let (module, errors) = parse(FileId(0), "use std::lego::{a b}\npart p {\n    x = 1\n}\n");
+        assert_eq!(errors.len(), 2, "{errors:#?}");
+        assert_eq!(module.items.len(), 1);
+        assert_eq!(words("x \"y z\" // w\n_v 3d"), ["x", "y", "z", "_v"]);
     }
 
     #[test]
