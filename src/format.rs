@@ -9,7 +9,6 @@
 use crate::diag::Diagnostic;
 use crate::source::FileId;
 use crate::syntax::{self, ast::*};
-use crate::units::Unit;
 
 /// Formats a whole file; `Err` with the syntax errors if it does not parse.
 pub fn format_source(text: &str) -> Result<String, Vec<Diagnostic>> {
@@ -308,7 +307,7 @@ fn quote(s: &str) -> String {
 pub fn expr(e: &Expr) -> String {
     match &e.kind {
         ExprKind::Number { text, unit, .. } => match unit {
-            Some((unit, _)) => format!("{text} {}", unit_symbol(*unit)),
+            Some((unit, _)) => format!("{text} {}", unit.text()),
             None => text.clone(),
         },
         ExprKind::Str(s) => quote(s),
@@ -325,10 +324,6 @@ pub fn expr(e: &Expr) -> String {
     }
 }
 
-fn unit_symbol(unit: Unit) -> &'static str {
-    unit.symbol()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -343,6 +338,12 @@ mod tests {
         let expected = "// head\npart peg {\n    shape cylinder(radius: 4 mm, height: 20 mm) // body\n\n    frame top at (0, 0, 20 mm)\n}\n";
         assert_eq!(fmt(text), expected);
         assert_eq!(fmt(expected), expected);
+    }
+
+    #[test]
+    fn a_word_in_the_place_of_a_unit_is_kept_as_written() {
+        // It is a unit `check` reports, not a syntax error, so the file formats.
+        assert_eq!(fmt("const a = 90  dgr\nconst b = 5mmm\n"), "const a = 90 dgr\nconst b = 5 mmm\n");
     }
 
     #[test]

@@ -63,6 +63,56 @@ impl Unit {
         Unit::ALL.iter().copied().find(|u| u.symbol() == text)
     }
 
+    /// The unit a word that is none most likely means: one spelt out or in the plural
+    /// (`degrees`, `studs`, `MM`), or a symbol or name with a typo (`dgr`, `mmm`). `None`
+    /// when no unit is that close.
+    pub fn nearest(word: &str) -> Option<Unit> {
+        const NAMES: &[(&str, Unit)] = &[
+            ("millimetre", Unit::Millimetre),
+            ("millimeter", Unit::Millimetre),
+            ("centimetre", Unit::Centimetre),
+            ("centimeter", Unit::Centimetre),
+            ("metre", Unit::Metre),
+            ("meter", Unit::Metre),
+            ("inch", Unit::Inch),
+            ("degree", Unit::Degree),
+            ("radian", Unit::Radian),
+            ("second", Unit::Second),
+            ("sec", Unit::Second),
+            ("millisecond", Unit::Millisecond),
+            ("msec", Unit::Millisecond),
+            ("percent", Unit::Percent),
+        ];
+        let spellings = || Unit::ALL.iter().map(|u| (u.symbol(), *u)).chain(NAMES.iter().copied());
+        let lower = word.to_ascii_lowercase();
+        let singulars = [Some(lower.as_str()), lower.strip_suffix('s'), lower.strip_suffix("es")];
+        if let Some(unit) =
+            singulars.iter().flatten().find_map(|w| spellings().find(|(s, _)| s == w).map(|(_, unit)| unit))
+        {
+            return Some(unit);
+        }
+        // One edit in a word of two letters, two in a longer one: `dgr` is `deg` with one
+        // letter changed and one moved.
+        let allowed = match lower.chars().count() {
+            0 | 1 => return None,
+            2 => 1,
+            _ => 2,
+        };
+        let mut best: Option<(usize, f64, Unit)> = None;
+        for (spelling, unit) in spellings() {
+            let distance = strsim::osa_distance(&lower, spelling);
+            let likeness = strsim::jaro_winkler(&lower, spelling);
+            let better = match best {
+                None => true,
+                Some((d, l, _)) => distance < d || (distance == d && likeness > l),
+            };
+            if distance <= allowed && better {
+                best = Some((distance, likeness, unit));
+            }
+        }
+        best.map(|(_, _, unit)| unit)
+    }
+
     /// How many SI units one of this unit is.
     pub fn to_si(self) -> f64 {
         match self {
@@ -187,6 +237,27 @@ mod tests {
         assert!((3.0 * Unit::Plate.to_si() - Unit::Brick.to_si()).abs() < 1e-15);
         assert!((20.0 * Unit::Ldu.to_si() - Unit::Stud.to_si()).abs() < 1e-15);
         assert_eq!(Unit::from_symbol("deg"), Some(Unit::Degree));
+    }
+
+    #[test]
+    fn a_word_that_is_no_unit_finds_the_unit_it_means() {
+        for (word, unit) in [
+            ("dgr", Unit::Degree),
+            ("mmm", Unit::Millimetre),
+            ("studd", Unit::Stud),
+            ("degrees", Unit::Degree),
+            ("studs", Unit::Stud),
+            ("inches", Unit::Inch),
+            ("MM", Unit::Millimetre),
+            ("millimeters", Unit::Millimetre),
+            ("plaet", Unit::Plate),
+            ("secs", Unit::Second),
+        ] {
+            assert_eq!(Unit::nearest(word), Some(unit), "{word}");
+        }
+        for word in ["x", "gripper", "xyzzy", "q7"] {
+            assert_eq!(Unit::nearest(word), None, "{word}");
+        }
     }
 
     #[test]

@@ -233,6 +233,44 @@ fn diagnostics_come_with_codes_and_ranges_and_clear_when_the_file_is_fixed() {
 }
 
 #[test]
+fn a_misspelt_unit_is_fixed_by_its_quick_fix() {
+    let (dir, cache) = workspace();
+    let mut client = Client::start(&cache);
+    let path = dir.path().join("tower.asm");
+    let broken = TOWER.replacen("rot 90 deg", "rot 90 dgr", 1);
+    let file = uri(&path);
+    client.open(&file, &broken);
+    let found = client.diagnostics(&file, 1, |d| !d.is_empty());
+    assert_eq!(codes(&found), ["E0408"], "{found:?}");
+    let line = broken.lines().position(|l| l.contains("dgr")).expect("the line") as i64;
+    let column = broken.lines().nth(line as usize).expect("line").find("dgr").expect("column") as i64;
+    assert_eq!(found[0]["range"]["start"], json!({ "line": line, "character": column }));
+    assert_eq!(found[0]["range"]["end"], json!({ "line": line, "character": column + 3 }));
+    assert_eq!(found[0]["data"]["replacement"], "deg", "{found:?}");
+    let actions = client.request(
+        "textDocument/codeAction",
+        json!({
+            "textDocument": { "uri": file },
+            "range": found[0]["range"],
+            "context": { "diagnostics": [found[0]] },
+        }),
+    );
+    let edit = &actions[0]["edit"]["changes"][&file][0];
+    assert_eq!(edit["newText"], "deg", "{actions}");
+    assert_eq!(edit["range"], found[0]["range"]);
+    client.notify(
+        "textDocument/didChange",
+        json!({
+            "textDocument": { "uri": file, "version": 2 },
+            "contentChanges": [{ "range": edit["range"], "text": "deg" }],
+        }),
+    );
+    assert!(client.diagnostics(&file, 2, |_| true).is_empty());
+    client.wait_for("the background pass of version 2", pass_logged(2, "finished"));
+    client.stop();
+}
+
+#[test]
 fn geometry_and_sequencing_problems_arrive_from_the_background_pass() {
     // Two bricks in one place: the front end finds nothing; geometry does.
     let (dir, cache) = workspace();

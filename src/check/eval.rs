@@ -11,7 +11,7 @@ use crate::model::{MAX_LENGTH, Pose, Shape, Solid};
 use crate::resolve::{ItemKind, ModuleId};
 use crate::source::Span;
 use crate::syntax::ast::{self, Expr, ExprKind, PoseClauseKind, UnOp};
-use crate::units::Dim;
+use crate::units::{Dim, Unit};
 
 /// The most copies one `array(...)` makes: each is a solid that geometry tests, so the
 /// product of the counts is what costs, not either count.
@@ -66,7 +66,21 @@ impl Checker<'_> {
     fn eval_inner(&mut self, env: Env, expr: &Expr) -> Option<Quantity> {
         match &expr.kind {
             ExprKind::Number { value, unit, .. } => Some(match unit {
-                Some((unit, _)) => Quantity::new(value * unit.to_si(), unit.dim()),
+                Some((ast::UnitName::Known(unit), _)) => Quantity::new(value * unit.to_si(), unit.dim()),
+                Some((ast::UnitName::Unknown(word), span)) => {
+                    let help = match Unit::nearest(word) {
+                        Some(unit) => format!("did you mean `{}`?", unit.symbol()),
+                        None => "the units are mm, cm, m, in, stud, plate, brick and ldu (lengths), deg and rad \
+                                 (angles), s and ms (times), and %"
+                            .to_string(),
+                    };
+                    self.report(
+                        Diagnostic::new(Code::UnknownUnit, *span, format!("unknown unit `{word}`"))
+                            .label("not a unit")
+                            .help(help),
+                    );
+                    return None;
+                }
                 None => Quantity { value: *value, dim: Dim::COUNT, polymorphic: *value == 0.0 },
             }),
             ExprKind::Paren(inner) => self.eval_inner(env, inner),

@@ -56,6 +56,7 @@ fn holds_without(code: Code, named: &str, missing: &ast::Incomplete) -> bool {
         | Code::NotFinite
         | Code::TypeMismatch
         | Code::ConstCycle
+        | Code::UnknownUnit
         | Code::PartInTwoSteps
         | Code::BeforeCycle
         | Code::BeforeAgainstSteps

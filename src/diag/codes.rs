@@ -132,6 +132,11 @@ codes! {
          string where a number is needed, a list where one value is needed.";
     ConstCycle = "E0407", Error, "constant defined in terms of itself",
         "A `const` refers to itself, directly or through other constants, so it has no value.";
+    UnknownUnit = "E0408", Error, "unknown unit",
+        "A number is followed by a word that is not a unit, e.g. `90 dgr` or `5 mmm`. The \
+         help names the unit it most likely means (an editor offers it as a quick fix), or \
+         lists the units: mm, cm, m, in, stud, plate, brick and ldu for lengths, deg and rad \
+         for angles, s and ms for times, and % for ratios.";
 
     StepUnknownPart = "E0501", Error, "step names an unknown part",
         "A step lists a part instance that the assembly does not declare.";

@@ -11,7 +11,7 @@ use crate::driver::Checked;
 use crate::model::Model;
 use crate::resolve::{ItemRef, Lookup, Program};
 use crate::source::{SourceMap, Span};
-use crate::syntax::ast::{self, Decl, DeclKind, Expr, ExprKind, Item, Stmt};
+use crate::syntax::ast::{self, Decl, DeclKind, Expr, ExprKind, Item, Stmt, UnitName};
 use crate::units::Unit;
 
 /// The outline of a file: its items, and inside them their steps and parts.
@@ -178,7 +178,9 @@ fn call_uses<'a>(call: &'a ast::Call, out: &mut Vec<Use<'a>>) {
 
 fn expr_uses<'a>(expr: &'a Expr, out: &mut Vec<Use<'a>>) {
     match &expr.kind {
-        ExprKind::Number { value, unit: Some((unit, span)), .. } => out.push(Use::Unit(*unit, *span, *value)),
+        ExprKind::Number { value, unit: Some((UnitName::Known(unit), span)), .. } => {
+            out.push(Use::Unit(*unit, *span, *value))
+        }
         ExprKind::Number { .. } | ExprKind::Str(_) | ExprKind::Bool(_) => {}
         ExprKind::Path(p) => out.push(Use::Path(p)),
         ExprKind::Call(call) => call_uses(call, out),

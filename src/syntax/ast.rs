@@ -309,7 +309,7 @@ pub enum ExprKind {
     Number {
         value: f64,
         text: String,
-        unit: Option<(Unit, Span)>,
+        unit: Option<(UnitName, Span)>,
     },
     Str(String),
     Bool(bool),
@@ -321,6 +321,23 @@ pub enum ExprKind {
     Range(Box<Expr>, Box<Expr>),
     Unary(UnOp, Box<Expr>),
     Binary(BinOp, Box<Expr>, Box<Expr>),
+}
+
+/// The unit after a number, as written.
+#[derive(Clone, Debug, PartialEq)]
+pub enum UnitName {
+    Known(Unit),
+    /// A word in the place of a unit that is not one (`90 dgr`), which `check` reports.
+    Unknown(String),
+}
+
+impl UnitName {
+    pub fn text(&self) -> &str {
+        match self {
+            UnitName::Known(unit) => unit.symbol(),
+            UnitName::Unknown(word) => word,
+        }
+    }
 }
 
 #[derive(Clone, Debug, PartialEq)]

@@ -645,7 +645,7 @@ fn rule_name(rule: Rule) -> &'static str {
         Rule::infix | Rule::add | Rule::sub | Rule::mul | Rule::div => "an operator",
         Rule::neg | Rule::pos => "a sign",
         Rule::quantity | Rule::number => "a number",
-        Rule::unit => "a unit",
+        Rule::unit | Rule::unknown_unit | Rule::unit_follows => "a unit",
         Rule::string | Rule::string_inner => "a string",
         Rule::boolean => "`true` or `false`",
         Rule::list => "a list `[...]`",
@@ -1032,7 +1032,10 @@ impl Lower {
                 let text = whole[..number_end].trim_end().to_string();
                 let value = if text.contains('_') { text.replace('_', "").parse() } else { text.parse() };
                 let unit = unit.map(|u| {
-                    let unit = Unit::from_symbol(u.as_str()).expect("grammar: unit symbols match Unit");
+                    let unit = match Unit::from_symbol(u.as_str()) {
+                        Some(unit) => UnitName::Known(unit),
+                        None => UnitName::Unknown(u.as_str().to_string()),
+                    };
                     (unit, self.span(&u))
                 });
                 ExprKind::Number { value: value.unwrap_or(f64::NAN), text, unit }
@@ -1101,7 +1104,7 @@ mod tests {
         let module = parse_ok("const a = 1 stud - 2 * 0.1 mm\n");
         let Item::Const(c) = &module.items[0] else { panic!() };
         let ExprKind::Binary(BinOp::Sub, lhs, rhs) = &c.value.kind else { panic!("{:?}", c.value) };
-        assert!(matches!(lhs.kind, ExprKind::Number { unit: Some((Unit::Stud, _)), .. }));
+        assert!(matches!(lhs.kind, ExprKind::Number { unit: Some((UnitName::Known(Unit::Stud), _)), .. }));
         assert!(matches!(rhs.kind, ExprKind::Binary(BinOp::Mul, _, _)));
     }
 
