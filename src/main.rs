@@ -1,5 +1,6 @@
 //! The `asmc` command line: a thin layer over the library.
 
+use std::fmt::Write as _;
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -247,6 +248,11 @@ enum Command {
         /// Where to write the .asm file (default: standard output).
         #[arg(short, long)]
         output: Option<PathBuf>,
+        /// Write the .asm file even where the LDraw file has errors (nothing is written
+        /// otherwise): it lacks what the lines with errors stand for, and its first comment
+        /// lists them. The exit code is 1 all the same.
+        #[arg(long)]
+        partial: bool,
     },
     /// Serve the Language Server Protocol over stdin and stdout: diagnostics while typing
     /// (geometry and sequencing in the background, motion on save), hover, go to
@@ -329,7 +335,7 @@ fn main() -> ExitCode {
         let _ = WORLD.set(Box::new(configured));
     }
     let code = match cli.command {
-        Command::Import { file, output } => import(&file, output.as_deref()),
+        Command::Import { file, output, partial } => import(&file, output.as_deref(), partial),
         Command::Check { files, front_end, message_format } => check(&files, front_end, message_format),
         Command::Fmt { files, check } => fmt(&files, check),
         Command::Compile {
@@ -1024,7 +1030,7 @@ fn explain(code: &str) -> u8 {
     }
 }
 
-fn import(file: &Path, output: Option<&Path>) -> u8 {
+fn import(file: &Path, output: Option<&Path>, partial: bool) -> u8 {
     if !asmc::ldraw::is_ldraw_path(file) {
         err_line!("error: `{}` is not an LDraw file (.ldr, .mpd or .dat)", file.display());
         return EXIT_USAGE;
@@ -1042,13 +1048,47 @@ fn import(file: &Path, output: Option<&Path>) -> u8 {
     report(&checked, &[], MessageFormat::Human);
     let derived = PathBuf::from(format!("{}.asm", file.display()));
     let Some(id) = checked.program.sources.find(&derived) else { return EXIT_INPUT };
+    if checked.has_errors() && !partial {
+        err_line!("error: nothing written: the .asm file would lack what the lines with errors stand for");
+        err_line!("  help: fix them, or give `--partial` to write it all the same");
+        return EXIT_INPUT;
+    }
     let asm = checked.program.sources.get(id).text.to_string();
-    let formatted = format::format_source(&asm).unwrap_or(asm);
+    let mut formatted = format::format_source(&asm).unwrap_or(asm);
+    if checked.has_errors() {
+        formatted.insert_str(0, &left_out(&checked));
+    }
     let code = write_output(output, &formatted, &checked.program.sources);
     if code != 0 {
         return code;
     }
     if checked.has_errors() { EXIT_INPUT } else { 0 }
+}
+
+/// The first comment of an import written with `--partial`: each error, with the lines of
+/// the LDraw file it is about, whose parts the file lacks.
+fn left_out(checked: &Checked) -> String {
+    let sources = &checked.program.sources;
+    let mut text = String::from(
+        "// Written by `asmc import --partial` despite errors: what the LDraw lines below stand\n\
+         // for is not in this file.\n",
+    );
+    for d in checked.diagnostics.iter().filter(|d| d.severity() == Severity::Error) {
+        let primary = sources.original(d.primary.span);
+        let mut lines: Vec<usize> = std::iter::once(primary)
+            .chain(d.secondary.iter().map(|l| sources.original(l.span)).filter(|s| s.file == primary.file))
+            .map(|span| sources.line_number(span))
+            .collect();
+        lines.sort_unstable();
+        lines.dedup();
+        let numbers: Vec<String> = lines.iter().map(usize::to_string).collect();
+        let file = sources.get(primary.file).path.display().to_string();
+        let message = d.message.replace(['\r', '\n'], " ");
+        let what = if lines.len() == 1 { "line" } else { "lines" };
+        let _ = writeln!(text, "//   {file}, {what} {}: {message} ({})", numbers.join(", "), d.code.as_str());
+    }
+    text.push('\n');
+    text
 }
 
 /// A progress bar on a terminal; hidden otherwise (and so in tests and pipes). Its length

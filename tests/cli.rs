@@ -568,3 +568,47 @@ fn a_plan_built_tilted_verifies_when_read_back() {
         asmc(&["render", input, "--plan", plan_path, "-o", dir.path().join("rotor.svg").to_str().expect("utf-8")]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
 }
+
+#[test]
+fn an_import_with_errors_writes_nothing_unless_partial() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let model = dir.path().join("broken.ldr");
+    // A brick std::lego has, then twice a part that no library here has.
+    std::fs::write(
+        &model,
+        "0 Name: broken.ldr\n1 4 0 0 0 1 0 0 0 1 0 0 0 1 3001.dat\n0 STEP\n\
+         1 4 0 -24 0 1 0 0 0 1 0 0 0 1 99999.dat\n1 4 0 -48 0 1 0 0 0 1 0 0 0 1 99999.dat\n",
+    )
+    .expect("write");
+    let written = dir.path().join("broken.asm");
+    let import = |args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_asmc"))
+            .arg("import")
+            .args(args)
+            .arg(&model)
+            .current_dir(dir.path())
+            .env("NO_COLOR", "1")
+            .env_remove("LDRAWDIR")
+            .output()
+            .expect("asmc runs")
+    };
+    let to_file = import(&["-o", "broken.asm"]);
+    assert_eq!(to_file.status.code(), Some(1), "{}", stderr(&to_file));
+    assert!(stderr(&to_file).contains("E0902") && stderr(&to_file).contains("--partial"), "{}", stderr(&to_file));
+    assert!(!written.exists(), "an import with errors wrote {}", written.display());
+    let to_stdout = import(&[]);
+    assert_eq!(to_stdout.status.code(), Some(1));
+    assert!(to_stdout.stdout.is_empty(), "{}", String::from_utf8_lossy(&to_stdout.stdout));
+
+    let partial = import(&["--partial", "-o", "broken.asm"]);
+    assert_eq!(partial.status.code(), Some(1), "{}", stderr(&partial));
+    let text = std::fs::read_to_string(&written).expect("--partial writes the file");
+    let head: Vec<&str> = text.lines().take_while(|l| l.starts_with("//")).collect();
+    assert!(head[0].contains("--partial"), "{text}");
+    assert!(head.iter().any(|l| l.ends_with("broken.ldr, lines 4, 5: LDraw part `99999` not found (E0902)")), "{text}");
+    // What it has is sound: the brick, without the parts that could not be read.
+    assert!(text.contains("brick_2x4"), "{text}");
+    assert!(text.lines().filter(|l| !l.starts_with("//")).all(|l| !l.contains("99999")), "{text}");
+    let checked = asmc(&["check", "--front-end", written.to_str().expect("utf-8")]);
+    assert_eq!(checked.status.code(), Some(0), "{}", stderr(&checked));
+}
