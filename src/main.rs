@@ -431,12 +431,8 @@ fn io_error(path: &Path, error: &std::io::Error, format: MessageFormat) {
 
 fn summary(errors: usize, warnings: usize, what: &str) {
     if errors + warnings > 0 {
-        err_line!("{what}: {errors} error{}, {warnings} warning{}", plural(errors), plural(warnings));
+        err_line!("{what}: {}, {}", diag::count(errors, "error"), diag::count(warnings, "warning"));
     }
-}
-
-fn plural(n: usize) -> &'static str {
-    if n == 1 { "" } else { "s" }
 }
 
 fn check(files: &[PathBuf], front_end: bool, format: MessageFormat) -> u8 {
@@ -600,14 +596,13 @@ fn compile(file: &Path, output: Option<&Path>, options: &CompileOptions, format:
     let turnovers = doc.actions.iter().filter(|a| a.is_turnover()).count();
     let turnovers = match turnovers {
         0 => String::new(),
-        1 => ", 1 turnover".to_string(),
-        n => format!(", {n} turnovers"),
+        n => format!(", {}", diag::count(n, "turnover")),
     };
     let placements = doc.actions.len() - doc.actions.iter().filter(|a| a.is_turnover()).count();
     err_line!(
-        "planned {placements} action{}{turnovers}, {fallbacks} fallback grasp{} ({}, {}) in {:.3} s",
-        plural(placements),
-        plural(fallbacks),
+        "planned {}{turnovers}, {} ({}, {}) in {:.3} s",
+        diag::count(placements, "action"),
+        diag::count(fallbacks, "fallback grasp"),
         stats.sequencer,
         if stats.optimal {
             "proved optimal"
@@ -621,7 +616,11 @@ fn compile(file: &Path, output: Option<&Path>, options: &CompileOptions, format:
     if let Some(motions) = &compiled.motions {
         plan_doc::add_motions(&mut doc, motions);
         let points: usize = motions.actions.iter().map(|a| a.points.len()).sum();
-        err_line!("planned motions: {} trajectories, {points} points, verified", motions.actions.len());
+        err_line!(
+            "planned motions: {}, {}, verified",
+            diag::count_as(motions.actions.len(), "trajectory", "trajectories"),
+            diag::count(points, "point")
+        );
     }
     let text = match options.emit {
         Emit::PlanText => {
@@ -908,7 +907,7 @@ fn verify(file: &Path, plan: &Path, assembly: Option<&str>, format: MessageForma
     report(checked, &violations, format);
     if violations.is_empty() {
         if format == MessageFormat::Human {
-            err_line!("{}: the plan is valid ({} actions)", plan.display(), doc.actions.len());
+            err_line!("{}: the plan is valid ({})", plan.display(), diag::count(doc.actions.len(), "action"));
         }
         0
     } else {

@@ -81,7 +81,11 @@ fn numbers(value: &Yaml, n: Option<usize>, what: &str) -> Result<Vec<f64>, Strin
         .collect::<Option<_>>()
         .ok_or_else(|| format!("{what} holds something that is not a finite number"))?;
     match n {
-        Some(n) if out.len() != n => Err(format!("{what} has {} numbers, where {n} are needed", out.len())),
+        Some(n) if out.len() != n => Err(format!(
+            "{what} has {}, where {n} {} needed",
+            crate::diag::count(out.len(), "number"),
+            if n == 1 { "is" } else { "are" }
+        )),
         _ => Ok(out),
     }
 }
@@ -134,7 +138,11 @@ fn primitive(value: &Yaml, what: &str) -> Result<Primitive, String> {
     let dimensions = numbers(&value["dimensions"], None, &format!("the dimensions of {what}"))?;
     let positive = |count: usize| {
         if dimensions.len() != count {
-            Err(format!("{what} is a {kind} with {} dimensions, where {count} are needed", dimensions.len()))
+            Err(format!(
+                "{what} is a {kind} with {}, where {count} {} needed",
+                crate::diag::count(dimensions.len(), "dimension"),
+                if count == 1 { "is" } else { "are" }
+            ))
         } else if let Some(bad) = dimensions.iter().find(|d| **d <= 0.0) {
             Err(format!("{what} is a {kind} with a dimension of {bad}: each must be above zero"))
         } else {
@@ -189,7 +197,11 @@ pub fn read_scene(text: &str) -> Result<PlanningScene, String> {
             list => list.as_vec().ok_or_else(|| format!("the primitive poses of {what} are not a list"))?,
         };
         if poses.len() != primitives.len() {
-            return Err(format!("{what} has {} primitives and {} primitive poses", primitives.len(), poses.len()));
+            return Err(format!(
+                "{what} has {} and {}",
+                crate::diag::count(primitives.len(), "primitive"),
+                crate::diag::count(poses.len(), "primitive pose")
+            ));
         }
         let mut solids = Vec::with_capacity(primitives.len());
         for (p, (solid, at)) in primitives.iter().zip(poses).enumerate() {
@@ -203,11 +215,19 @@ pub fn read_scene(text: &str) -> Result<PlanningScene, String> {
         let names = strings(&acm["entry_names"], "the allowed-collision matrix's entry names")?;
         let rows = acm["entry_values"].as_vec().ok_or("the allowed-collision matrix's entry values are not a list")?;
         if rows.len() != names.len() {
-            return Err(format!("the allowed-collision matrix has {} names and {} rows", names.len(), rows.len()));
+            return Err(format!(
+                "the allowed-collision matrix has {} and {}",
+                crate::diag::count(names.len(), "name"),
+                crate::diag::count(rows.len(), "row")
+            ));
         }
         for (a, row) in rows.iter().enumerate() {
             let values = row.as_vec().filter(|r| r.len() == names.len()).ok_or_else(|| {
-                format!("row {} of the allowed-collision matrix does not have {} values", a + 1, names.len())
+                format!(
+                    "row {} of the allowed-collision matrix does not have {}",
+                    a + 1,
+                    crate::diag::count(names.len(), "value")
+                )
             })?;
             for (b, value) in values.iter().enumerate().skip(a + 1) {
                 if value
@@ -371,7 +391,7 @@ goal_constraints:
             ),
             (
                 "world:\n  collision_objects:\n    - id: w\n      primitives:\n        - type: sphere\n          dimensions: [-1]\n      primitive_poses: []",
-                "1 primitives and 0 primitive poses",
+                "1 primitive and 0 primitive poses",
             ),
             (
                 "world:\n  collision_objects:\n    - id: w\n      primitives:\n        - type: sphere\n          dimensions: [.nan]\n      primitive_poses:\n        - position: [0, 0, 0]",
@@ -383,7 +403,7 @@ goal_constraints:
             ),
             (
                 "allowed_collision_matrix:\n  entry_names: [a, b]\n  entry_values:\n    - [false, true]",
-                "2 names and 1 rows",
+                "2 names and 1 row",
             ),
         ];
         for (text, expected) in cases {

@@ -547,6 +547,9 @@ fn the_summary_line_counts_in_words_that_agree() {
     let out = asmc(&["compile", "--no-motion", file.to_str().expect("utf-8"), "-o", plan.to_str().expect("utf-8")]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     assert!(stderr(&out).contains("planned 1 action, 1 fallback grasp ("), "{}", stderr(&out));
+    let verified = asmc(&["verify", file.to_str().expect("utf-8"), plan.to_str().expect("utf-8")]);
+    assert_eq!(verified.status.code(), Some(0), "{}", stderr(&verified));
+    assert!(stderr(&verified).ends_with("the plan is valid (1 action)\n"), "{}", stderr(&verified));
 }
 
 #[test]

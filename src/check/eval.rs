@@ -365,7 +365,7 @@ impl Checker<'_> {
             return self.type_error(
                 expr,
                 &format!("{what} with {}", describe_lens(lens)),
-                &format!("{} components", items.len()),
+                &crate::diag::count(items.len(), "component"),
             );
         }
         let mut out = Vec::with_capacity(items.len());
@@ -578,7 +578,7 @@ impl Checker<'_> {
                             call.span,
                             "a hull needs four points or more, not all in one plane",
                         )
-                        .label(format!("{} points that span no volume", points.len()))
+                        .label(format!("{} that span no volume", crate::diag::count(points.len(), "point")))
                         .help(
                             "give the corners of a solid: `hull((0, 0, 0), (1 mm, 0, 0), (0, 1 mm, 0), (0, 0, 1 mm))`",
                         ),
@@ -710,7 +710,7 @@ impl Checker<'_> {
                             Diagnostic::new(
                                 Code::BadArguments,
                                 arg.span,
-                                format!("`{name}` takes at most {} arguments", params.len()),
+                                format!("`{name}` takes at most {}", crate::diag::count(params.len(), "argument")),
                             )
                             .label("one too many")
                             .help(format!("the parameters are {}", params.join(", "))),
@@ -774,7 +774,8 @@ impl Checker<'_> {
 
 fn describe_lens(lens: &[usize]) -> String {
     let parts: Vec<String> = lens.iter().map(|n| n.to_string()).collect();
-    format!("{} components", parts.join(" or "))
+    let noun = if lens == [1] { "component" } else { "components" };
+    format!("{} {noun}", parts.join(" or "))
 }
 
 pub fn describe(expr: &Expr) -> &'static str {

@@ -4,7 +4,7 @@
 
 use super::eval::{Env, describe};
 use super::{Checker, Prop};
-use crate::diag::{Code, Diagnostic, closest};
+use crate::diag::{Code, Diagnostic, closest, count};
 use crate::model::*;
 use crate::resolve::ItemRef;
 use crate::source::Span;
@@ -254,14 +254,12 @@ impl Checker<'_> {
                     Code::OutOfRange,
                     expr.span,
                     format!(
-                        "`{what}` has {} value{} but the robot has {} movable joint{}",
-                        items.len(),
-                        if items.len() == 1 { "" } else { "s" },
-                        joints.len(),
-                        if joints.len() == 1 { "" } else { "s" }
+                        "`{what}` has {} but the robot has {}",
+                        count(items.len(), "value"),
+                        count(joints.len(), "movable joint")
                     ),
                 )
-                .label(format!("expected {} values", joints.len()))
+                .label(format!("expected {}", count(joints.len(), "value")))
                 .help(format!("one value per joint: {}", names.join(", "))),
             );
             return None;

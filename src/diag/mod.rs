@@ -165,6 +165,17 @@ pub fn closest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) ->
     best.filter(|(score, _)| *score >= 0.8).map(|(_, c)| c)
 }
 
+/// `n` with the noun in the number it asks for: "1 action", "2 actions", "0 actions".
+pub fn count(n: usize, noun: &str) -> String {
+    count_as(n, noun, &format!("{noun}s"))
+}
+
+/// Like [`count`], for a noun whose plural is not the singular and `s`: "1 trajectory",
+/// "2 trajectories".
+pub fn count_as(n: usize, singular: &str, plural: &str) -> String {
+    format!("{n} {}", if n == 1 { singular } else { plural })
+}
+
 /// 2000000 as people write it: 2,000,000.
 pub fn thousands(n: u64) -> String {
     let digits = n.to_string();
@@ -188,6 +199,15 @@ mod tests {
         assert_eq!(closest("brick_2x5", names), Some("brick_2x2"));
         assert_eq!(closest("plate_6x7", names), Some("plate_6x6"));
         assert_eq!(closest("gripper", names), None);
+    }
+
+    #[test]
+    fn counts_agree_with_their_nouns() {
+        assert_eq!(count(1, "fallback grasp"), "1 fallback grasp");
+        assert_eq!(count(2, "fallback grasp"), "2 fallback grasps");
+        assert_eq!(count(0, "error"), "0 errors");
+        assert_eq!(count_as(1, "trajectory", "trajectories"), "1 trajectory");
+        assert_eq!(count_as(3, "trajectory", "trajectories"), "3 trajectories");
     }
 
     #[test]

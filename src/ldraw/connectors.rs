@@ -343,7 +343,7 @@ fn numbers(value: &str, what: &str, count: usize) -> Result<Vec<f64>, String> {
         .collect::<Option<_>>()
         .ok_or_else(|| format!("`{what}` needs numbers, not `{value}`"))?;
     if parsed.len() != count {
-        return Err(format!("`{what}` needs {count} numbers, found {}", parsed.len()));
+        return Err(format!("`{what}` needs {}, found {}", crate::diag::count(count, "number"), parsed.len()));
     }
     Ok(parsed)
 }

@@ -757,16 +757,17 @@ impl Lowering<'_> {
             let mut diag = Diagnostic::new(
                 Code::LdrawNotAPart,
                 spans[0],
-                format!(
-                    "`{key}` ({name}) is {why}, not a part: {count} line{} left out",
-                    if count == 1 { "" } else { "s" }
-                ),
+                format!("`{key}` ({name}) is {why}, not a part: {} left out", crate::diag::count(count, "line")),
             )
             .label("left out of the build");
             for &other in spans.iter().skip(1).take(3) {
                 diag = diag.with_secondary(other, "and here");
             }
-            let more = if count > 4 { format!(" ({} more lines not shown)", count - 4) } else { String::new() };
+            let more = if count > 4 {
+                format!(" ({} not shown)", crate::diag::count(count - 4, "more line"))
+            } else {
+                String::new()
+            };
             self.diagnostics.push(diag.help(format!(
                 "nothing a robot places: the model is planned without it{more}; remove the lines to silence this"
             )));

@@ -475,7 +475,8 @@ pub fn plan(
         if out_of_time()
             && let Some(next) = tasks.get(k + 1)
         {
-            let how_far = format!("the arm's poses for {} of {} actions were found", k + 1, tasks.len());
+            let how_far =
+                format!("the arm's poses for {} of {} were found", k + 1, crate::diag::count(tasks.len(), "action"));
             errors.push(out_of_time_diagnostic(settings.total, next, &how_far));
             break;
         }
@@ -551,7 +552,7 @@ pub fn plan(
     // Actions skipped for time: one diagnostic, at the first of them.
     if let Some(first) = planned.iter().position(|p| matches!(p, Err(None))) {
         let done = planned.iter().filter(|p| p.is_ok()).count();
-        let how_far = format!("trajectories for {done} of {} actions were planned", tasks.len());
+        let how_far = format!("trajectories for {done} of {} were planned", crate::diag::count(tasks.len(), "action"));
         return Err(vec![out_of_time_diagnostic(settings.total, &tasks[first], &how_far)]);
     }
     let planned: Vec<Result<ActionMotion, Diagnostic>> =

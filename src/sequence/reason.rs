@@ -208,7 +208,8 @@ impl Infeasible {
             Unbuildable::OutOfBudget { placed, of } => (
                 Code::SequencerGaveUp,
                 format!(
-                    "the sequencer found no order for {which} within its budget, and has not proved that none exists: its deepest attempt placed {placed} of {of} parts and left {}",
+                    "the sequencer found no order for {which} within its budget, and has not proved that none exists: its deepest attempt placed {placed} of {} and left {}",
+                    crate::diag::count(of, "part"),
                     listed(&names)
                 ),
             ),
