@@ -84,16 +84,21 @@ pub enum Progress {
 }
 
 /// Seconds from the start of [`compile`] until each stage ended: checking, loading the
-/// robot (as `check` without motion), sequencing with its verification, and all.
+/// robot (as `check` without motion), sequencing with its verification, and all. A stage
+/// that did not run (the compile stopped before it) has none, and is left out of the JSON.
 #[derive(Copy, Clone, Debug, Default, PartialEq, serde::Serialize)]
 pub struct Timings {
     /// Parsing, resolving and checking.
-    pub check: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub check: Option<f64>,
     /// Loading the robot, with its allowed-collision matrix.
-    pub robot: f64,
-    /// Geometry, graph, reach, sequencing and the plan's verification.
-    pub sequence: f64,
-    /// The whole compile, motion included.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub robot: Option<f64>,
+    /// Geometry, graph, reach, sequencing and the plan's verification (for
+    /// [`Until::Graph`], geometry and the graph).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sequence: Option<f64>,
+    /// The whole compile, motion included, however far it got.
     pub total: f64,
 }
 
@@ -156,7 +161,8 @@ pub fn compile(
     if let Some(missing) = select_root(&mut checked, options.assembly.as_deref()) {
         checked.diagnostics.push(missing);
     }
-    let mut timings = Timings { check: started.elapsed().as_secs_f64(), ..Timings::default() };
+    let seconds = || started.elapsed().as_secs_f64();
+    let timings = Timings { check: Some(seconds()), ..Timings::default() };
     let cancel = &options.cancel;
     let motion_asked = options.until == Until::Motion;
     let mut out = Compiled {
@@ -171,13 +177,14 @@ pub fn compile(
     };
     if out.checked.has_errors() || cancel.is_cancelled() || options.until == Until::Check {
         out.cancelled = cancel.is_cancelled();
+        out.timings.total = seconds();
         return out;
     }
     if options.until == Until::Graph {
         out.analyzed = analyze(world, &mut out.checked).filter(|_| !out.checked.has_errors());
         out.cancelled = cancel.is_cancelled();
-        out.timings = Timings { sequence: started.elapsed().as_secs_f64(), ..timings };
-        out.timings.total = out.timings.sequence;
+        out.timings.sequence = Some(seconds());
+        out.timings.total = seconds();
         return out;
     }
     let checked = &mut out.checked;
@@ -189,20 +196,24 @@ pub fn compile(
     let arm = if motion_asked {
         match load_arm(world, checked) {
             Some(arm) => Some(arm),
-            None => return out,
+            None => {
+                out.timings.robot = Some(seconds());
+                out.timings.total = seconds();
+                return out;
+            }
         }
     } else {
         None
     };
-    timings.robot = started.elapsed().as_secs_f64();
+    out.timings.robot = Some(seconds());
     let how = Sequencing { sequencer, relax_steps: options.relax_steps, arm: arm.as_ref(), cancel: cancel.clone() };
     if !cancel.is_cancelled() {
         match sequence_and_verify(world, &mut out.checked, &how) {
             Ok(planned) => out.planned = Some(planned),
             Err(stopped) => out.stopped = stopped.map(|s| *s),
         }
+        out.timings.sequence = Some(seconds());
     }
-    timings.sequence = started.elapsed().as_secs_f64();
     if let (Some(arm), Some(planned)) = (&arm, &out.planned)
         && !cancel.is_cancelled()
     {
@@ -216,8 +227,7 @@ pub fn compile(
         out.stopped = None;
         out.motions = None;
     }
-    timings.total = started.elapsed().as_secs_f64();
-    out.timings = timings;
+    out.timings.total = seconds();
     out
 }
 

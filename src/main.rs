@@ -162,7 +162,8 @@ enum Command {
         /// Stop after sequencing: no trajectories.
         #[arg(long)]
         no_motion: bool,
-        /// Write stage timings (seconds) as JSON here; they never go into the plan.
+        /// Write stage timings (seconds) as JSON here, also when the compile fails (the
+        /// stages that ran); they never go into the plan.
         #[arg(long)]
         timings: Option<PathBuf>,
         #[arg(long, value_enum, default_value = "human")]
@@ -567,7 +568,8 @@ fn compile(file: &Path, output: Option<&Path>, options: &CompileOptions, format:
     bar.finish_and_clear();
     let checked = &compiled.checked;
     report(checked, &[], format);
-    let Some(planned) = compiled.plan() else { return EXIT_INPUT };
+    // Also when the compile failed: how long the stages that ran took is what a slow
+    // failure is looked into with.
     if let Some(path) = &options.timings {
         let text = format!("{}\n", serde_json::to_string(&compiled.timings).unwrap_or_default());
         if let Err(error) = asmc::atomic::write(path, text.as_bytes()) {
@@ -575,6 +577,7 @@ fn compile(file: &Path, output: Option<&Path>, options: &CompileOptions, format:
             return EXIT_USAGE;
         }
     }
+    let Some(planned) = compiled.plan() else { return EXIT_INPUT };
     let source = file.display().to_string();
     let mut doc = plan_doc::plan_doc(
         &checked.model,
@@ -631,9 +634,9 @@ fn compile(file: &Path, output: Option<&Path>, options: &CompileOptions, format:
             Ok(instructions) => {
                 for (part, count) in &instructions.unnumbered {
                     err_line!(
-                        "warning: `{part}` has no LDraw number: {count} instance{} written as comment{}, not drawn\n  help: give the part `ldraw \"NUMBER\"` to draw it",
-                        plural(*count),
-                        plural(*count)
+                        "warning: `{part}` has no LDraw number: {} written as {}, not drawn\n  help: give the part `ldraw \"NUMBER\"` to draw it",
+                        diag::count(*count, "instance"),
+                        if *count == 1 { "a comment" } else { "comments" }
                     );
                 }
                 instructions.text

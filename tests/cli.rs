@@ -615,3 +615,24 @@ fn an_import_with_errors_writes_nothing_unless_partial() {
     let checked = asmc(&["check", "--front-end", written.to_str().expect("utf-8")]);
     assert_eq!(checked.status.code(), Some(0), "{}", stderr(&checked));
 }
+
+#[test]
+fn timings_are_written_for_the_stages_a_failed_compile_ran() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let timings = |input: &str| {
+        let file = dir.path().join("timings.json");
+        let _ = std::fs::remove_file(&file);
+        let out = asmc(&["compile", "--no-motion", input, "--timings", file.to_str().expect("utf-8")]);
+        assert_eq!(out.status.code(), Some(1), "{input}: {}", stderr(&out));
+        let text = std::fs::read_to_string(&file).expect("the timings are written");
+        let doc: serde_json::Value = serde_json::from_str(&text).expect("JSON");
+        let mut stages: Vec<&str> = doc.as_object().expect("an object").keys().map(String::as_str).collect();
+        stages.sort_unstable();
+        assert!(doc["total"].as_f64().expect("seconds") >= doc["check"].as_f64().expect("seconds"), "{text}");
+        stages.into_iter().map(str::to_string).collect::<Vec<_>>()
+    };
+    // The front end fails: nothing after it ran.
+    assert_eq!(timings("tests/ui/unknown_unit.asm"), ["check", "total"]);
+    // Sequencing fails: every stage up to it ran.
+    assert_eq!(timings("tests/ui/infeasible_boxed_in.asm"), ["check", "robot", "sequence", "total"]);
+}
