@@ -402,14 +402,62 @@ fn main() -> ExitCode {
     ExitCode::from(code)
 }
 
-fn report(checked: &Checked, extra: &[Diagnostic], format: MessageFormat) {
-    let color = std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none();
-    for diagnostic in checked.diagnostics.iter().chain(extra) {
-        match format {
-            MessageFormat::Human => err_text!("{}", diag::render_human(diagnostic, &checked.program.sources, color)),
-            MessageFormat::Json => to_stdout(&diag::render_json(diagnostic, &checked.program.sources)),
+/// Prints diagnostics as a command finds them, and counts them for the summary it ends
+/// with.
+struct Reporter {
+    format: MessageFormat,
+    color: bool,
+    errors: usize,
+    warnings: usize,
+}
+
+impl Reporter {
+    fn new(format: MessageFormat) -> Reporter {
+        let color = std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none();
+        Reporter { format, color, errors: 0, warnings: 0 }
+    }
+
+    fn report(&mut self, diagnostics: &[Diagnostic], sources: &SourceMap) {
+        for diagnostic in diagnostics {
+            match diagnostic.severity() {
+                Severity::Error => self.errors += 1,
+                Severity::Warning => self.warnings += 1,
+            }
+            match self.format {
+                MessageFormat::Human => err_text!("{}", diag::render_human(diagnostic, sources, self.color)),
+                MessageFormat::Json => to_stdout(&diag::render_json(diagnostic, sources)),
+            }
         }
     }
+
+    /// The diagnostics of the front end and the stages after it that ran.
+    fn checked(&mut self, checked: &Checked) {
+        self.report(&checked.diagnostics, &checked.program.sources);
+    }
+
+    /// The line cargo ends with, in words cargo uses: "error: could not compile
+    /// `tower.asm` due to 2 previous errors; 1 warning emitted", or "warning: `tower.asm`
+    /// generated 1 warning". `failed` is what could not be done (`compile `tower.asm``);
+    /// `source` the file the warnings are about. Nothing in JSON, nor without diagnostics.
+    fn summary(&self, failed: &str, source: &Path) {
+        if self.format != MessageFormat::Human {
+            return;
+        }
+        if self.errors > 0 {
+            let warnings = match self.warnings {
+                0 => String::new(),
+                n => format!("; {} emitted", diag::count(n, "warning")),
+            };
+            err_line!("error: could not {failed} due to {}{warnings}", diag::count(self.errors, "previous error"));
+        } else if self.warnings > 0 {
+            err_line!("warning: `{}` generated {}", source.display(), diag::count(self.warnings, "warning"));
+        }
+    }
+}
+
+/// What a command failed to do to `file`, for its summary: "compile `tower.asm`".
+fn doing(verb: &str, file: &Path) -> String {
+    format!("{verb} `{}`", file.display())
 }
 
 fn io_error(path: &Path, error: &std::io::Error, format: MessageFormat) {
@@ -430,16 +478,9 @@ fn io_error(path: &Path, error: &std::io::Error, format: MessageFormat) {
     }
 }
 
-fn summary(errors: usize, warnings: usize, what: &str) {
-    if errors + warnings > 0 {
-        err_line!("{what}: {}, {}", diag::count(errors, "error"), diag::count(warnings, "warning"));
-    }
-}
-
 fn check(files: &[PathBuf], front_end: bool, format: MessageFormat) -> u8 {
     let world = world();
     let mut exit = 0;
-    let (mut errors, mut warnings) = (0, 0);
     for file in files {
         let text = match read_source(file) {
             Ok(text) => text,
@@ -454,15 +495,13 @@ fn check(files: &[PathBuf], front_end: bool, format: MessageFormat) -> u8 {
         } else {
             driver::check_through_plan(world, file, text, &asmc::cancel::Cancel::new())
         };
-        report(&checked, &[], format);
-        errors += checked.diagnostics.iter().filter(|d| d.severity() == Severity::Error).count();
-        warnings += checked.diagnostics.iter().filter(|d| d.severity() == Severity::Warning).count();
+        // One summary per file, as cargo gives one per crate.
+        let mut reporter = Reporter::new(format);
+        reporter.checked(&checked);
+        reporter.summary(&doing("check", file), file);
         if checked.has_errors() && exit == 0 {
             exit = EXIT_INPUT;
         }
-    }
-    if format == MessageFormat::Human {
-        summary(errors, warnings, "check");
     }
     exit
 }
@@ -567,7 +606,8 @@ fn compile(file: &Path, output: Option<&Path>, options: &CompileOptions, format:
     };
     bar.finish_and_clear();
     let checked = &compiled.checked;
-    report(checked, &[], format);
+    let mut reporter = Reporter::new(format);
+    reporter.checked(checked);
     // Also when the compile failed: how long the stages that ran took is what a slow
     // failure is looked into with.
     if let Some(path) = &options.timings {
@@ -577,7 +617,10 @@ fn compile(file: &Path, output: Option<&Path>, options: &CompileOptions, format:
             return EXIT_USAGE;
         }
     }
-    let Some(planned) = compiled.plan() else { return EXIT_INPUT };
+    let Some(planned) = compiled.plan() else {
+        reporter.summary(&doing("compile", file), file);
+        return EXIT_INPUT;
+    };
     let source = file.display().to_string();
     let mut doc = plan_doc::plan_doc(
         &checked.model,
@@ -589,8 +632,9 @@ fn compile(file: &Path, output: Option<&Path>, options: &CompileOptions, format:
     // The document itself, as it is written, is what the verifier passes: names, the
     // order, and what it says holds each part.
     let violations = plan_doc::verify_doc(&checked.model, &planned.analyzed.geometry, &doc);
+    reporter.report(&violations, &checked.program.sources);
+    reporter.summary(&doing("compile", file), file);
     if !violations.is_empty() {
-        report(checked, &violations, format);
         return EXIT_INPUT;
     }
     // Counted as the plan lists them: a subassembly placed twice is built twice.
@@ -658,7 +702,9 @@ fn compile_model(file: &Path, output: Option<&Path>, options: &CompileOptions, f
         Err(code) => return code,
     };
     let checked = &compiled.checked;
-    report(checked, &[], format);
+    let mut reporter = Reporter::new(format);
+    reporter.checked(checked);
+    reporter.summary(&doing("compile", file), file);
     if checked.has_errors() {
         return EXIT_INPUT;
     }
@@ -707,17 +753,19 @@ fn render(file: &Path, plan: Option<&Path>, output: Option<&Path>, assembly: Opt
         compiled.turn_every_way(world());
     }
     let checked = &compiled.checked;
+    let mut reporter = Reporter::new(MessageFormat::Human);
+    reporter.checked(checked);
     let from_doc = match &doc {
         Some(doc) if compiled.analyzed().is_some() => match plan_doc::sequence_from_doc(&checked.model, doc) {
             Ok(sequence) => Some(sequence),
             Err(errors) => {
-                report(checked, &errors, MessageFormat::Human);
-                return EXIT_INPUT;
+                reporter.report(&errors, &checked.program.sources);
+                None
             }
         },
         _ => None,
     };
-    report(checked, &[], MessageFormat::Human);
+    reporter.summary(&doing("render", file), file);
     let sequence = from_doc.as_ref().or(compiled.plan().map(|planned| &planned.sequence));
     if let (Some(analyzed), Some(sequence)) = (compiled.analyzed(), sequence) {
         let text = asmc::emit::svg::render(&checked.model, &analyzed.geometry, sequence);
@@ -902,12 +950,15 @@ fn verify(file: &Path, plan: &Path, assembly: Option<&str>, format: MessageForma
     };
     compiled.turn_every_way(world());
     let checked = &compiled.checked;
+    let mut reporter = Reporter::new(format);
+    reporter.checked(checked);
     let Some(analyzed) = compiled.analyzed() else {
-        report(checked, &[], format);
+        reporter.summary(&doing("verify", plan), file);
         return EXIT_INPUT;
     };
     let violations = plan_doc::verify_doc(&checked.model, &analyzed.geometry, &doc);
-    report(checked, &violations, format);
+    reporter.report(&violations, &checked.program.sources);
+    reporter.summary(&doing("verify", plan), file);
     if violations.is_empty() {
         if format == MessageFormat::Human {
             err_line!("{}: the plan is valid ({})", plan.display(), diag::count(doc.actions.len(), "action"));
@@ -936,7 +987,9 @@ fn graph(
         Err(code) => return code,
     };
     let checked = &compiled.checked;
-    report(checked, &[], messages);
+    let mut reporter = Reporter::new(messages);
+    reporter.checked(checked);
+    reporter.summary(&format!("build the graph of `{}`", file.display()), file);
     let Some(analyzed) = compiled.analyzed() else {
         return EXIT_INPUT;
     };
@@ -1047,11 +1100,13 @@ fn import(file: &Path, output: Option<&Path>, partial: bool) -> u8 {
     // Checking the LDraw file reads it as the `.asm` text it stands for: that text is
     // what is written, and the check says whether it is sound.
     let checked = driver::check_text(world(), file, text);
-    report(&checked, &[], MessageFormat::Human);
+    let mut reporter = Reporter::new(MessageFormat::Human);
+    reporter.checked(&checked);
+    reporter.summary(&doing("import", file), file);
     let derived = PathBuf::from(format!("{}.asm", file.display()));
     let Some(id) = checked.program.sources.find(&derived) else { return EXIT_INPUT };
     if checked.has_errors() && !partial {
-        err_line!("error: nothing written: the .asm file would lack what the lines with errors stand for");
+        err_line!("  note: nothing was written: the .asm file would lack what the lines with errors stand for");
         err_line!("  help: fix them, or give `--partial` to write it all the same");
         return EXIT_INPUT;
     }

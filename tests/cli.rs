@@ -598,6 +598,8 @@ fn an_import_with_errors_writes_nothing_unless_partial() {
     let to_file = import(&["-o", "broken.asm"]);
     assert_eq!(to_file.status.code(), Some(1), "{}", stderr(&to_file));
     assert!(stderr(&to_file).contains("E0902") && stderr(&to_file).contains("--partial"), "{}", stderr(&to_file));
+    let summary = format!("error: could not import `{}` due to 1 previous error\n", model.display());
+    assert!(stderr(&to_file).contains(&summary), "{}", stderr(&to_file));
     assert!(!written.exists(), "an import with errors wrote {}", written.display());
     let to_stdout = import(&[]);
     assert_eq!(to_stdout.status.code(), Some(1));
@@ -635,4 +637,54 @@ fn timings_are_written_for_the_stages_a_failed_compile_ran() {
     assert_eq!(timings("tests/ui/unknown_unit.asm"), ["check", "total"]);
     // Sequencing fails: every stage up to it ran.
     assert_eq!(timings("tests/ui/infeasible_boxed_in.asm"), ["check", "robot", "sequence", "total"]);
+}
+
+/// The lines of standard error that are no part of a rendered diagnostic: the summary.
+fn summaries(output: &Output) -> Vec<String> {
+    stderr(output)
+        .lines()
+        .filter(|l| l.starts_with("error: ") || l.starts_with("warning: "))
+        .map(str::to_string)
+        .collect()
+}
+
+#[test]
+fn each_command_ends_with_the_summary_cargo_would_print() {
+    // One per file, with the errors and the warnings it had, or its warnings alone.
+    let out =
+        asmc(&["check", "tests/ui/tool_palm_into_part.asm", "tests/ui/ldraw_light_source.mpd", "examples/tower.asm"]);
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    assert_eq!(
+        summaries(&out),
+        [
+            "error: could not check `tests/ui/tool_palm_into_part.asm` due to 1 previous error; 1 warning emitted",
+            "warning: `tests/ui/ldraw_light_source.mpd` generated 2 warnings",
+        ]
+    );
+    let broken = "tests/ui/unknown_unit.asm";
+    let dir = tempfile::tempdir().expect("tempdir");
+    let svg = dir.path().join("out.svg");
+    for (args, failed) in [
+        (vec!["compile", "--no-motion", broken], "compile"),
+        (vec!["compile", "--emit", "model", broken], "compile"),
+        (vec!["graph", broken], "build the graph of"),
+        (vec!["render", broken, "-o", svg.to_str().expect("utf-8")], "render"),
+    ] {
+        let out = asmc(&args);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {}", stderr(&out));
+        assert_eq!(
+            summaries(&out),
+            [format!("error: could not {failed} `{broken}` due to 6 previous errors")],
+            "{args:?}"
+        );
+    }
+    let plan = dir.path().join("plan.json");
+    let plan = plan.to_str().expect("utf-8");
+    assert_eq!(asmc(&["compile", "--no-motion", "examples/tower.asm", "-o", plan]).status.code(), Some(0));
+    let out = asmc(&["verify", broken, plan]);
+    assert_eq!(summaries(&out), [format!("error: could not verify `{plan}` due to 6 previous errors")]);
+    // Tools read JSON, one diagnostic a line, and nothing else.
+    let out = asmc(&["check", "--message-format", "json", broken]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(out.stderr.is_empty(), "{}", stderr(&out));
 }
