@@ -686,7 +686,10 @@ fn compile(file: &Path, output: Option<&Path>, options: &CompileOptions, format:
                 instructions.text
             }
             Err(errors) => {
-                report(checked, &errors, format);
+                // The summary above counted what came before these.
+                let mut reporter = Reporter::new(format);
+                reporter.report(&errors, &checked.program.sources);
+                reporter.summary(&doing("compile", file), file);
                 return EXIT_INPUT;
             }
         },
@@ -856,7 +859,11 @@ fn view(file: &Path, output: Option<&Path>, args: &ViewArgs) -> u8 {
             None
         }
     });
-    report(checked, &extra, MessageFormat::Human);
+    let mut reporter = Reporter::new(MessageFormat::Human);
+    reporter.checked(checked);
+    reporter.report(&extra, &checked.program.sources);
+    // The page is written whatever the plan's fate: what could not be done is the plan.
+    reporter.summary(&doing("plan", file), file);
     let Some(geometry) = compiled
         .analyzed()
         .map(|a| &a.geometry)
