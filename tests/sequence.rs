@@ -280,20 +280,31 @@ assembly ring in pinch_only at (450 mm, 0, 0) {{
         );
         // A part that is dead on its own is a proved minimal set, with no other part.
         assert!(!d.message.contains("not proved minimal"), "{}", d.message);
-        // Only `mid` is to blame; the parts of the earlier step in its grasps' way are
-        // labelled as what blocks it.
+        // Only `mid` is to blame; every part of the earlier step in its grasps' way is
+        // labelled, once, with the grasps it blocks.
         let rendered = render(&outcome.checked, std::iter::empty());
-        assert!(!d.secondary.is_empty(), "{rendered}");
+        let mut labelled: Vec<&str> = Vec::new();
         for label in &d.secondary {
             let text = outcome.checked.program.sources.text(label.span);
-            let blocker = ["west", "east", "north", "south"].iter().any(|n| text.starts_with(n));
-            assert!(blocker, "{text}: {rendered}");
-            assert!(label.message.ends_with("placed by an earlier step, in the way of a grasp"), "{rendered}");
+            let blocker = ["west", "east", "north", "south"].into_iter().find(|n| text.starts_with(n));
+            let blocker = blocker.unwrap_or_else(|| panic!("{text}: {rendered}"));
+            assert!(
+                label.message.starts_with(&format!("`{blocker}`: placed by an earlier step, blocks `pinch_")),
+                "{rendered}"
+            );
+            labelled.push(blocker);
         }
+        labelled.sort_unstable();
+        assert_eq!(labelled, ["east", "north", "south", "west"], "{rendered}");
         let why = &d.primary.message;
         assert!(why.contains("every grasp hits a part of an earlier step"), "{why}");
-        assert!(why.contains("`pinch_x` hits `west`") || why.contains("`pinch_x` hits `east`"), "{why}");
-        assert!(why.contains("`pinch_y` hits `north`") || why.contains("`pinch_y` hits `south`"), "{why}");
+        assert!(why.contains("`pinch_x` hits `west` and `east`"), "{why}");
+        assert!(why.contains("`pinch_y` hits `north` and `south`"), "{why}");
+        assert!(
+            d.message.ends_with("`west`, `east`, `north`, `south` of earlier steps are in the way of every grasp"),
+            "{}",
+            d.message
+        );
         // `relax_steps` merges a failing step with later ones, and the blockers are earlier:
         // the help must not suggest it.
         let help = d.help.as_deref().unwrap_or("");

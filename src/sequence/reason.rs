@@ -18,9 +18,9 @@ pub enum Obstruction {
     AcrossSteps { order: Order, first: usize, then: usize, other: OtherStep, first_hangs: bool },
     /// Every part it could rest on comes in a later step.
     RestsOnLaterSteps,
-    /// No grasp is left: these hit a part an earlier step placed, the rest can never hold
-    /// it (geometry or reach).
-    NoGrasp { hits_earlier: Vec<(GraspId, usize)>, dropped: Vec<(GraspId, Dropped)> },
+    /// No grasp is left: these hit parts earlier steps placed (each grasp with every part
+    /// it hits), the rest can never hold it (geometry or reach).
+    NoGrasp { hits_earlier: Vec<(GraspId, Vec<usize>)>, dropped: Vec<(GraspId, Dropped)> },
     /// Within the conflicting set: this grasp hits these parts if they are placed first.
     GraspHitsIfFirst { grasp: GraspId, parts: Vec<usize> },
     /// It must come after these parts of the set.
@@ -58,8 +58,26 @@ pub enum OtherStep {
 /// Parts a diagnostic labels, at most; the message counts the others.
 const MAX_LABELLED: usize = 8;
 
-/// Labels for parts outside the set that block it (an earlier step's or a later one's).
-const MAX_BLOCKERS_LABELLED: usize = 4;
+/// Labels for parts outside the set that block it (an earlier step's or a later one's):
+/// enough for a part walled in on every side, each pinch closed on two or three of them.
+const MAX_BLOCKERS_LABELLED: usize = 8;
+
+/// A part outside the step's set that stands in its way.
+struct Blocker {
+    part: usize,
+    how: &'static str,
+    /// The grasps of the set's parts it is in the way of, if that is how it blocks.
+    grasps: Vec<GraspId>,
+}
+
+/// `a`, `a and b`, `a, b and c`.
+fn and_list(items: &[String]) -> String {
+    match items {
+        [] => String::new(),
+        [one] => one.clone(),
+        [rest @ .., last] => format!("{} and {last}", rest.join(", ")),
+    }
+}
 
 impl Obstruction {
     /// In words, for the part's label.
@@ -88,9 +106,14 @@ impl Obstruction {
                 let mut text = if hits_earlier.is_empty() {
                     "no grasp can hold it".to_string()
                 } else {
-                    let hits: Vec<String> =
-                        hits_earlier.iter().map(|&(g, p)| format!("{} hits {}", grasp(g), name(p))).collect();
-                    format!("every grasp hits a part of an earlier step: {}", hits.join(", "))
+                    let hits: Vec<String> = hits_earlier
+                        .iter()
+                        .map(|(g, parts)| {
+                            let names: Vec<String> = parts.iter().map(|&p| name(p)).collect();
+                            format!("{} hits {}", grasp(*g), and_list(&names))
+                        })
+                        .collect();
+                    format!("every grasp hits a part of an earlier step: {}", hits.join("; "))
                 };
                 for (g, why) in dropped {
                     text.push_str(&format!("; {} {}", grasp(*g), why.describe()));
@@ -118,16 +141,22 @@ impl Obstruction {
         }
     }
 
-    /// Parts outside the step's set that stand in the way, with how they do.
-    fn blockers(&self) -> Vec<(usize, &'static str)> {
+    /// Parts outside the step's set that stand in the way, with how they do: every part
+    /// every grasp hits.
+    fn blockers(&self) -> Vec<Blocker> {
         match self {
             Obstruction::AcrossSteps { then, other: OtherStep::Earlier, .. } => {
-                vec![(*then, "placed by an earlier step")]
+                vec![Blocker { part: *then, how: "placed by an earlier step", grasps: Vec::new() }]
             }
-            Obstruction::AcrossSteps { first, other: OtherStep::Later, .. } => vec![(*first, "comes in a later step")],
-            Obstruction::NoGrasp { hits_earlier, .. } => {
-                hits_earlier.iter().map(|&(_, p)| (p, "placed by an earlier step, in the way of a grasp")).collect()
+            Obstruction::AcrossSteps { first, other: OtherStep::Later, .. } => {
+                vec![Blocker { part: *first, how: "comes in a later step", grasps: Vec::new() }]
             }
+            Obstruction::NoGrasp { hits_earlier, .. } => hits_earlier
+                .iter()
+                .flat_map(|(g, parts)| {
+                    parts.iter().map(|&part| Blocker { part, how: "placed by an earlier step", grasps: vec![*g] })
+                })
+                .collect(),
             _ => Vec::new(),
         }
     }
@@ -230,18 +259,54 @@ impl Infeasible {
         for (i, reasons) in self.parts.iter().skip(1).take(MAX_LABELLED - 1) {
             d = d.with_secondary(assembly.instances[*i].span, describe_all(*i, reasons, model, assembly));
         }
-        let mut blockers: Vec<(usize, &str)> = Vec::new();
+        let blockers = self.blockers();
+        for b in blockers.iter().take(MAX_BLOCKERS_LABELLED) {
+            let grasps: Vec<String> = b.grasps.iter().map(|&g| format!("`{}`", short(&model.grasp(g).name))).collect();
+            let blocks = if grasps.is_empty() { String::new() } else { format!(", blocks {}", and_list(&grasps)) };
+            d = d.with_secondary(
+                assembly.instances[b.part].span,
+                format!("`{}`: {}{blocks}", assembly.instances[b.part].name, b.how),
+            );
+        }
+        // Every part in the way of a grasp, in the message too: the labels stop at
+        // `MAX_BLOCKERS_LABELLED`, and a terminal may not show them all.
+        let in_the_way: Vec<String> = blockers
+            .iter()
+            .filter(|b| !b.grasps.is_empty())
+            .map(|b| format!("`{}`", assembly.instances[b.part].name))
+            .collect();
+        if matches!(self.why, Unbuildable::Proved { .. }) && !in_the_way.is_empty() {
+            d.message.push_str(&format!(
+                "; {} of earlier steps {} in the way of every grasp",
+                listed(&in_the_way),
+                if in_the_way.len() == 1 { "is" } else { "are" }
+            ));
+        }
+        d.help(self.help(model))
+    }
+
+    /// The parts outside the set that stand in its way, once each, with every grasp each
+    /// one blocks.
+    fn blockers(&self) -> Vec<Blocker> {
+        let mut out: Vec<Blocker> = Vec::new();
         for (_, reasons) in &self.parts {
-            for (part, how) in reasons.iter().flat_map(Obstruction::blockers) {
-                if !blockers.iter().any(|(p, _)| *p == part) && !self.parts.iter().any(|(p, _)| *p == part) {
-                    blockers.push((part, how));
+            for b in reasons.iter().flat_map(Obstruction::blockers) {
+                if self.parts.iter().any(|(p, _)| *p == b.part) {
+                    continue;
+                }
+                match out.iter_mut().find(|o| o.part == b.part) {
+                    Some(o) => {
+                        for g in b.grasps {
+                            if !o.grasps.contains(&g) {
+                                o.grasps.push(g);
+                            }
+                        }
+                    }
+                    None => out.push(b),
                 }
             }
         }
-        for &(part, how) in blockers.iter().take(MAX_BLOCKERS_LABELLED) {
-            d = d.with_secondary(assembly.instances[part].span, format!("`{}`: {how}", assembly.instances[part].name));
-        }
-        d.help(self.help(model))
+        out
     }
 
     /// What to change, decided from the obstructions.
@@ -449,14 +514,14 @@ assembly wall in workbench at (450 mm, 0, 0) {
         let model = model();
         let pinch = grasp(&model, "pinch_x");
         let beyond = Dropped::Unreachable { beyond: 0.120, hit: None };
-        let no_grasp = Obstruction::NoGrasp { hits_earlier: vec![(pinch, 0)], dropped: vec![(pinch, beyond)] };
+        let no_grasp = Obstruction::NoGrasp { hits_earlier: vec![(pinch, vec![0])], dropped: vec![(pinch, beyond)] };
         let d = proved(vec![(2, vec![no_grasp])]).to_diagnostic(&model);
         assert_eq!(
             d.primary.message,
             "every grasp hits a part of an earlier step: `pinch_x` hits `base`; `pinch_x` is 120 mm beyond the arm's reach"
         );
         assert!(d.help.as_deref().is_some_and(|h| h.starts_with("the arm cannot hold these parts")), "{:?}", d.help);
-        assert_eq!(d.secondary[0].message, "`base`: placed by an earlier step, in the way of a grasp");
+        assert_eq!(d.secondary[0].message, "`base`: placed by an earlier step, blocks `pinch_x`");
     }
 
     #[test]
@@ -534,6 +599,40 @@ assembly wall in workbench at (450 mm, 0, 0) {
         inf.relaxing = Some(Vec::new());
         let help = inf.to_diagnostic(&model).help.unwrap_or_default();
         assert!(help.starts_with("crossing step boundaries does not help"), "{help}");
+    }
+
+    #[test]
+    fn a_walled_in_part_names_every_part_in_the_way_of_every_grasp() {
+        let model = model();
+        let (pinch_x, pinch_y) = (grasp(&model, "pinch_x"), grasp(&model, "pinch_y"));
+        // `c` (step 3): `pinch_x` closes on `a` and `b`, `pinch_y` on `b` and `base`.
+        let walled = Obstruction::NoGrasp {
+            hits_earlier: vec![(pinch_x, vec![1, 2]), (pinch_y, vec![0, 2])],
+            dropped: Vec::new(),
+        };
+        let mut inf = proved(vec![(3, vec![walled])]);
+        inf.step = 2;
+        inf.relaxing = Some(Vec::new());
+        let d = inf.to_diagnostic(&model);
+        assert_eq!(
+            d.message,
+            "step 3 \"top\" of `wall` cannot be built: no order places `c`; `a`, `b`, `base` of earlier steps are in the way of every grasp"
+        );
+        assert_eq!(
+            d.primary.message,
+            "every grasp hits a part of an earlier step: `pinch_x` hits `a` and `b`; `pinch_y` hits `base` and `b`"
+        );
+        let labels: Vec<&str> = d.secondary.iter().map(|l| l.message.as_str()).collect();
+        assert_eq!(
+            labels,
+            [
+                "`a`: placed by an earlier step, blocks `pinch_x`",
+                "`b`: placed by an earlier step, blocks `pinch_x` and `pinch_y`",
+                "`base`: placed by an earlier step, blocks `pinch_y`",
+            ]
+        );
+        let instances = &model.assembly(AssemblyId(0)).instances;
+        assert_eq!(d.secondary[1].span, instances[2].span, "each label is at its blocker");
     }
 
     #[test]

@@ -301,7 +301,10 @@ impl StepProblem {
                 }
                 let hits = grasp_hits.get(&(i, option.grasp)).map(Vec::as_slice).unwrap_or(&[]);
                 let grasp = model.grasp(option.grasp);
-                if let Some(&earlier) = hits.iter().find(|&&a| placed[a]) {
+                let mut earlier: Vec<usize> = hits.iter().copied().filter(|&a| placed[a]).collect();
+                earlier.sort_unstable();
+                earlier.dedup();
+                if !earlier.is_empty() {
                     killed.push((option.grasp, earlier));
                     continue;
                 }
