@@ -485,18 +485,17 @@ fn sequence_and_verify(
                 failed_turns: Some(&failed_turns),
             },
         );
-        let crossings: Vec<crate::sequence::Crossing> = if relaxed.infeasible.is_empty() {
-            relaxed
-                .assemblies
-                .iter()
-                .flat_map(|a| {
-                    let order: Vec<usize> = a.actions.iter().map(|x| x.instance).collect();
-                    crate::sequence::crossings(model, a.assembly, &order)
-                })
-                .collect()
-        } else {
-            Vec::new()
-        };
+        // Per assembly: one that builds relaxed has its crossings, even where another
+        // does not.
+        let crossings: Vec<crate::sequence::Crossing> = relaxed
+            .assemblies
+            .iter()
+            .filter(|a| !relaxed.infeasible.iter().any(|i| i.assembly == a.assembly))
+            .flat_map(|a| {
+                let order: Vec<usize> = a.actions.iter().map(|x| x.instance).collect();
+                crate::sequence::crossings(model, a.assembly, &order)
+            })
+            .collect();
         for inf in &mut sequence.infeasible {
             let here: Vec<_> = crossings.iter().filter(|c| c.assembly == inf.assembly).cloned().collect();
             inf.relaxing = Some(here);

@@ -468,6 +468,33 @@ fn relax_steps_crosses_a_step_boundary_and_lists_it() {
 }
 
 #[test]
+fn relax_steps_is_suggested_only_where_a_relaxed_order_exists() {
+    // An order across the steps exists: the help names the flag and the crossing.
+    // Words only: the renderer wraps long lines.
+    let words = |text: String| text.split_whitespace().collect::<Vec<_>>().join(" ");
+    let crossing = words(stderr(&asmc(&["compile", "tests/ui/infeasible_later_supporter.asm"])));
+    assert!(crossing.contains("`--relax-steps`") && crossing.contains("placing `lower` (step 3) before"), "{crossing}");
+    // The walled-in core: merging steps cannot put it first, with the flag or without.
+    // (Its cell's two-joint arm reaches nothing: the order alone is the question here.)
+    let input = "tests/ui/infeasible_walled_in_earlier_step.asm";
+    for args in [vec!["compile", input, "--no-motion"], vec!["compile", input, "--no-motion", "--relax-steps"]] {
+        let out = asmc(&args);
+        assert_eq!(out.status.code(), Some(1));
+        let text = words(stderr(&out));
+        assert!(text.contains("E0801"), "{text}");
+        let e0801 = text.split("E0801").nth(1).unwrap_or_else(|| panic!("E0801: {text}"));
+        let (_, help) = e0801.split_once("help:").unwrap_or_else(|| panic!("a help line: {text}"));
+        assert!(!help.contains("--relax-steps") && !help.contains("(`relax_steps`"), "{args:?}: {help}");
+        assert!(help.contains("move it to step 2 \"walls\""), "{args:?}: {help}");
+        for blocker in ["west", "east", "north", "south"] {
+            assert!(text.contains(&format!("`{blocker}`: placed by an earlier step, blocks `pinch_x`")), "{text}");
+        }
+    }
+    let relaxed = words(stderr(&asmc(&["compile", input, "--no-motion", "--relax-steps"])));
+    assert!(relaxed.contains("`relax_steps` is on"), "{relaxed}");
+}
+
+#[test]
 fn a_plan_for_another_version_of_the_file_is_refused_with_the_names_it_does_not_find() {
     let dir = tempfile::tempdir().expect("temp dir");
     let plan = dir.path().join("plan.json");

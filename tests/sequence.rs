@@ -306,9 +306,10 @@ assembly ring in pinch_only at (450 mm, 0, 0) {{
             d.message
         );
         // `relax_steps` merges a failing step with later ones, and the blockers are earlier:
-        // the help must not suggest it.
+        // the help must not suggest it, but moving `mid` to their step.
         let help = d.help.as_deref().unwrap_or("");
-        assert!(help.contains("crossing step boundaries does not help here either"), "{help}");
+        assert!(!help.contains("relax"), "{help}");
+        assert!(help.contains("so move it to step 1 \"neighbours\" or an earlier step"), "{help}");
         let text = outcome.checked.program.sources.text(d.primary.span);
         assert!(text.starts_with("mid: brick_1x2"), "points at `mid`: {text}");
     }

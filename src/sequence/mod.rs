@@ -64,6 +64,9 @@ pub struct Infeasible {
     /// tried (or already allowed), else the parts that would cross (empty: it does not
     /// help). The driver finds out by sequencing again.
     pub relaxing: Option<Vec<Crossing>>,
+    /// Whether the step was sequenced with `relax_steps` on: merging it with the steps
+    /// after it was tried, and did not build it.
+    pub relaxed: bool,
     /// With no turnover station in the cell: the turnovers (the instance placed right
     /// after each, the new orientation) that would build the assembly, if some would.
     pub turning: Option<Vec<(usize, Orientation)>>,
@@ -503,6 +506,7 @@ impl Views<'_> {
                         parts: failure.parts,
                         why: failure.why,
                         relaxing: None,
+                        relaxed: self.relax,
                         turning: None,
                         could_turn: can_turn,
                         orientation: current,

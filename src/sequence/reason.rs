@@ -406,14 +406,85 @@ impl Infeasible {
                 "the steps as written make this impossible, but an order that crosses them exists: `--relax-steps` (or `relax_steps` in the plan) builds it, placing {}{more}",
                 names.join(", ")
             )
-        } else if self.relaxing.is_none() && reasons().any(Obstruction::crosses_steps) {
-            "move a part to another step, or let the sequencer cross step boundaries (`relax_steps` in the plan)"
-                .to_string()
-        } else if self.relaxing.is_some() && reasons().any(Obstruction::crosses_steps) {
-            "crossing step boundaries does not help here either: change the steps, or add a grasp that reaches these parts".to_string()
+        } else if reasons().any(Obstruction::crosses_steps) {
+            // `relax_steps` is named only where a relaxed run found an order (above): here
+            // it either was not tried or builds nothing.
+            let fix = self.step_change(assembly);
+            if self.relaxed {
+                format!("`relax_steps` is on, and building this step together with the next ones does not help: {fix}")
+            } else if self.relaxing.is_some() {
+                format!("no order that crosses the step boundaries builds it either (asmc tried): {fix}")
+            } else {
+                fix
+            }
         } else {
             "add a grasp that reaches these parts (a `top` grasp with a press tool reaches parts no pinch can), or change the step".to_string()
         }
+    }
+}
+
+impl Infeasible {
+    /// Which part to move to which step, for a set a step boundary stands in the way of
+    /// (no order across the steps builds it, so the file's steps must change).
+    fn step_change(&self, assembly: &Assembly) -> String {
+        let name = |i: usize| format!("`{}`", assembly.instances[i].name);
+        let step = |i: usize| step_words(assembly, assembly.instances[i].step);
+        for (part, reasons) in &self.parts {
+            for reason in reasons {
+                match reason {
+                    Obstruction::NoGrasp { hits_earlier, .. } if !hits_earlier.is_empty() => {
+                        let mut blockers: Vec<usize> =
+                            hits_earlier.iter().flat_map(|(_, p)| p.iter().copied()).collect();
+                        blockers.sort_unstable();
+                        blockers.dedup();
+                        let earliest = blockers.iter().copied().min_by_key(|&b| assembly.instances[b].step);
+                        let Some(earliest) = earliest else { continue };
+                        let names: Vec<String> = blockers.iter().map(|&b| name(b)).collect();
+                        return format!(
+                            "{} must go in before {}, so move it to {} or an earlier step, or give the cell a grasp they leave free (a `top` grasp with a press tool reaches parts no pinch can)",
+                            name(*part),
+                            and_list(&names),
+                            step(earliest)
+                        );
+                    }
+                    Obstruction::AcrossSteps { order, first, then, .. } => {
+                        let because = match order {
+                            Order::Blocks => {
+                                format!("{} cannot be lowered into place once {} is there", name(*first), name(*then))
+                            }
+                            Order::Before => format!(
+                                "the file says `{} before {}`",
+                                assembly.instances[*first].name, assembly.instances[*then].name
+                            ),
+                        };
+                        return format!(
+                            "{because}: move {} to {} or an earlier step, or {} to {} or a later one",
+                            name(*first),
+                            step(*then),
+                            name(*then),
+                            step(*first)
+                        );
+                    }
+                    Obstruction::RestsOnLaterSteps => {
+                        return format!(
+                            "{} rests only on parts of later steps: move it to a step after them, or them to {} or an earlier step",
+                            name(*part),
+                            step(*part)
+                        );
+                    }
+                    _ => {}
+                }
+            }
+        }
+        "change the steps, or add a grasp that reaches these parts".to_string()
+    }
+}
+
+/// `step 2 "walls"` (1-based, with its name where it has one).
+fn step_words(assembly: &Assembly, step: usize) -> String {
+    match assembly.steps.get(step).and_then(|s| s.name.as_deref()) {
+        Some(name) => format!("step {} \"{name}\"", step + 1),
+        None => format!("step {}", step + 1),
     }
 }
 
@@ -460,6 +531,7 @@ assembly wall in workbench at (450 mm, 0, 0) {
             parts,
             why: Unbuildable::Proved { minimal: true },
             relaxing: None,
+            relaxed: false,
             turning: None,
             could_turn: false,
             orientation: Orientation::ZUp,
@@ -506,7 +578,13 @@ assembly wall in workbench at (450 mm, 0, 0) {
         assert_eq!(d.secondary.len(), 1, "the blocking part is labelled");
         assert_eq!(d.secondary[0].span, instances[3].span);
         assert_eq!(d.secondary[0].message, "`c`: comes in a later step");
-        assert!(d.help.as_deref().is_some_and(|h| h.contains("relax_steps")), "{:?}", d.help);
+        // No relaxed run said an order across the steps exists: the help moves a part.
+        let help = d.help.unwrap_or_default();
+        assert!(!help.contains("relax"), "{help}");
+        assert!(
+            help.ends_with("move `c` to step 2 \"bricks\" or an earlier step, or `a` to step 3 \"top\" or a later one"),
+            "{help}"
+        );
     }
 
     #[test]
@@ -598,7 +676,15 @@ assembly wall in workbench at (450 mm, 0, 0) {
         assert!(help.contains("`--relax-steps`") && help.contains("placing `c` (step 3) before step 2"), "{help}");
         inf.relaxing = Some(Vec::new());
         let help = inf.to_diagnostic(&model).help.unwrap_or_default();
-        assert!(help.starts_with("crossing step boundaries does not help"), "{help}");
+        assert!(help.starts_with("no order that crosses the step boundaries builds it either"), "{help}");
+        assert!(!help.contains("relax"), "{help}");
+        assert!(help.contains("move `c` to step 2"), "{help}");
+        // Already relaxed: the help says so, and does not suggest it again.
+        inf.relaxing = None;
+        inf.relaxed = true;
+        let help = inf.to_diagnostic(&model).help.unwrap_or_default();
+        assert!(help.starts_with("`relax_steps` is on, and building this step together"), "{help}");
+        assert!(!help.contains("--relax-steps") && help.contains("move `c` to step 2"), "{help}");
     }
 
     #[test]
@@ -633,6 +719,12 @@ assembly wall in workbench at (450 mm, 0, 0) {
         );
         let instances = &model.assembly(AssemblyId(0)).instances;
         assert_eq!(d.secondary[1].span, instances[2].span, "each label is at its blocker");
+        let help = d.help.unwrap_or_default();
+        assert!(!help.contains("relax"), "{help}");
+        assert!(
+            help.ends_with("`c` must go in before `base`, `a` and `b`, so move it to step 1 \"base\" or an earlier step, or give the cell a grasp they leave free (a `top` grasp with a press tool reaches parts no pinch can)"),
+            "{help}"
+        );
     }
 
     #[test]
@@ -649,6 +741,6 @@ assembly wall in workbench at (450 mm, 0, 0) {
         assert_eq!(d.primary.message, "the file says `a before base`, and an earlier step places `base`");
         assert_eq!(d.secondary[0].message, "`base`: placed by an earlier step");
         // No `before` in the file, so the step boundary is the advice.
-        assert!(d.help.as_deref().is_some_and(|h| h.contains("another step")), "{:?}", d.help);
+        assert!(d.help.as_deref().is_some_and(|h| h.contains("move `a` to step 1 \"base\"")), "{:?}", d.help);
     }
 }

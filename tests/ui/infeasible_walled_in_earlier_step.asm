@@ -1,7 +1,8 @@
 // mode: compile
 // A 1x1 brick goes in after the four 1x2 bricks around it: each pinch would close on a
 // neighbour of an earlier step on either side. The diagnostic names all four, each with
-// its own label saying which grasps it blocks.
+// its own label saying which grasp it blocks, and since merging steps cannot put `core`
+// first, the help moves it to the walls' step rather than suggest `relax_steps`.
 use "aux/cell.asm"::arm
 use std::grasps::{pinch_x, pinch_y}
 use std::tools::press

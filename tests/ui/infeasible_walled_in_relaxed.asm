@@ -1,0 +1,40 @@
+// mode: compile
+// The walled-in 1x1 brick of infeasible_walled_in_earlier_step.asm with `relax_steps`
+// on: merging its step with the ones after it cannot put it before the walls, and the
+// help says so rather than suggest `relax_steps` again.
+use "aux/cell.asm"::arm
+use std::grasps::{pinch_x, pinch_y}
+use std::tools::press
+use std::lego::{brick_1x1, brick_1x2, plate_6x6}
+
+// The walls are pressed on from above; the core has only the two pinches.
+grasp press_walls: top {
+    tool press
+    parts brick_1x2
+}
+
+cell walls_pressed {
+    robot arm at (0, 0, 0)
+    grasps pinch_x, pinch_y, press_walls
+    feeder at (250 mm, -300 mm, 0)
+}
+
+plan {
+    relax_steps
+}
+
+assembly walled in walls_pressed at (450 mm, 0, 0) {
+    grid (1 stud, 1 stud, 1 plate)
+    step "plate" {
+        plate: plate_6x6 at (0, 0) level 0
+    }
+    step "walls" {
+        west: brick_1x2 at (-1.5, 0) level 1
+        east: brick_1x2 at (1.5, 0) level 1
+        north: brick_1x2 at (0, 1) level 1
+        south: brick_1x2 at (0, -1) level 1
+    }
+    step "core" {
+        core: brick_1x1 at (0, 0) level 1
+    }
+}
