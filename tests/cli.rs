@@ -495,6 +495,18 @@ fn relax_steps_is_suggested_only_where_a_relaxed_order_exists() {
 }
 
 #[test]
+fn a_pinch_too_narrow_for_a_part_type_is_one_warning_not_one_per_grasp() {
+    // `asmc check` runs geometry too here (one assembly in a cell): the cause is W0509's,
+    // once, and geometry's W0703 does not repeat it for each pinch.
+    let out = asmc(&["check", "tests/ui/pinch_too_wide_reported_once.asm"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let text = stderr(&out);
+    assert_eq!(text.matches("W0509").count(), 1, "{text}");
+    assert_eq!(text.matches("W0703").count(), 0, "{text}");
+    assert!(text.contains("`deck`, another `std::lego::plate_8x8`"), "both plates are named: {text}");
+}
+
+#[test]
 fn a_plan_for_another_version_of_the_file_is_refused_with_the_names_it_does_not_find() {
     let dir = tempfile::tempdir().expect("temp dir");
     let plan = dir.path().join("plan.json");

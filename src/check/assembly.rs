@@ -667,19 +667,24 @@ impl<'p> Checker<'p> {
     }
 
     /// Each part type of the root assembly (and its subassemblies) must fit at least one
-    /// of the cell's grasps; pinches too narrow for it are reported once per type.
+    /// of the cell's grasps; pinches too narrow for it are reported once per type, with
+    /// the parts of that type (geometry's W0703 leaves those grasps out: see
+    /// [`GraspFit::reported`]).
     pub fn grasp_fit_checks(&mut self, root: AssemblyId) {
         let Some((cell, _)) = self.model.assembly(root).placement else { return };
         let grasps = self.model.cell(cell).grasps.clone();
-        let mut first_use: Vec<(PartTypeId, Span)> = Vec::new();
+        // Per part type, in order of first use: its instances' spans and names.
+        let mut uses: Vec<(PartTypeId, Vec<(Span, String)>)> = Vec::new();
         let mut seen_assemblies = vec![root];
         let mut queue = vec![root];
         while let Some(a) = queue.pop() {
             for instance in &self.model.assembly(a).instances {
                 match instance.kind {
                     InstanceKind::Part(t) => {
-                        if !first_use.iter().any(|(u, _)| *u == t) {
-                            first_use.push((t, instance.span));
+                        let at = (instance.span, instance.name.clone());
+                        match uses.iter_mut().find(|(u, _)| *u == t) {
+                            Some((_, list)) => list.push(at),
+                            None => uses.push((t, vec![at])),
                         }
                     }
                     InstanceKind::Subassembly(s) => {
@@ -691,77 +696,121 @@ impl<'p> Checker<'p> {
                 }
             }
         }
-        for (part_type, span) in first_use {
-            let part = self.model.part_type(part_type).clone();
-            let extent = part.bounds.extent();
-            let (mut usable, mut usable_preferred) = (0, 0);
-            let mut unusable: Vec<String> = Vec::new();
-            for &g in &grasps {
-                let grasp = self.model.grasp(g);
-                if let Some(parts) = &grasp.parts
-                    && !parts.contains(&part_type)
-                {
-                    continue;
-                }
-                if let ContactHeight::Absolute(height) = grasp.contact
-                    && height > extent.z + 1e-12
-                {
-                    unusable.push(format!(
-                        "`{}` holds parts {:.1} mm up but the part is {:.1} mm high",
-                        grasp.name,
-                        height * 1e3,
-                        extent.z * 1e3
-                    ));
-                    continue;
-                }
-                let fits = match (&grasp.kind, &self.model.tool(grasp.tool).kind) {
-                    (GraspKind::Pinch { axis }, ToolKind::ParallelGripper { opening_max, .. }) => {
-                        let width = if *axis == Axis::X { extent.x } else { extent.y };
-                        let fits = width + 2.0 * grasp.clearance <= opening_max + 1e-12;
-                        if !fits {
-                            unusable.push(format!(
-                                "`{}` needs {:.1} mm (part {:.1} mm + {:.1} mm clearance each side) but opens {:.1} mm",
-                                grasp.name,
-                                (width + 2.0 * grasp.clearance) * 1e3,
-                                width * 1e3,
-                                grasp.clearance * 1e3,
-                                opening_max * 1e3
-                            ));
-                        }
-                        fits
-                    }
-                    _ => true,
-                };
-                if fits {
-                    usable += 1;
-                    if !grasp.fallback {
-                        usable_preferred += 1;
-                    }
-                }
-            }
-            let cell = self.model.cell(cell);
-            if usable == 0 {
+        for (part_type, instances) in uses {
+            let part_name = self.model.part_type(part_type).name.clone();
+            let fit = grasp_fit(&self.model, &grasps, part_type);
+            let reasons: Vec<String> = fit.unusable.iter().map(|(_, why)| why.clone()).collect();
+            let (span, _) = &instances[0];
+            let grasps_span = self.model.cell(cell).grasps_span;
+            if fit.usable == 0 {
                 let mut help = "add a `top` grasp, or a gripper that opens wider, to the cell's `grasps`".to_string();
-                if !unusable.is_empty() {
-                    help = format!("{}; {help}", unusable.join("; "));
+                if !reasons.is_empty() {
+                    help = format!("{}; {help}", reasons.join("; "));
                 }
                 let diag =
-                    Diagnostic::new(Code::NoGraspFits, span, format!("no grasp of the cell can hold `{}`", part.name))
-                        .label(format!("a `{}`", part.name))
-                        .with_secondary(cell.grasps_span, "the cell's grasps")
+                    Diagnostic::new(Code::NoGraspFits, *span, format!("no grasp of the cell can hold `{part_name}`"))
+                        .label(format!("a `{part_name}`"))
+                        .with_secondary(grasps_span, "the cell's grasps")
                         .help(help);
                 self.report(diag);
-            } else if usable_preferred == 0 && !unusable.is_empty() {
-                let diag = Diagnostic::new(
+            } else if fit.reported() {
+                let count = instances.len();
+                let which =
+                    if count == 1 { String::new() } else { format!(" (`{}` and {} more)", instances[0].1, count - 1) };
+                let mut diag = Diagnostic::new(
                     Code::GraspTooNarrow,
-                    span,
-                    format!("no pinch of the cell can hold `{}`: only fallback grasps can place it", part.name),
+                    *span,
+                    format!("no pinch of the cell can hold `{part_name}`{which}: only fallback grasps can place it"),
                 )
-                .label(format!("a `{}`", part.name))
-                .with_secondary(cell.grasps_span, "the cell's grasps")
-                .help(format!("{}; each of these parts will cost a fallback grasp", unusable.join("; ")));
+                .label(format!("`{}`, a `{part_name}`", instances[0].1))
+                .with_secondary(grasps_span, "the cell's grasps");
+                for (other, name) in instances.iter().skip(1).take(4) {
+                    diag = diag.with_secondary(*other, format!("`{name}`, another `{part_name}`"));
+                }
+                let more = if count > 5 { format!(" ({} more not labelled)", count - 5) } else { String::new() };
+                let these = if count == 1 { "this part".to_string() } else { format!("each of these {count} parts") };
+                diag = diag.help(format!(
+                    "{}; the sequencer places {these} with its other grasps, at a fallback's cost{more}",
+                    reasons.join("; ")
+                ));
                 self.report(diag);
             }
         }
     }
+}
+
+/// How a part type fits the cell's grasps, by its size alone (the same for every
+/// instance: geometry's `grasp_option` applies the same two tests in the part's frame).
+pub struct GraspFit {
+    /// The grasps that fit, and those of them that are not fallbacks.
+    pub usable: usize,
+    pub usable_preferred: usize,
+    /// The grasps too narrow for it, or that hold parts higher up than it is, in words.
+    pub unusable: Vec<(GraspId, String)>,
+}
+
+impl GraspFit {
+    /// Whether W0509 reports the type: only fallbacks fit, and some grasp does not. Its
+    /// `unusable` grasps are then not reported again per part by geometry's W0703.
+    pub fn reported(&self) -> bool {
+        self.usable > 0 && self.usable_preferred == 0 && !self.unusable.is_empty()
+    }
+}
+
+/// Which of `grasps` fit `part_type`, by the part's width across each pinch (with the
+/// grasp's clearance) and its height against an absolute contact height.
+pub fn grasp_fit(model: &Model, grasps: &[GraspId], part_type: PartTypeId) -> GraspFit {
+    let part = model.part_type(part_type);
+    let extent = part.bounds.extent();
+    let mut fit = GraspFit { usable: 0, usable_preferred: 0, unusable: Vec::new() };
+    for &g in grasps {
+        let grasp = model.grasp(g);
+        if let Some(parts) = &grasp.parts
+            && !parts.contains(&part_type)
+        {
+            continue;
+        }
+        if let ContactHeight::Absolute(height) = grasp.contact
+            && height > extent.z + 1e-12
+        {
+            fit.unusable.push((
+                g,
+                format!(
+                    "`{}` holds parts {:.1} mm up but the part is {:.1} mm high",
+                    grasp.name,
+                    height * 1e3,
+                    extent.z * 1e3
+                ),
+            ));
+            continue;
+        }
+        let fits = match (&grasp.kind, &model.tool(grasp.tool).kind) {
+            (GraspKind::Pinch { axis }, ToolKind::ParallelGripper { opening_max, .. }) => {
+                let width = if *axis == Axis::X { extent.x } else { extent.y };
+                let fits = width + 2.0 * grasp.clearance <= opening_max + 1e-12;
+                if !fits {
+                    fit.unusable.push((
+                        g,
+                        format!(
+                            "`{}` needs {:.1} mm (part {:.1} mm + {:.1} mm clearance each side) but opens {:.1} mm",
+                            grasp.name,
+                            (width + 2.0 * grasp.clearance) * 1e3,
+                            width * 1e3,
+                            grasp.clearance * 1e3,
+                            opening_max * 1e3
+                        ),
+                    ));
+                }
+                fits
+            }
+            _ => true,
+        };
+        if fits {
+            fit.usable += 1;
+            if !grasp.fallback {
+                fit.usable_preferred += 1;
+            }
+        }
+    }
+    fit
 }

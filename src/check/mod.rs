@@ -4,6 +4,7 @@
 //! everything that does not depend on it is still checked.
 
 mod assembly;
+pub use assembly::{GraspFit, grasp_fit};
 mod cell;
 mod eval;
 mod grasp;

@@ -171,7 +171,9 @@ codes! {
          part will be placed with a fallback grasp. A pinch cannot hold a part that, with the \
          clearance on both sides, is wider than the gripper's maximum opening, nor a part lower \
          than the grasp's contact height. A pinch that cannot hold a part while another \
-         preferred grasp can is not reported: the sequencer simply does not use it.";
+         preferred grasp can is not reported: the sequencer simply does not use it. The \
+         warning labels the parts of that type (the first five); W0703 does not repeat it \
+         per grasp.";
     NoRootAssembly = "E0510", Error, "nothing to compile",
         "`asmc compile` needs exactly one assembly placed in a cell (`assembly name in cell`). \
          The file has none, or several and no `--assembly` option chose one.";
@@ -210,8 +212,10 @@ codes! {
     GraspDropped = "W0703", Warning, "grasp never usable on some parts",
         "A grasp of the cell can never hold these parts, whatever the order: the part is wider \
          than the gripper opens, the contact height lies above it, or the tool at that grasp \
-         hits a fixture of the cell or the build surface. The sequencer uses the part's other \
-         grasps; if none is left, sequencing reports E0801.";
+         hits a fixture of the cell or the build surface, or the arm cannot reach it there. \
+         A pinch too narrow for a part type \
+         that only fallback grasps fit is W0509's, once per type, not this warning's. The \
+         sequencer uses the part's other grasps; if none is left, sequencing reports E0801.";
 
     NoValidOrder = "E0801", Error, "no valid build order",
         "No order of a step's parts, with any choice of grasps, places every part supported, \

@@ -7,7 +7,7 @@ use std::collections::HashMap;
 
 use super::{Geometry, Orientation};
 use crate::diag::{Code, Diagnostic};
-use crate::model::{AssemblyId, GraspId, Model};
+use crate::model::{AssemblyId, GraspId, InstanceKind, Model, PartTypeId};
 
 /// Why a grasp cannot be used on a part at all, whatever the order.
 #[derive(Clone, Debug, PartialEq)]
@@ -184,8 +184,22 @@ impl NeverUsable<'_> {
 }
 
 /// One warning per assembly, grasp and reason, naming the parts the grasp can never hold:
-/// the grasps the geometry rules out, or with `reach`, those the robot cannot use.
+/// the grasps the geometry rules out, or with `reach`, those the robot cannot use. A
+/// pinch too narrow for a part type that only fallbacks fit is left out: `check`'s W0509
+/// names that cause once, with the parts.
 pub fn never_usable(model: &Model, geometry: &Geometry, reach: Option<&Reach>) -> Vec<Diagnostic> {
+    let cell_grasps = model.root.and_then(|r| model.assembly(r).placement).map(|(c, _)| &model.cell(c).grasps);
+    let mut fits: HashMap<PartTypeId, crate::check::GraspFit> = HashMap::new();
+    let mut told_by_check = |assembly: AssemblyId, part: usize, grasp: GraspId, reason: &Dropped| {
+        let (Some(grasps), InstanceKind::Part(t)) = (cell_grasps, &model.assembly(assembly).instances[part].kind)
+        else {
+            return false;
+        };
+        let fit = fits.entry(*t).or_insert_with(|| crate::check::grasp_fit(model, grasps, *t));
+        matches!(reason, Dropped::TooWide { .. } | Dropped::AbovePart { .. })
+            && fit.reported()
+            && fit.unusable.iter().any(|(g, _)| *g == grasp)
+    };
     let mut groups: Vec<NeverUsable> = Vec::new();
     for geo in &geometry.assemblies {
         for (i, part) in geo.parts.iter().enumerate() {
@@ -194,6 +208,9 @@ pub fn never_usable(model: &Model, geometry: &Geometry, reach: Option<&Reach>) -
                 None => part.dropped.iter().map(|(g, why)| (*g, why)).collect(),
             };
             for (grasp, reason) in dropped {
+                if told_by_check(geo.assembly, i, grasp, reason) {
+                    continue;
+                }
                 let beyond = match reason {
                     Dropped::Unreachable { beyond, .. } => *beyond,
                     _ => 0.0,
