@@ -507,6 +507,26 @@ fn a_pinch_too_narrow_for_a_part_type_is_one_warning_not_one_per_grasp() {
 }
 
 #[test]
+fn a_part_out_of_reach_is_measured_from_the_shoulder_against_the_flanges_reach() {
+    // Words only: the renderer wraps long messages behind a `│`.
+    let words = |text: String| text.replace('│', " ").split_whitespace().collect::<Vec<_>>().join(" ");
+    // Just beyond (1.05 times the reach) and far beyond: both give the distance.
+    for (input, beyond, needed) in [
+        ("tests/ui/motion_part_just_beyond_reach.asm", "33 mm", "694 mm"),
+        ("tests/ui/motion_assembly_out_of_reach.asm", "up to 466 mm", "up to 1127 mm"),
+    ] {
+        let out = asmc(&["compile", input]);
+        assert_eq!(out.status.code(), Some(1), "{input}");
+        let text = words(stderr(&out));
+        let said = format!(
+            "{beyond} beyond the arm's reach: the flange would be {needed} from the arm's shoulder (joint `shoulder_pitch`), and it gets at most 661 mm from it"
+        );
+        assert!(text.contains(&said), "{input}: {text}");
+        assert!(!text.contains("inverse kinematics finds no arm pose"), "{input}: {text}");
+    }
+}
+
+#[test]
 fn a_plan_for_another_version_of_the_file_is_refused_with_the_names_it_does_not_find() {
     let dir = tempfile::tempdir().expect("temp dir");
     let plan = dir.path().join("plan.json");

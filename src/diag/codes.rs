@@ -212,8 +212,8 @@ codes! {
     GraspDropped = "W0703", Warning, "grasp never usable on some parts",
         "A grasp of the cell can never hold these parts, whatever the order: the part is wider \
          than the gripper opens, the contact height lies above it, or the tool at that grasp \
-         hits a fixture of the cell or the build surface, or the arm cannot reach it there. \
-         A pinch too narrow for a part type \
+         hits a fixture of the cell or the build surface, or the arm cannot reach it there \
+         (measured from the arm's shoulder, as E0803 is). A pinch too narrow for a part type \
          that only fallback grasps fit is W0509's, once per type, not this warning's. The \
          sequencer uses the part's other grasps; if none is left, sequencing reports E0801.";
 
@@ -266,8 +266,11 @@ codes! {
     Unreachable = "E0803", Error, "the arm cannot reach a part",
         "No collision-free configuration of the cell's robot puts the tool where the action \
          needs it: above the part at the feeder, above its place, or on the straight way down \
-         into it. The message says how far beyond the arm's reach the place is, when it is. Move \
-         the assembly or the robot. It is also given at a subassembly that its build leaves one \
+         into it. The message says how far the flange would be from the arm's shoulder (the \
+         origin of its first joint that is not a base yaw, the KR5's axis 2) against the \
+         farthest the flange gets from it over the joints' ranges, and so how far beyond the \
+         reach that is, or that it is within reach and the tool's angle there is the \
+         trouble. Move the assembly or the robot. It is also given at a subassembly that its build leaves one \
          way up on its fixture and that goes in another way up: the arm holds it from above and \
          cannot turn it over, and asmc does not yet turn a finished subassembly over at the \
          station. Build the submodel the way it goes in, or compile with `--no-motion`.";

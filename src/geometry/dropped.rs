@@ -20,10 +20,42 @@ pub enum Dropped {
     HitsObstacle { name: String },
     /// The tool reaches into the part it holds (its palm or a link past the fingers).
     IntoHeldPart,
-    /// No collision-free arm configuration puts the tool there; `beyond` is how far the
-    /// place lies outside the arm's reach (0 when within it), `hit` what the arm hits in a
-    /// pose that reaches it (if one does).
-    Unreachable { beyond: f64, hit: Option<String> },
+    /// No collision-free arm configuration puts the tool there; `stretch` is how far from
+    /// the arm's shoulder the flange would be, against how far it gets, `hit` what the arm
+    /// hits in a pose that reaches it (if one does).
+    Unreachable { stretch: Stretch, hit: Option<String> },
+}
+
+/// Where the flange would have to be, measured from the arm's shoulder (the origin of
+/// its first joint that is not a base yaw, on the side the yaw can turn it to), against
+/// the farthest the flange gets from there over the joints' ranges. Beyond that no arm
+/// pose exists; within it, the tool's angle there may still be out of the wrist's range.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Stretch {
+    /// The shoulder joint's name (the KR5's `shoulder_pitch`, axis 2).
+    pub shoulder: String,
+    /// From the shoulder to the flange's target, metres.
+    pub needed: f64,
+    /// The farthest the flange gets from the shoulder, metres.
+    pub reach: f64,
+}
+
+impl Stretch {
+    /// How far the flange's target lies outside the reach (negative within it).
+    pub fn beyond(&self) -> f64 {
+        self.needed - self.reach
+    }
+
+    /// "the flange would be 745 mm from the arm's shoulder (joint `shoulder_pitch`), and it
+    /// gets at most 676 mm from it", with `up_to` before the distance for several parts.
+    fn words(&self, up_to: &str) -> String {
+        format!(
+            "the flange would be {up_to}{} from the arm's shoulder (joint `{}`), and it gets at most {} from it",
+            distance_words(self.needed),
+            self.shoulder,
+            distance_words(self.reach)
+        )
+    }
 }
 
 /// The grasps the cell's robot cannot use where each part goes, found by the reach stage
@@ -71,13 +103,14 @@ impl Dropped {
             Dropped::IntoHeldPart => {
                 "the tool reaches into the part it holds (its palm, or a link below the finger tips)".to_string()
             }
-            Dropped::Unreachable { beyond, .. } if self.beyond_reach() => {
-                format!("is {} beyond the arm's reach", distance_words(*beyond))
+            Dropped::Unreachable { stretch, .. } if self.beyond_reach() => {
+                format!("is {} beyond the arm's reach: {}", distance_words(stretch.beyond()), stretch.words(""))
             }
             Dropped::Unreachable { hit: Some(hit), .. } => format!("no collision-free arm pose reaches it ({hit})"),
-            Dropped::Unreachable { hit: None, .. } => {
-                "inverse kinematics finds no arm pose that reaches it".to_string()
-            }
+            Dropped::Unreachable { hit: None, stretch } => format!(
+                "inverse kinematics finds no arm pose that reaches it, though it is within reach: {}; no pose was found that holds the tool at that angle there",
+                stretch.words("")
+            ),
         }
     }
 }
@@ -93,7 +126,17 @@ impl Dropped {
     /// Whether this is a place outside the arm's reach (not a pose within it that collides
     /// or that inverse kinematics does not find).
     pub fn beyond_reach(&self) -> bool {
-        matches!(self, Dropped::Unreachable { beyond, .. } if *beyond > 0.0 || beyond.is_nan())
+        matches!(self, Dropped::Unreachable { stretch, .. } if stretch.beyond() > 0.0 || stretch.beyond().is_nan())
+    }
+
+    /// From the shoulder to where the flange would be, metres (0 for other reasons): the
+    /// part of a group to quote.
+    fn needed(&self) -> f64 {
+        match self {
+            Dropped::Unreachable { stretch, .. } if !stretch.needed.is_nan() => stretch.needed,
+            Dropped::Unreachable { .. } => f64::INFINITY,
+            _ => 0.0,
+        }
     }
 
     /// Whether two parts' reasons make one sentence of a W0703 warning: the same kind with
@@ -104,9 +147,8 @@ impl Dropped {
             (Dropped::AbovePart { .. }, Dropped::AbovePart { .. }) => true,
             (Dropped::IntoHeldPart, Dropped::IntoHeldPart) => true,
             (Dropped::HitsObstacle { name: a }, Dropped::HitsObstacle { name: b }) => a == b,
-            (Dropped::Unreachable { beyond: a, hit: x }, Dropped::Unreachable { beyond: b, hit: y }) => {
-                let beyond = |d: f64| d > 0.0 || d.is_nan();
-                match (beyond(*a), beyond(*b)) {
+            (Dropped::Unreachable { hit: x, .. }, Dropped::Unreachable { hit: y, .. }) => {
+                match (self.beyond_reach(), other.beyond_reach()) {
                     (true, true) => true,
                     (false, false) => x == y,
                     _ => false,
@@ -116,9 +158,9 @@ impl Dropped {
         }
     }
 
-    /// After "grasp `g` can never hold N parts of `a`: ", for `count` parts, the farthest
-    /// `farthest` metres beyond reach.
-    fn for_parts(&self, count: usize, farthest: f64) -> String {
+    /// After "grasp `g` can never hold N parts of `a`: ", for `count` parts, of which
+    /// `farthest` is the reason of the one farthest from the arm's shoulder.
+    fn for_parts(&self, count: usize, farthest: &Dropped) -> String {
         let one = count == 1;
         let (they, them) = if one { ("it", "it") } else { ("they", "them") };
         match self {
@@ -130,22 +172,35 @@ impl Dropped {
             Dropped::IntoHeldPart => {
                 format!("the tool reaches into {them} (its palm, or a link below the finger tips)")
             }
-            Dropped::Unreachable { .. } if self.beyond_reach() => {
-                let how_far = distance_words(farthest);
-                let verb = if one {
-                    "lies"
-                } else if how_far == "far" {
-                    "lie"
-                } else {
-                    "lie up to"
+            Dropped::Unreachable { stretch, .. } if self.beyond_reach() => {
+                let stretch = match farthest {
+                    Dropped::Unreachable { stretch, .. } => stretch,
+                    _ => stretch,
                 };
-                format!("{they} {verb} {how_far} beyond the arm's reach")
+                let how_far = distance_words(stretch.beyond());
+                let (verb, up_to) = if one {
+                    ("lies", "")
+                } else if how_far == "far" {
+                    ("lie", "")
+                } else {
+                    ("lie up to", "up to ")
+                };
+                format!("{they} {verb} {how_far} beyond the arm's reach: {}", stretch.words(up_to))
             }
             Dropped::Unreachable { hit: Some(hit), .. } => {
                 format!("the arm reaches {them} only through a collision ({hit})")
             }
-            Dropped::Unreachable { hit: None, .. } => {
-                format!("inverse kinematics finds no arm pose that reaches {them}")
+            Dropped::Unreachable { hit: None, stretch } => {
+                let stretch = match farthest {
+                    Dropped::Unreachable { stretch, .. } => stretch,
+                    _ => stretch,
+                };
+                let up_to = if one { "" } else { "up to " };
+                format!(
+                    "inverse kinematics finds no arm pose that reaches {them}, though {they} {} within reach: {}; no pose was found that holds the tool at that angle there",
+                    if one { "is" } else { "are" },
+                    stretch.words(up_to)
+                )
             }
         }
     }
@@ -157,8 +212,8 @@ struct NeverUsable<'a> {
     grasp: GraspId,
     reason: &'a Dropped,
     parts: Vec<usize>,
-    /// The farthest beyond reach, metres (0 for other reasons).
-    farthest: f64,
+    /// The reason of the part farthest from the arm's shoulder (`reason` for other kinds).
+    farthest: &'a Dropped,
 }
 
 impl NeverUsable<'_> {
@@ -211,24 +266,22 @@ pub fn never_usable(model: &Model, geometry: &Geometry, reach: Option<&Reach>) -
                 if told_by_check(geo.assembly, i, grasp, reason) {
                     continue;
                 }
-                let beyond = match reason {
-                    Dropped::Unreachable { beyond, .. } => *beyond,
-                    _ => 0.0,
-                };
                 let same = |g: &&mut NeverUsable| {
                     g.assembly == geo.assembly && g.grasp == grasp && g.reason.same_sentence(reason)
                 };
                 match groups.iter_mut().find(same) {
                     Some(group) => {
                         group.parts.push(i);
-                        group.farthest = group.farthest.max(beyond);
+                        if reason.needed() > group.farthest.needed() {
+                            group.farthest = reason;
+                        }
                     }
                     None => groups.push(NeverUsable {
                         assembly: geo.assembly,
                         grasp,
                         reason,
                         parts: vec![i],
-                        farthest: beyond,
+                        farthest: reason,
                     }),
                 }
             }
@@ -241,29 +294,50 @@ pub fn never_usable(model: &Model, geometry: &Geometry, reach: Option<&Reach>) -
 mod tests {
     use super::*;
 
+    /// The flange `needed` metres from the KR5's shoulder, which it gets 0.7 m from.
+    fn stretch(needed: f64) -> Stretch {
+        Stretch { shoulder: "shoulder_pitch".into(), needed, reach: 0.7 }
+    }
+
     #[test]
     fn one_part_and_many_are_worded_apart() {
         let wide = Dropped::TooWide { needed: 0.082, opening: 0.068 };
-        assert_eq!(wide.for_parts(1, 0.0), "it is too wide for its 68.0 mm opening");
-        assert_eq!(wide.for_parts(3, 0.0), "they are too wide for its 68.0 mm opening");
-        let far = Dropped::Unreachable { beyond: 0.04, hit: None };
-        assert_eq!(far.for_parts(1, 0.04), "it lies 40 mm beyond the arm's reach");
-        assert_eq!(far.for_parts(2, 0.25), "they lie up to 250 mm beyond the arm's reach");
-        let hit = Dropped::Unreachable { beyond: 0.0, hit: Some("link_3 hits `feeder`".into()) };
-        assert_eq!(hit.for_parts(2, 0.0), "the arm reaches them only through a collision (link_3 hits `feeder`)");
+        assert_eq!(wide.for_parts(1, &wide), "it is too wide for its 68.0 mm opening");
+        assert_eq!(wide.for_parts(3, &wide), "they are too wide for its 68.0 mm opening");
+        let far = Dropped::Unreachable { stretch: stretch(0.74), hit: None };
+        let farther = Dropped::Unreachable { stretch: stretch(0.95), hit: None };
+        assert_eq!(
+            far.for_parts(1, &far),
+            "it lies 40 mm beyond the arm's reach: the flange would be 740 mm from the arm's shoulder (joint `shoulder_pitch`), and it gets at most 700 mm from it"
+        );
+        assert_eq!(
+            far.for_parts(2, &farther),
+            "they lie up to 250 mm beyond the arm's reach: the flange would be up to 950 mm from the arm's shoulder (joint `shoulder_pitch`), and it gets at most 700 mm from it"
+        );
+        let hit = Dropped::Unreachable { stretch: stretch(0.5), hit: Some("link_3 hits `feeder`".into()) };
+        assert_eq!(hit.for_parts(2, &hit), "the arm reaches them only through a collision (link_3 hits `feeder`)");
         assert_eq!(wide.describe(), "needs an opening of 82.0 mm; the gripper opens 68.0 mm");
-        assert_eq!(far.describe(), "is 40 mm beyond the arm's reach");
+        assert_eq!(
+            far.describe(),
+            "is 40 mm beyond the arm's reach: the flange would be 740 mm from the arm's shoulder (joint `shoulder_pitch`), and it gets at most 700 mm from it"
+        );
+        // Within reach, inverse kinematics failing is said with the distance too.
+        let near = Dropped::Unreachable { stretch: stretch(0.69), hit: None };
+        assert!(!near.beyond_reach());
+        assert_eq!(
+            near.describe(),
+            "inverse kinematics finds no arm pose that reaches it, though it is within reach: the flange would be 690 mm from the arm's shoulder (joint `shoulder_pitch`), and it gets at most 700 mm from it; no pose was found that holds the tool at that angle there"
+        );
         for huge in [f64::INFINITY, f64::NAN, 1e297] {
-            let far = Dropped::Unreachable { beyond: huge, hit: None };
-            assert_eq!(far.describe(), "is far beyond the arm's reach");
-            assert_eq!(far.for_parts(2, huge), "they lie far beyond the arm's reach");
+            let far = Dropped::Unreachable { stretch: stretch(huge), hit: None };
+            assert!(far.describe().starts_with("is far beyond the arm's reach: the flange would be far from"));
+            assert!(far.for_parts(2, &far).starts_with("they lie far beyond the arm's reach"));
         }
-        assert!(!Dropped::Unreachable { beyond: -0.1, hit: None }.beyond_reach());
     }
 
     #[test]
     fn reasons_share_a_sentence_only_when_their_words_would_match() {
-        let far = |beyond| Dropped::Unreachable { beyond, hit: None };
+        let far = |beyond| Dropped::Unreachable { stretch: stretch(0.7 + beyond), hit: None };
         assert!(far(0.01).same_sentence(&far(0.3)), "how far is summed up as the farthest");
         assert!(!far(0.01).same_sentence(&far(0.0)));
         let wide = |opening| Dropped::TooWide { needed: 0.1, opening };

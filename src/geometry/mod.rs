@@ -17,7 +17,7 @@ use parry3d_f64::shape::SharedShape;
 use std::collections::HashMap;
 
 pub use connect::{DOWN_TOLERANCE, Join, POSITION_TOLERANCE, direction_words};
-pub use dropped::{Dropped, Reach, Unusable, never_usable};
+pub use dropped::{Dropped, Reach, Stretch, Unusable, never_usable};
 pub use index::{GridIndex, UnionFind};
 pub use orientation::Orientation;
 

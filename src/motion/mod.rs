@@ -127,7 +127,8 @@ pub struct Arm {
     pub allowed: HashSet<(usize, usize)>,
     pub base: Pose,
     pub home: Vec<f64>,
-    pub tool_length: f64,
+    /// How far the flange gets from the shoulder, for what E0803 and the reach stage say.
+    pub reach: ArmReach,
 }
 
 impl Arm {
@@ -158,12 +159,8 @@ impl Arm {
                 }
             }
         }
-        let tool_length = cell
-            .grasps
-            .iter()
-            .map(|g| model.tool(model.grasp(*g).tool).flange_t_tcp.translation.vector.norm())
-            .fold(0.0, f64::max);
-        Ok(Arm { robot, allowed, base: cell.robot_base, home: cell.home.clone(), tool_length })
+        let reach = ArmReach::of(&robot);
+        Ok(Arm { robot, allowed, base: cell.robot_base, home: cell.home.clone(), reach })
     }
 }
 
@@ -630,10 +627,15 @@ impl KeyPose {
 /// E0803: the arm cannot reach `at` of `task`, with what it hits in a pose that reaches
 /// it (if one does). How far out of reach is measured from the arm's shoulder.
 fn unreachable(arm: &Arm, task: &Task, at: KeyPose, contact: Option<String>) -> Diagnostic {
-    let at_feeder = at.at_feeder();
-    let target = if at_feeder { task.pick } else { task.place }.translation.vector;
-    let distance = beyond_reach(arm, &target);
-    unreachable_diagnostic(&task.name, task.span, at, distance, contact)
+    let tcp = match at {
+        KeyPose::AboveFeeder => task.pick_above,
+        KeyPose::DownToFeeder => task.pick,
+        KeyPose::AbovePlace => task.place_above,
+        KeyPose::DownIntoPlace | KeyPose::BackUp => task.place,
+    };
+    let flange = arm.base.inverse() * tcp * task.flange_t_tcp.inverse();
+    let stretch = arm.reach.stretch(&flange.translation.vector);
+    unreachable_diagnostic(&task.name, task.span, at, stretch, contact)
 }
 
 /// E0803 for a subassembly that its build leaves one way up on its fixture and that goes
@@ -655,16 +657,16 @@ fn turned_subassembly(task: &Task, sits: Orientation, goes_in: Orientation) -> D
     )
 }
 
-/// [`unreachable`] once the distance beyond reach (metres, negative within it) is known.
+/// [`unreachable`] once the flange's distance from the shoulder is known.
 fn unreachable_diagnostic(
     part: &str,
     span: crate::source::Span,
     at: KeyPose,
-    distance: f64,
+    stretch: crate::geometry::Stretch,
     contact: Option<String>,
 ) -> Diagnostic {
     let at_feeder = at.at_feeder();
-    let reason = crate::geometry::Dropped::Unreachable { beyond: distance, hit: contact };
+    let reason = crate::geometry::Dropped::Unreachable { stretch, hit: contact };
     let how = if reason.beyond_reach() { format!("it {}", reason.describe()) } else { reason.describe() };
     let blocked =
         matches!(&reason, crate::geometry::Dropped::Unreachable { hit: Some(_), .. }) && !reason.beyond_reach();
@@ -687,40 +689,150 @@ fn unreachable_diagnostic(
         .help(help)
 }
 
-/// The farthest the flange gets from the base over sampled configurations.
-/// The arm's shoulder (in its base frame) and how far the flange gets from it. The
-/// shoulder is where the second moving joint's origin lies on the first one's axis: the
-/// first joint turns everything about that axis, so the point stays put, and a tall
-/// arm's reach is a ball about its shoulder, not its foot.
-fn reach_of(robot: &Robot) -> (Vector3<f64>, f64) {
-    let middle: Vec<f64> = robot.variables.iter().map(|v| (v.lower + v.upper) / 2.0).collect();
-    let poses = robot.link_poses(&middle);
-    let mut moving = robot.joints.iter().filter(|j| !matches!(j.drive, robot::Drive::None));
-    let shoulder = match (moving.next(), moving.next()) {
-        (Some(first), Some(second)) => {
-            let on_axis = poses[first.parent] * first.origin;
-            let direction = on_axis.rotation * first.axis.into_inner();
-            let second_origin = (poses[second.parent] * second.origin).translation.vector;
-            let point = on_axis.translation.vector;
-            point + direction * direction.dot(&(second_origin - point))
-        }
-        _ => Vector3::zeros(),
-    };
-    let mut rng = Rng::new(7);
-    let radius = (0..2000)
-        .map(|_| {
-            let q: Vec<f64> = robot.variables.iter().map(|v| rng.range(v.lower, v.upper)).collect();
-            (robot.flange_pose(&q).translation.vector - shoulder).norm()
-        })
-        .fold(0.0, f64::max);
-    (shoulder, radius)
+/// The arm's reach: the flange cannot leave a ball about its shoulder, the origin of the
+/// first joint on the way to the flange that is not a base yaw (the KR5's
+/// `shoulder_pitch`, axis 2). The yaw, where there is one, turns the shoulder about its
+/// axis, and a target is measured from the shoulder turned towards it.
+#[derive(Clone, Debug)]
+pub struct ArmReach {
+    /// The shoulder joint, by name and index into the robot's joints (`None`: nothing moves).
+    pub shoulder: String,
+    joint: Option<usize>,
+    /// The shoulder in the base frame with every joint at zero.
+    at_zero: Vector3<f64>,
+    /// The base yaw, where the first joint is one.
+    yaw: Option<Yaw>,
+    /// The farthest the flange's origin gets from the shoulder, metres: the best of
+    /// [`REACH_SAMPLES`] random configurations, and each of the best few then climbed
+    /// joint by joint to where no step of 0.1 mrad gets it farther (a pose the arm takes,
+    /// so the true reach is at least this; on the KR5 the two agree to well under 1 mm).
+    pub radius: f64,
 }
 
-/// How far `target` (in the cell) lies beyond the reach of the arm with its tool:
-/// negative within it.
-fn beyond_reach(arm: &Arm, target: &Vector3<f64>) -> f64 {
-    let (shoulder, radius) = reach_of(&arm.robot);
-    (target - (arm.base * nalgebra::Point3::from(shoulder)).coords).norm() - (radius + arm.tool_length)
+/// A base yaw: a point on its axis, the axis (base frame) and its range, radians.
+#[derive(Clone, Debug)]
+struct Yaw {
+    point: Vector3<f64>,
+    axis: nalgebra::Unit<Vector3<f64>>,
+    lower: f64,
+    upper: f64,
+}
+
+/// Random configurations sampled for [`ArmReach::radius`], and how many of the best are
+/// climbed from.
+const REACH_SAMPLES: usize = 2000;
+const REACH_CLIMBS: usize = 8;
+
+impl ArmReach {
+    pub fn of(robot: &Robot) -> ArmReach {
+        // The joints from the base to the flange, base first.
+        let mut chain = Vec::new();
+        let mut link = robot.flange;
+        while let Some(j) = robot.joints.iter().position(|j| j.child == link) {
+            chain.push(j);
+            link = robot.joints[j].parent;
+        }
+        chain.reverse();
+        let mut moving = chain.into_iter().filter(|&j| !matches!(robot.joints[j].drive, robot::Drive::None));
+        let zero = vec![0.0; robot.variables.len()];
+        let poses = robot.link_poses(&zero);
+        let origin = |j: usize| poses[robot.joints[j].parent] * robot.joints[j].origin;
+        let first = moving.next();
+        let yaw = first.and_then(|j| {
+            let joint = &robot.joints[j];
+            let robot::Drive::Variable(v) = joint.drive else { return None };
+            let axis = origin(j).rotation * joint.axis;
+            let turns = matches!(joint.kind, robot::JointKind::Revolute | robot::JointKind::Continuous);
+            let variable = &robot.variables[v];
+            (turns && axis.z.abs() > 1.0 - 1e-9).then(|| {
+                let range = if variable.continuous {
+                    (-f64::INFINITY, f64::INFINITY)
+                } else {
+                    (variable.lower, variable.upper)
+                };
+                Yaw { point: origin(j).translation.vector, axis, lower: range.0, upper: range.1 }
+            })
+        });
+        let joint = if yaw.is_some() { moving.next().or(first) } else { first };
+        let yaw = yaw.filter(|_| joint != first);
+        let at_zero = joint.map_or(Vector3::zeros(), |j| origin(j).translation.vector);
+        let shoulder = joint.map_or(String::new(), |j| robot.joints[j].name.clone());
+        let mut reach = ArmReach { shoulder, joint, at_zero, yaw, radius: 0.0 };
+        reach.radius = reach.farthest(robot);
+        reach
+    }
+
+    /// How far the flange is from the shoulder at `q`.
+    fn spread(&self, robot: &Robot, q: &[f64]) -> f64 {
+        let poses = robot.link_poses(q);
+        let shoulder = match self.joint {
+            Some(j) => (poses[robot.joints[j].parent] * robot.joints[j].origin).translation.vector,
+            None => Vector3::zeros(),
+        };
+        (poses[robot.flange].translation.vector - shoulder).norm()
+    }
+
+    fn farthest(&self, robot: &Robot) -> f64 {
+        let mut rng = Rng::new(7);
+        let mut samples: Vec<(f64, Vec<f64>)> = (0..REACH_SAMPLES)
+            .map(|_| {
+                let q: Vec<f64> = robot.variables.iter().map(|v| rng.range(v.lower, v.upper)).collect();
+                (self.spread(robot, &q), q)
+            })
+            .collect();
+        samples.sort_by(|a, b| b.0.total_cmp(&a.0));
+        let mut best = samples.first().map_or(0.0, |s| s.0);
+        for (mut far, mut q) in samples.into_iter().take(REACH_CLIMBS) {
+            for step in [0.2, 0.05, 0.01, 2e-3, 5e-4, 1e-4] {
+                // Each round gets farther, within a bounded number of rounds.
+                for _ in 0..400 {
+                    let mut moved = false;
+                    for (i, v) in robot.variables.iter().enumerate() {
+                        for sign in [1.0, -1.0] {
+                            let mut next = q.clone();
+                            next[i] = (q[i] + sign * step).clamp(v.lower, v.upper);
+                            let d = self.spread(robot, &next);
+                            if d > far + 1e-12 {
+                                (far, q, moved) = (d, next, true);
+                            }
+                        }
+                    }
+                    if !moved {
+                        break;
+                    }
+                }
+            }
+            best = best.max(far);
+        }
+        best
+    }
+
+    /// The flange's target `flange` (base frame) against the reach: its distance from the
+    /// shoulder, turned by the yaw (within its range) as near to it as it goes.
+    pub fn stretch(&self, flange: &Vector3<f64>) -> crate::geometry::Stretch {
+        let needed = match self.yaw {
+            None => (flange - self.at_zero).norm(),
+            Some(Yaw { point, axis, lower, upper }) => {
+                let arm = self.at_zero - point;
+                let to = flange - point;
+                let radial = |v: Vector3<f64>| v - axis.into_inner() * axis.dot(&v);
+                let (a, b) = (radial(arm), radial(to));
+                // The yaw that turns the shoulder's radial offset onto the target's.
+                let facing = axis.dot(&a.cross(&b)).atan2(a.dot(&b));
+                let tau = std::f64::consts::TAU;
+                let mut yaws: Vec<f64> =
+                    (-3..=3).map(|k| facing + k as f64 * tau).filter(|y| (lower..=upper).contains(y)).collect();
+                yaws.extend([lower, upper].into_iter().filter(|y| y.is_finite()));
+                yaws.iter()
+                    .map(|&y| {
+                        let turned = nalgebra::UnitQuaternion::from_axis_angle(&axis, y) * arm;
+                        (to - turned).norm()
+                    })
+                    .fold(f64::INFINITY, f64::min)
+            }
+        };
+        crate::geometry::Stretch { shoulder: self.shoulder.clone(), needed, reach: self.radius }
+    }
 }
 
 /// What every action's free-space planning shares.
@@ -843,8 +955,6 @@ pub fn reach(arm: &Arm, model: &Model, geometry: &Geometry) -> Reach {
     let mut out = Reach::default();
     let Some(root) = model.root else { return out };
     let Some((_, cell_t_root)) = model.assembly(root).placement else { return out };
-    let (shoulder, radius) = reach_of(&arm.robot);
-    let shoulder = arm.base * nalgebra::Point3::from(shoulder);
     let obstacles = cell_obstacles(geometry, root, &cell_t_root);
     let to_base = arm.base.inverse();
     // Every grasp of every part in every orientation, checked in parallel: each with its
@@ -879,14 +989,14 @@ pub fn reach(arm: &Arm, model: &Model, geometry: &Geometry) -> Reach {
                 };
                 let mut valid = |q: &[f64]| scene.valid(q, &attached, &Vec::new());
                 let missed = [place, above].into_iter().find(|tcp| solve(tcp, &mut rng, &mut valid).is_none())?;
-                let beyond =
-                    ((place.translation.vector - shoulder.coords).norm() - (radius + arm.tool_length)).max(0.0);
+                let flange = to_base * missed * tool.flange_t_tcp.inverse();
+                let stretch = arm.reach.stretch(&flange.translation.vector);
                 // What the arm hits where it would hold the tool ignoring collisions.
                 let hit = solve(&missed, &mut rng, &mut |_| true)
                     .and_then(|q| scene.explain(&q, &attached, &Vec::new(), &|_| String::new()));
                 Some((
                     (root, orientation, index),
-                    (o, option.grasp, crate::geometry::Dropped::Unreachable { beyond, hit }),
+                    (o, option.grasp, crate::geometry::Dropped::Unreachable { stretch, hit }),
                 ))
             },
         )
@@ -902,37 +1012,78 @@ mod tests {
     use super::*;
 
     #[test]
-    fn reach_is_measured_from_the_shoulder() {
-        // The standard KR5: A1 turns about z, A2's origin is 0.203 + 0.13 m up, so the
-        // shoulder is on the z axis at that height; the flange gets about 0.7 m from it.
-        let path = crate::stdlib::module_path("robots").expect("std::robots").with_file_name("urdf/kr5_sixx.urdf");
-        let span = crate::source::Span::new(crate::source::FileId(0), 0, 0);
-        let robot =
-            Robot::load(&crate::source::FsWorld, &path, "flange", span).map_err(|d| format!("{d:?}")).expect("loads");
-        let (shoulder, radius) = reach_of(&robot);
-        assert!((shoulder - Vector3::new(0.0, 0.0, 0.333)).norm() < 1e-9, "{shoulder:?}");
-        assert!((0.6..0.8).contains(&radius), "{radius}");
+    fn reach_is_measured_from_the_shoulder_pitch_joint() {
+        // The standard KR5: A1 (`shoulder_yaw`) turns about z, so the shoulder is A2
+        // (`shoulder_pitch`), 0.203 + 0.13 m up and 105 mm off the A1 axis.
+        let robot = stdlib_arm();
+        let reach = ArmReach::of(&robot);
+        assert_eq!(reach.shoulder, "shoulder_pitch");
+        assert!((reach.at_zero - Vector3::new(0.075, 0.0735, 0.333)).norm() < 1e-9, "{:?}", reach.at_zero);
+        // No pose gets the flange farther than the links laid end to end (each joint's
+        // origin to the next one's is fixed in the link between them), and the climbed
+        // maximum beats every random sample.
+        let mut chain = Vec::new();
+        let mut link = robot.flange;
+        while let Some(j) = robot.joints.iter().find(|j| j.child == link) {
+            chain.push(j);
+            link = j.parent;
+        }
+        chain.reverse();
+        let shoulder = chain.iter().position(|j| j.name == "shoulder_pitch").expect("on the chain");
+        let links: f64 = chain[shoulder + 1..].iter().map(|j| j.origin.translation.vector.norm()).sum();
+        let mut rng = Rng::new(99);
+        let sampled = (0..5000)
+            .map(|_| {
+                let q: Vec<f64> = robot.variables.iter().map(|v| rng.range(v.lower, v.upper)).collect();
+                reach.spread(&robot, &q)
+            })
+            .fold(0.0, f64::max);
+        assert!(reach.radius >= sampled && reach.radius <= links + 1e-9, "{} {sampled} {links}", reach.radius);
+        assert!((0.6..0.75).contains(&reach.radius), "{}", reach.radius);
+        // Measured from the shoulder turned towards the target: along +y, 1 m out at its
+        // height, it is 1 m less the shoulder's 105 mm offset from the A1 axis.
+        let offset = 0.075f64.hypot(0.0735);
+        let beside = reach.stretch(&Vector3::new(0.0, 1.0, 0.333));
+        assert!((beside.needed - (1.0 - offset)).abs() < 1e-9, "{beside:?}");
+        assert!((beside.beyond() - (1.0 - offset - reach.radius)).abs() < 1e-12);
+        // Where facing it takes A1 to 180 deg, its +-170 deg leaves the shoulder 10 deg short.
+        let angle = 0.0735f64.atan2(0.075) + std::f64::consts::PI;
+        let behind = reach.stretch(&Vector3::new(angle.cos(), angle.sin(), 0.333));
+        assert!(behind.needed > 1.0 - offset + 1e-4 && behind.needed < 1.0, "{behind:?}");
     }
 
     #[test]
     fn an_unreachable_key_pose_says_where_how_far_and_what_to_move() {
         let span = crate::source::Span { file: crate::source::FileId(0), start: 0, end: 2 };
-        let far = unreachable_diagnostic("b1", span, KeyPose::AbovePlace, 0.1204, None);
+        let stretch = |needed| crate::geometry::Stretch { shoulder: "shoulder_pitch".into(), needed, reach: 0.7 };
+        let far = unreachable_diagnostic("b1", span, KeyPose::AbovePlace, stretch(0.8204), None);
         assert_eq!(far.code, Code::Unreachable);
-        assert_eq!(far.message, "the arm cannot reach `b1` above its place: it is 120 mm beyond the arm's reach");
+        assert_eq!(
+            far.message,
+            "the arm cannot reach `b1` above its place: it is 120 mm beyond the arm's reach: the flange would be 820 mm from the arm's shoulder (joint `shoulder_pitch`), and it gets at most 700 mm from it"
+        );
         assert!(far.help.as_deref().is_some_and(|h| h.starts_with("move the assembly closer")), "{:?}", far.help);
-        let feeder =
-            unreachable_diagnostic("b1", span, KeyPose::DownToFeeder, -0.2, Some("`link_4` hits `shelf`".into()));
+        let feeder = unreachable_diagnostic(
+            "b1",
+            span,
+            KeyPose::DownToFeeder,
+            stretch(0.5),
+            Some("`link_4` hits `shelf`".into()),
+        );
         assert_eq!(
             feeder.message,
             "the arm cannot reach `b1` down to the part at the feeder: no collision-free arm pose reaches it (`link_4` hits `shelf`)"
         );
         assert!(feeder.help.as_deref().is_some_and(|h| h.starts_with("clear the space above the cell's `feeder`")));
-        let ik = unreachable_diagnostic("b1", span, KeyPose::BackUp, -0.2, None);
-        assert!(ik.message.ends_with("back up from its place: inverse kinematics finds no arm pose that reaches it"));
+        let ik = unreachable_diagnostic("b1", span, KeyPose::BackUp, stretch(0.5), None);
+        assert!(
+            ik.message.contains("back up from its place: inverse kinematics finds no arm pose that reaches it, though it is within reach: the flange would be 500 mm from"),
+            "{}",
+            ik.message
+        );
         assert!(ik.help.as_deref().is_some_and(|h| h.contains("closer to the robot")));
-        let nan = unreachable_diagnostic("b1", span, KeyPose::AboveFeeder, f64::NAN, None);
-        assert!(nan.message.ends_with("it is far beyond the arm's reach"), "{}", nan.message);
+        let nan = unreachable_diagnostic("b1", span, KeyPose::AboveFeeder, stretch(f64::NAN), None);
+        assert!(nan.message.contains("it is far beyond the arm's reach"), "{}", nan.message);
         assert!(nan.help.as_deref().is_some_and(|h| h.starts_with("move the cell's `feeder`")));
     }
     use crate::model::{MIN_RESOLUTION, MotionSettings, PlanSettings};

@@ -591,12 +591,13 @@ assembly wall in workbench at (450 mm, 0, 0) {
     fn a_grasp_beyond_reach_gets_the_move_closer_help_whatever_the_wording() {
         let model = model();
         let pinch = grasp(&model, "pinch_x");
-        let beyond = Dropped::Unreachable { beyond: 0.120, hit: None };
+        let stretch = crate::geometry::Stretch { shoulder: "shoulder_pitch".into(), needed: 0.82, reach: 0.7 };
+        let beyond = Dropped::Unreachable { stretch, hit: None };
         let no_grasp = Obstruction::NoGrasp { hits_earlier: vec![(pinch, vec![0])], dropped: vec![(pinch, beyond)] };
         let d = proved(vec![(2, vec![no_grasp])]).to_diagnostic(&model);
         assert_eq!(
             d.primary.message,
-            "every grasp hits a part of an earlier step: `pinch_x` hits `base`; `pinch_x` is 120 mm beyond the arm's reach"
+            "every grasp hits a part of an earlier step: `pinch_x` hits `base`; `pinch_x` is 120 mm beyond the arm's reach: the flange would be 820 mm from the arm's shoulder (joint `shoulder_pitch`), and it gets at most 700 mm from it"
         );
         assert!(d.help.as_deref().is_some_and(|h| h.starts_with("the arm cannot hold these parts")), "{:?}", d.help);
         assert_eq!(d.secondary[0].message, "`base`: placed by an earlier step, blocks `pinch_x`");
