@@ -527,6 +527,74 @@ fn a_part_out_of_reach_is_measured_from_the_shoulder_against_the_flanges_reach()
 }
 
 #[test]
+fn a_tool_pointing_into_the_arm_is_one_error_at_the_robot_and_its_help_fixes_it() {
+    let out = asmc(&["compile", "tests/ui/motion_tool_points_into_arm.asm"]);
+    assert_eq!(out.status.code(), Some(1));
+    let text = stderr(&out);
+    // One per tool of the cell, and nothing from the stages after: no reach warnings, no
+    // collisions per part, no timeouts.
+    assert_eq!(text.matches("E0516").count(), 2, "{text}");
+    for later in ["W0703", "E0801", "E0803", "E0804"] {
+        assert!(!text.contains(later), "{later}: {text}");
+    }
+    let help = "`mount at (0, 0, 0) rot (-180 deg, 0, 0)` points it out";
+    assert!(text.split_whitespace().collect::<Vec<_>>().join(" ").contains(help), "{text}");
+    // A gripper mounted as the help says plans and moves.
+    let dir = tempfile::tempdir().expect("temp dir");
+    let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/ui/aux/kr5_flange_backwards.urdf");
+    let input = dir.path().join("fixed.asm");
+    std::fs::write(
+        &input,
+        format!(
+            r#"use std::lego::brick_2x2
+
+robot backwards_kr5 {{
+    urdf "{urdf}"
+    flange "flange"
+    home [0 deg, 0 deg, 0 deg, 0 deg, 90 deg, 0 deg]
+}}
+
+tool flipped: parallel_gripper {{
+    palm box(157 mm, 83 mm, 93 mm)
+    finger box(3.2 mm, 16 mm, 75 mm)
+    depth 65 mm
+    opening 0 mm .. 58.2 mm
+    length 186 mm
+    mount at (0, 0, 0) rot (-180 deg, 0, 0)
+}}
+
+grasp pinch: pinch(x) {{
+    tool flipped
+    contact 50 %
+    approach -z
+    distance 20 mm
+    clearance 1 mm
+}}
+
+cell bench {{
+    robot backwards_kr5 at (0, 0, 0)
+    grasps pinch
+    table box(1 m, 1 m, 20 mm) at (300 mm, 0, -10 mm)
+    feeder at (250 mm, -350 mm, 0)
+}}
+
+assembly small in bench at (450 mm, 0, 0) {{
+    grid (1 stud, 1 stud, 1 plate)
+    step {{
+        brick: brick_2x2 at (0, 0) level 0
+    }}
+}}
+"#
+        ),
+    )
+    .expect("write");
+    let plan = dir.path().join("plan.json");
+    let out = asmc(&["compile", input.to_str().expect("utf-8"), "-o", plan.to_str().expect("utf-8")]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(plan.exists());
+}
+
+#[test]
 fn a_plan_for_another_version_of_the_file_is_refused_with_the_names_it_does_not_find() {
     let dir = tempfile::tempdir().expect("temp dir");
     let plan = dir.path().join("plan.json");

@@ -188,6 +188,14 @@ codes! {
          a `lower` above `upper`, a negative velocity or effort limit. A robot's own hand (`hand`, \
          and a tool with `root` at it) must hang from the flange by fixed joints and be mounted \
          where the URDF puts it.";
+    ToolIntoArm = "E0516", Error, "the tool points into the arm",
+        "A tool of the cell, mounted on the robot's flange as its `mount` says (by default \
+         along the flange link's +z), points back into the arm and lies inside one of its \
+         links: the flange link's frame is turned the wrong way (its +z should point out of \
+         the flange face, as ROS-Industrial's `tool0` does), or the `mount` turns the tool \
+         round. Every pose would put the tool through the wrist, so no part could be reached. \
+         Name a flange link whose +z points out of the arm, or turn the tool in its `mount`: \
+         the help gives the rotation that points it out.";
     BadMotionProblem = "E0515", Error, "motion problem cannot be read",
         "A MoveIt planning scene (a cell's `scene`, or given to `asmc bench-motion`) or a \
          motion-plan request cannot be used: it is not YAML, a collision object has a primitive other than a box, cylinder \

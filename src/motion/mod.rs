@@ -159,9 +159,115 @@ impl Arm {
                 }
             }
         }
+        let backwards = tools_into_arm(&robot, model, cell, declared.span);
+        if !backwards.is_empty() {
+            return Err(backwards);
+        }
         let reach = ArmReach::of(&robot);
         Ok(Arm { robot, allowed, base: cell.robot_base, home: cell.home.clone(), reach })
     }
+}
+
+/// E0516 for each tool of `cell` that points into the arm: its approach axis is more
+/// than 45 degrees from the way out of the flange (from the nearest joint behind it to
+/// the flange), and mounted so it lies inside a link (by over 1 mm: a tool that only
+/// touches the flange face is mounted right, and one mounted at an angle on a bracket
+/// that clears the arm is left alone).
+fn tools_into_arm(robot: &Robot, model: &Model, cell: &Cell, robot_span: crate::source::Span) -> Vec<Diagnostic> {
+    let poses = robot.link_poses(&vec![0.0; robot.variables.len()]);
+    let flange = poses[robot.flange];
+    let mut link = robot.flange;
+    let mut out_world = None;
+    while let Some(j) = robot.joints.iter().find(|j| j.child == link) {
+        let behind = (poses[j.parent] * j.origin).translation.vector;
+        let way = flange.translation.vector - behind;
+        if way.norm() > 1e-3 {
+            out_world = Some(way.normalize());
+            break;
+        }
+        link = j.parent;
+    }
+    let Some(out_world) = out_world else { return Vec::new() };
+    let out = flange.rotation.inverse() * out_world;
+    let flange_name = &robot.links[robot.flange].name;
+    let mut seen = Vec::new();
+    let mut found = Vec::new();
+    for &g in &cell.grasps {
+        let tool_id = model.grasp(g).tool;
+        if seen.contains(&tool_id) {
+            continue;
+        }
+        seen.push(tool_id);
+        let tool = model.tool(tool_id);
+        let approach = tool.flange_t_tcp.rotation * Vector3::z();
+        if approach.dot(&out) >= std::f64::consts::FRAC_PI_4.cos() {
+            continue;
+        }
+        let solids = attached_tool(tool, tool.kind.opening_max());
+        let inside = robot.links.iter().enumerate().find(|(l, link)| {
+            link.shapes.iter().any(|(link_t_shape, shape)| {
+                solids.iter().any(|(flange_t_solid, solid)| {
+                    let contact = parry3d_f64::query::contact(
+                        &(poses[*l] * link_t_shape),
+                        shape.as_ref(),
+                        &(flange * flange_t_solid),
+                        solid.as_ref(),
+                        0.0,
+                    );
+                    matches!(contact, Ok(Some(c)) if c.dist < -1e-3)
+                })
+            })
+        });
+        let Some((_, inside)) = inside else { continue };
+        // The mount that points the tool out: the same place, turned by the rotation that
+        // takes its approach onto the way out.
+        let mount = tool.flange_t_tcp * Pose::translation(0.0, 0.0, -tool.kind.length());
+        let turn = nalgebra::UnitQuaternion::rotation_between(&approach, &out).unwrap_or_else(|| {
+            let across = if approach.y.abs() < 0.9 { Vector3::y() } else { Vector3::x() };
+            let axis = nalgebra::Unit::new_normalize(approach.cross(&across));
+            nalgebra::UnitQuaternion::from_axis_angle(&axis, std::f64::consts::PI)
+        });
+        let (roll, pitch, yaw) = (turn * mount.rotation).euler_angles();
+        let t = mount.translation.vector;
+        let length = |v: f64| if v.abs() < 5e-5 { "0".to_string() } else { format!("{:.1} mm", v * 1e3) };
+        let angle = |v: f64| if v.abs() < 1e-6 { "0".to_string() } else { format!("{:.0} deg", v.to_degrees()) };
+        found.push(
+            Diagnostic::new(
+                Code::ToolIntoArm,
+                robot_span,
+                format!(
+                    "the tool `{}` points into the arm: its approach axis is the flange link `{flange_name}`'s {}, and the way out of the flange is its {} ({:.0} deg apart), so mounted there the tool lies inside `{}`",
+                    tool.name,
+                    axis_words(&approach),
+                    axis_words(&out),
+                    approach.angle(&out).to_degrees(),
+                    inside.name
+                ),
+            )
+            .label(format!("the flange link `{flange_name}`, whose {} points back into the arm", axis_words(&approach)))
+            .with_secondary(tool.span, "mounted along the flange's +z unless its `mount` turns it")
+            .help(format!(
+                "the robot's `flange` should name a link whose +z points out of the flange face (as ROS-Industrial's `tool0` does): fix that link's joint `rpy` in the URDF, or turn the tool in its `mount`: `mount at ({}, {}, {}) rot ({}, {}, {})` points it out",
+                length(t.x),
+                length(t.y),
+                length(t.z),
+                angle(roll),
+                angle(pitch),
+                angle(yaw)
+            )),
+        );
+    }
+    found
+}
+
+/// A direction in a frame, as the axis it lies along ("+z", "-x") or its components.
+fn axis_words(v: &Vector3<f64>) -> String {
+    for (i, name) in ["x", "y", "z"].iter().enumerate() {
+        if v[i].abs() > 10f64.to_radians().cos() {
+            return format!("{}{name}", if v[i] > 0.0 { "+" } else { "-" });
+        }
+    }
+    format!("({:.2}, {:.2}, {:.2})", v.x, v.y, v.z)
 }
 
 /// The diagonal of the joint space.
