@@ -34,7 +34,7 @@ fn asmc(args: &[&str]) -> std::process::Output {
 /// Runs the browser on `url` with `extra` arguments, at most a minute.
 fn browse(browser: &str, profile: &Path, url: &str, extra: &[String]) -> Vec<u8> {
     let mut child = Command::new(browser)
-        .args(["--headless", "--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader"])
+        .args(["--headless", "--no-sandbox", "--use-angle=swiftshader-webgl", "--enable-unsafe-swiftshader"])
         .args(["--hide-scrollbars", "--window-size=1000,700", "--virtual-time-budget=5000"])
         .arg(format!("--user-data-dir={}", profile.display()))
         .args(extra)
