@@ -809,7 +809,7 @@ pub struct ArmReach {
     /// The base yaw, where the first joint is one.
     yaw: Option<Yaw>,
     /// The farthest the flange's origin gets from the shoulder, metres: the best of
-    /// [`REACH_SAMPLES`] random configurations, and each of the best few then climbed
+    /// `REACH_SAMPLES` random configurations, and each of the best few then climbed
     /// joint by joint to where no step of 0.1 mrad gets it farther: a pose the arm takes,
     /// so the true reach is at least this, and at most the links laid end to end (on the
     /// KR5, 661 mm against 702 mm: the links' offsets cannot all line up).
