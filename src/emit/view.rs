@@ -59,6 +59,30 @@ pub struct ViewDoc {
     pub failure: Option<FailureDoc>,
 }
 
+impl ViewDoc {
+    /// A page with nothing in it yet.
+    fn empty(title: String, source: String) -> ViewDoc {
+        ViewDoc {
+            format: "asmc-view",
+            version: 1,
+            title,
+            source,
+            meshes: Vec::new(),
+            cell: Vec::new(),
+            feeder: matrix(&Pose::identity().to_homogeneous()),
+            turnover: None,
+            robot: None,
+            tools: Vec::new(),
+            assemblies: Vec::new(),
+            actions: Vec::new(),
+            tool_states: Vec::new(),
+            counts: Counts::default(),
+            diagnostics: Vec::new(),
+            failure: None,
+        }
+    }
+}
+
 #[derive(Serialize, Default)]
 pub struct Counts {
     /// Parts (not subassemblies) in the whole build.
@@ -330,24 +354,7 @@ impl<'a> Builder<'a> {
             library,
             colours,
             cell_t_root,
-            doc: ViewDoc {
-                format: "asmc-view",
-                version: 1,
-                title,
-                source: input.source.clone(),
-                meshes: Vec::new(),
-                cell: Vec::new(),
-                feeder: matrix(&Pose::identity().to_homogeneous()),
-                turnover: None,
-                robot: None,
-                tools: Vec::new(),
-                assemblies: Vec::new(),
-                actions: Vec::new(),
-                tool_states: Vec::new(),
-                counts: Counts::default(),
-                diagnostics: Vec::new(),
-                failure: None,
-            },
+            doc: ViewDoc::empty(title, input.source.clone()),
             declared_meshes: HashMap::new(),
             tool_states: HashMap::new(),
         }
@@ -599,26 +606,8 @@ impl<'a> Builder<'a> {
             let step_name = assembly.steps.get(instance.step).and_then(|s| s.name.clone());
             if action.orientation != orientation {
                 orientation = action.orientation;
-                self.doc.counts.turnovers += 1;
-                self.doc.actions.push(ActionView {
-                    kind: "turn_over",
-                    assembly: index,
-                    item: None,
-                    part: String::new(),
-                    part_type: String::new(),
-                    grasp: String::new(),
-                    fallback: false,
-                    step: instance.step + 1,
-                    step_name: step_name.clone(),
-                    file: file.clone(),
-                    line,
-                    orientation: orientation.name(),
-                    frame,
-                    tool: None,
-                    open: None,
-                    closed: None,
-                    trajectory: None,
-                });
+                let turn = Turnover { assembly: index, part: String::new(), orientation, frame };
+                self.turnover(turn, instance.step + 1, step_name.clone(), file.clone(), line);
             }
             let name = format!("{path}{}", instance.name);
             let (kind, part_type) = match instance.kind {
@@ -632,26 +621,9 @@ impl<'a> Builder<'a> {
                     if let (Some(picked), Some(fixture)) = (action.picked, fixture)
                         && let Some(turned) = geometry.view(s, picked)
                     {
-                        self.doc.counts.turnovers += 1;
-                        self.doc.actions.push(ActionView {
-                            kind: "turn_over",
-                            assembly: sub_index,
-                            item: None,
-                            part: name.clone(),
-                            part_type: String::new(),
-                            grasp: String::new(),
-                            fallback: false,
-                            step: instance.step + 1,
-                            step_name: step_name.clone(),
-                            file: file.clone(),
-                            line,
-                            orientation: picked.name(),
-                            frame: matrix(&(fixture * turned.turn).to_homogeneous()),
-                            tool: None,
-                            open: None,
-                            closed: None,
-                            trajectory: None,
-                        });
+                        let frame = matrix(&(fixture * turned.turn).to_homogeneous());
+                        let turn = Turnover { assembly: sub_index, part: name.clone(), orientation: picked, frame };
+                        self.turnover(turn, instance.step + 1, step_name.clone(), file.clone(), line);
                     }
                     ("subassembly", model.assembly(s).name.clone())
                 }
@@ -695,6 +667,29 @@ impl<'a> Builder<'a> {
                 trajectory: None,
             });
         }
+    }
+
+    fn turnover(&mut self, turn: Turnover, step: usize, step_name: Option<String>, file: String, line: usize) {
+        self.doc.counts.turnovers += 1;
+        self.doc.actions.push(ActionView {
+            kind: "turn_over",
+            assembly: turn.assembly,
+            item: None,
+            part: turn.part,
+            part_type: String::new(),
+            grasp: String::new(),
+            fallback: false,
+            step,
+            step_name,
+            file,
+            line,
+            orientation: turn.orientation.name(),
+            frame: turn.frame,
+            tool: None,
+            open: None,
+            closed: None,
+            trajectory: None,
+        });
     }
 
     /// The parts the errors name, marked; without a plan (`guess_built`) also the parts of
@@ -788,6 +783,15 @@ impl<'a> Builder<'a> {
         self.doc.meshes = self.meshes.docs;
         self.doc
     }
+}
+
+/// A turnover of built assembly `assembly` (for a subassembly turned before it is picked
+/// up, `part` names its placement) into `orientation`, its group then at `frame`.
+struct Turnover {
+    assembly: usize,
+    part: String,
+    orientation: Orientation,
+    frame: [f64; 16],
 }
 
 /// The fields of an LDraw type-1 line that a drawing keeps.
@@ -1111,7 +1115,7 @@ mod tests {
 
     #[test]
     fn nothing_inserted_ends_its_script_or_is_filled_in_again() {
-        let mut doc = view_doc_for_test();
+        let mut doc = ViewDoc::empty(String::new(), String::new());
         doc.title = "</script><b>{{data}}</b>".to_string();
         doc.source = "</script><!-- {{three}}".to_string();
         let page = html(&doc);
@@ -1122,27 +1126,6 @@ mod tests {
         assert!(data.contains(r#"<\/script><\!-- {{three}}"#), "{data}");
         assert!(page.contains("<title>&lt;/script&gt;&lt;b&gt;{{data}}&lt;/b&gt; · asmc</title>"));
         assert_eq!(page.matches("<script").count(), page.matches("</script>").count());
-    }
-
-    fn view_doc_for_test() -> ViewDoc {
-        ViewDoc {
-            format: "asmc-view",
-            version: 1,
-            title: String::new(),
-            source: String::new(),
-            meshes: Vec::new(),
-            cell: Vec::new(),
-            feeder: [0.0; 16],
-            turnover: None,
-            robot: None,
-            tools: Vec::new(),
-            assemblies: Vec::new(),
-            actions: Vec::new(),
-            tool_states: Vec::new(),
-            counts: Counts::default(),
-            diagnostics: Vec::new(),
-            failure: None,
-        }
     }
 
     #[test]
