@@ -306,9 +306,7 @@
         if (t < openTime) {
           // Where it ends, in the world, and so where it sits in the hand.
           const groupWorld = new T.Matrix4().fromArray(action.frame);
-          const final = item.assembly !== null && item.assembly !== undefined
-            ? new T.Matrix4().multiplyMatrices(groupWorld, new T.Matrix4().fromArray(item.matrix))
-            : new T.Matrix4().multiplyMatrices(groupWorld, new T.Matrix4().fromArray(item.matrix));
+          const final = new T.Matrix4().multiplyMatrices(groupWorld, new T.Matrix4().fromArray(item.matrix));
           const handT = new T.Matrix4().copy(flangeAt(pointConfiguration(traj, traj.open))).invert().multiply(final);
           const flange = flangeAt(t < closeTime ? pointConfiguration(traj, traj.close) : configurationAt(traj, t));
           worldOf.multiplyMatrices(flange, handT);
