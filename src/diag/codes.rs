@@ -270,6 +270,11 @@ codes! {
          primitive (`stud.dat` and the like, pieces of parts' geometry, which some models place \
          on their own for the look). It is left out of the build; the rest of the model is \
          planned without it.";
+    LdrawDuplicate = "W0907", Warning, "LDraw part placed twice in the same place",
+        "A type-1 line places the same file, with the same matrix at the same position (to \
+         0.01 LDU), as an earlier line of its model file: two copies of one part in one space, \
+         which no robot can build and renderers draw as one. Editors make such lines when a \
+         part is pasted twice. The later line is left out of the build.";
 
     Unreachable = "E0803", Error, "the arm cannot reach a part",
         "No collision-free configuration of the cell's robot puts the tool where the action \

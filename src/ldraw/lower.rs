@@ -451,6 +451,36 @@ pub fn lower(files: &[LdrawFile], library: &mut Library, diagnostics: &mut Vec<D
     lowering.out
 }
 
+/// What makes two lines of one file place the same thing in the same space: the file
+/// and the placement, to 0.01 LDU and 0.001 in the matrix (files print 2 to 4 decimals).
+#[derive(PartialEq, Eq, Hash)]
+struct PlacementKey {
+    key: String,
+    numbers: [i64; 12],
+}
+
+impl PlacementKey {
+    fn of(r: &Reference) -> PlacementKey {
+        let mut numbers = [0; 12];
+        for (n, v) in numbers.iter_mut().zip(r.offset.iter()) {
+            *n = (v * 100.0).round() as i64;
+        }
+        for (n, v) in numbers[3..].iter_mut().zip(r.matrix.iter()) {
+            *n = (v * 1000.0).round() as i64;
+        }
+        PlacementKey { key: r.key.clone(), numbers }
+    }
+}
+
+/// W0907: a line that places what an earlier line of its file placed, in the same space.
+/// Two parts cannot share it; editors make such lines when a part is pasted twice.
+fn duplicate(r: &Reference, first: Span) -> Diagnostic {
+    Diagnostic::new(Code::LdrawDuplicate, r.span, format!("`{}` is placed twice in the same place", r.target))
+        .label("the second copy: left out of the build")
+        .with_secondary(first, "the first copy")
+        .help("two parts cannot fill the same space: the model is planned with one; delete this line to silence this")
+}
+
 /// A library file placed that is no part: its title, what it is, the lines placing it.
 struct NotAPart {
     name: String,
@@ -505,6 +535,7 @@ impl Lowering<'_> {
         let mut steps: Vec<Vec<InstanceDef>> = vec![Vec::new()];
         let mut extent = Extent::EMPTY;
         let mut counters: HashMap<String, usize> = HashMap::new();
+        let mut placed_at: HashMap<PlacementKey, Span> = HashMap::new();
         for line in &file.lines {
             let r = match line {
                 Line::Step => {
@@ -516,6 +547,11 @@ impl Lowering<'_> {
                 Line::Points(_) => continue,
                 Line::Ref(r) => r,
             };
+            if let Some(&first) = placed_at.get(&PlacementKey::of(r)) {
+                self.report(duplicate(r, first));
+                continue;
+            }
+            placed_at.insert(PlacementKey::of(r), r.span);
             // The mirror image of a file mirrors each of its placements, in its frame.
             let (matrix, offset) =
                 if mirrored { (mirror() * r.matrix, mirror() * r.offset) } else { (r.matrix, r.offset) };
