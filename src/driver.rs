@@ -337,7 +337,7 @@ pub struct Analyzed {
 pub fn analyze(world: &dyn World, checked: &mut Checked) -> Option<Analyzed> {
     let root = checked.model.root?;
     let mut diagnostics = Diagnostics::default();
-    let geometry = crate::geometry::build(&checked.model, root, world, &mut diagnostics);
+    let geometry = settled_geometry(world, checked, root, &mut diagnostics);
     for d in crate::geometry::never_usable(&checked.model, &geometry, None) {
         diagnostics.push(d);
     }
@@ -350,6 +350,35 @@ pub fn analyze(world: &dyn World, checked: &mut Checked) -> Option<Analyzed> {
     let graph = crate::graph::build(&checked.model, &geometry);
     checked.diagnostics.extend(diagnostics.into_sorted());
     Some(Analyzed { geometry, graph })
+}
+
+/// The geometry of `root`, with the floating groups its assemblies' `floating settle` sets
+/// down lowered in the model first (each with W0704), and the geometry built again.
+fn settled_geometry(
+    world: &dyn World,
+    checked: &mut Checked,
+    root: crate::model::AssemblyId,
+    diagnostics: &mut Diagnostics,
+) -> crate::geometry::Geometry {
+    // A part lowered with a group it did not hang from may float on its own after: it is
+    // set down in a later round. Each round puts at least one part on the surface.
+    const ROUNDS: usize = 4;
+    for _ in 0..ROUNDS {
+        let mut round = Diagnostics::default();
+        let geometry = crate::geometry::build(&checked.model, root, world, &mut round);
+        if geometry.settle.is_empty() {
+            diagnostics.extend(round);
+            return geometry;
+        }
+        for group in &geometry.settle {
+            diagnostics.push(crate::geometry::settle(&mut checked.model, group));
+        }
+    }
+    // Whatever still floats is E0702.
+    for assembly in &mut checked.model.assemblies {
+        assembly.settle_floating = false;
+    }
+    crate::geometry::build(&checked.model, root, world, diagnostics)
 }
 
 /// The geometry of the chosen root whatever its diagnostics say (they are dropped): to

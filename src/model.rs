@@ -608,6 +608,11 @@ pub struct Assembly {
     /// `contact interlocking`: parts whose bodies overlap are joined by the model itself
     /// (clips, hinges, studs in tubes), as in real LEGO models read from LDraw.
     pub interlocking: bool,
+    /// `floating settle`: a group of parts that touches nothing else and is held by
+    /// nothing is set down on the build surface, straight below, where nothing is in the
+    /// way (a display scene's separate objects, a figure in mid-air), with a warning;
+    /// `floating error`, the default, makes it E0702.
+    pub settle_floating: bool,
     /// The assembly's name in its declaration.
     pub span: Span,
 }

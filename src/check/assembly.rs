@@ -12,7 +12,7 @@ use crate::source::Span;
 use crate::syntax::ast::{self, Block, DeclKind, ExprKind, Ident, Stmt};
 use crate::units::Dim;
 
-const ASSEMBLY_PROPS: &[&str] = &["grid", "step", "assembly", "contact"];
+const ASSEMBLY_PROPS: &[&str] = &["grid", "step", "assembly", "contact", "floating"];
 
 fn instance_name(stmt: &Stmt) -> Option<&str> {
     match stmt {
@@ -138,6 +138,7 @@ impl<'p> Checker<'p> {
             return self.copied_assembly(source, base, placement, ok);
         }
         let mut interlocking = false;
+        let mut settle_floating = false;
 
         let mut grid = source.grid;
         let mut own_grid = false;
@@ -234,6 +235,16 @@ impl<'p> Checker<'p> {
                             .and_then(|e| self.symbol(e, &["exact", "interlocking"], "contact rule"))
                         {
                             Some(rule) => interlocking = rule == "interlocking",
+                            None => ok = false,
+                        }
+                    }
+                    "floating" => {
+                        let prop = super::Prop { key, values, pose, block: block.as_ref(), span: *span };
+                        match self
+                            .single(&prop, "a floating rule")
+                            .and_then(|e| self.symbol(e, &["error", "settle"], "floating rule"))
+                        {
+                            Some(rule) => settle_floating = rule == "settle",
                             None => ok = false,
                         }
                     }
@@ -432,6 +443,7 @@ impl<'p> Checker<'p> {
             steps,
             before,
             interlocking,
+            settle_floating,
             span: self.program.sources.original(source.name.span),
         });
         Some(id)

@@ -217,6 +217,13 @@ codes! {
          another (a plate on the studs of a brick that rests on nothing) fall together: one \
          diagnostic names them all. Put it on the surface or on a part, or join it to one.";
 
+    PartsSettled = "W0704", Warning, "floating parts set down on the build surface",
+        "Parts that would be E0702, held by nothing and touching nothing else (an object of a \
+         display scene that stands apart, a figure drawn in mid-air), in an assembly that says \
+         `floating settle`, as an imported LDraw model's main model does: they are built \
+         straight below where the file puts them, standing on the build surface, since \
+         nothing is in the way down. The plan places them there. To build them where the \
+         file has them, join them to the model.";
     GraspDropped = "W0703", Warning, "grasp never usable on some parts",
         "A grasp of the cell can never hold these parts, whatever the order: the part is wider \
          than the gripper opens, the contact height lies above it, or the tool at that grasp \

@@ -221,6 +221,21 @@ pub struct Geometry {
     /// The same assemblies turned, where some part joins from below or the side: one view
     /// per orientation in which such a joint goes down.
     pub turned: Vec<AssemblyGeometry>,
+    /// Groups of parts that float apart from everything, in assemblies with `floating
+    /// settle`, and can be set straight down on the build surface: the driver lowers them
+    /// in the model and builds the geometry again (they get no E0702).
+    pub settle: Vec<Settle>,
+}
+
+/// A group of parts of one assembly held by nothing and touching nothing else, which
+/// nothing stops from going straight down onto the build surface.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Settle {
+    pub assembly: AssemblyId,
+    /// Its instances, in order.
+    pub instances: Vec<usize>,
+    /// How far down its lowest underside is from the build surface, metres.
+    pub drop: f64,
 }
 
 impl AssemblyGeometry {
@@ -281,7 +296,8 @@ fn turn_candidates(assembly: &Assembly, up: &AssemblyGeometry) -> Vec<Orientatio
 /// Builds the geometry of `root` and its subassemblies, reporting overlapping and
 /// floating parts and meshes that cannot be read.
 pub fn build(model: &Model, root: AssemblyId, world: &dyn World, diagnostics: &mut Diagnostics) -> Geometry {
-    let mut builder = Builder { model, world, local: HashMap::new(), sub_local: HashMap::new(), diagnostics };
+    let mut builder =
+        Builder { model, world, local: HashMap::new(), sub_local: HashMap::new(), diagnostics, settle: Vec::new() };
     let mut order = vec![root];
     let mut i = 0;
     while i < order.len() {
@@ -318,7 +334,8 @@ pub fn build(model: &Model, root: AssemblyId, world: &dyn World, diagnostics: &m
         }
         assemblies.push(up);
     }
-    Geometry { assemblies, turned }
+    let settle = std::mem::take(&mut builder.settle);
+    Geometry { assemblies, turned, settle }
 }
 
 /// Adds to `geometry` every view it lacks, of every assembly, and says whether it added
@@ -329,8 +346,14 @@ pub fn turn_every_way(model: &Model, world: &dyn World, geometry: &mut Geometry)
     let Some(root) = geometry.assemblies.first().map(|a| a.assembly) else { return false };
     // What the views would report was reported upright.
     let mut unreported = Diagnostics::default();
-    let mut builder =
-        Builder { model, world, local: HashMap::new(), sub_local: HashMap::new(), diagnostics: &mut unreported };
+    let mut builder = Builder {
+        model,
+        world,
+        local: HashMap::new(),
+        sub_local: HashMap::new(),
+        diagnostics: &mut unreported,
+        settle: Vec::new(),
+    };
     let mut added = Vec::new();
     for up in &geometry.assemblies {
         let a = up.assembly;
@@ -383,6 +406,8 @@ struct Builder<'a> {
     local: HashMap<PartTypeId, Local>,
     sub_local: HashMap<AssemblyId, Local>,
     diagnostics: &'a mut Diagnostics,
+    /// The floating groups `floating settle` sets down, found upright.
+    settle: Vec<Settle>,
 }
 
 impl Builder<'_> {
@@ -589,7 +614,7 @@ impl Builder<'_> {
         let index = GridIndex::new(parts.iter().map(|p| p.bounds).collect());
         self.supports_and_overlaps(assembly, &mut parts, &index, &obstacles, &connectors, quiet);
         if !quiet {
-            self.report_floating(assembly, &parts, &index, &connectors);
+            self.report_floating(id, assembly, &parts, &index, &connectors);
         }
         AssemblyGeometry { assembly: id, orientation, turn, parts, index, obstacles }
     }
@@ -748,6 +773,7 @@ impl Builder<'_> {
     /// joins sideways or from below is held, but not upright: the sequencer names it.)
     fn report_floating(
         &mut self,
+        id: AssemblyId,
         assembly: &Assembly,
         parts: &[Placed],
         index: &GridIndex,
@@ -775,6 +801,11 @@ impl Builder<'_> {
             by_instance.entry(c.instance).or_default().push(c);
         }
         for group in groups.groups().into_iter().filter(|g| is_floating(g[0])) {
+            let bottom = group.iter().map(|&b| parts[b].bounds.min.z).fold(f64::INFINITY, f64::min);
+            if assembly.settle_floating && bottom > 0.0 && falls_clear(parts, index, &group, bottom) {
+                self.settle.push(Settle { assembly: id, instances: group, drop: bottom });
+                continue;
+            }
             let first = group[0];
             let ib = &assembly.instances[first];
             let message = if group.len() == 1 {
@@ -888,6 +919,56 @@ fn held_parts(parts: &[Placed], held_up: &[Vec<usize>]) -> Vec<bool> {
         }
     }
     held
+}
+
+/// Lowers the parts of `group` in the model onto the build surface, and says so (W0704).
+pub fn settle(model: &mut Model, group: &Settle) -> Diagnostic {
+    const NAMED: usize = 4;
+    let assembly = &mut model.assemblies[group.assembly.0 as usize];
+    for &i in &group.instances {
+        assembly.instances[i].pose.translation.vector.z -= group.drop;
+    }
+    let first = &assembly.instances[group.instances[0]];
+    let others = group.instances.len() - 1;
+    let message = if others == 0 {
+        format!(
+            "`{}` floats apart from the rest: it is built {:.1} mm lower, on the build surface",
+            first.name,
+            group.drop * 1e3
+        )
+    } else {
+        format!(
+            "{} parts float apart from the rest, `{}` and {others} more: they are built {:.1} mm lower, on the build surface",
+            others + 1,
+            first.name,
+            group.drop * 1e3
+        )
+    };
+    let label = if others == 0 {
+        format!("held by nothing, it touches nothing; its underside was {:.1} mm up", group.drop * 1e3)
+    } else {
+        format!("they touch nothing else; their underside was {:.1} mm up", group.drop * 1e3)
+    };
+    let mut d = Diagnostic::new(Code::PartsSettled, first.span, message).label(label);
+    for &i in group.instances.iter().skip(1).take(NAMED) {
+        let other = &assembly.instances[i];
+        d = d.with_secondary(other.span, format!("`{}`", other.name));
+    }
+    d.help("the assembly says `floating settle`; to build them where they are drawn, join them to the model")
+}
+
+/// Whether the parts of `group` can all move `drop` straight down without going through a
+/// part outside it.
+fn falls_clear(parts: &[Placed], index: &GridIndex, group: &[usize], drop: f64) -> bool {
+    let down = Vector3::new(0.0, 0.0, -1.0);
+    group.iter().all(|&b| {
+        parts[b].body.primitives.iter().all(|p| {
+            // Swept back from where it lands, so the sweep covers the whole way down.
+            let landed = Pose::translation(0.0, 0.0, -drop) * p.pose;
+            let way = sweep_solid(&(Pose::identity(), p.shape.clone()), &landed, &down, drop);
+            index.query(&way.aabb).into_iter().all(|a| group.contains(&a) || !way.intersects(&parts[a].body))
+        })
+    })
 }
 
 /// `bounds` grown by `margin` on every side.

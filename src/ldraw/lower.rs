@@ -1027,7 +1027,7 @@ mod tests {
     #[test]
     fn submodels_are_placed_once_per_reference() {
         let text = "0 FILE main.ldr\n1 4 0 0 0 1 0 0 0 1 0 0 0 1 3001.dat\n0 STEP\n\
-                    1 16 0 -24 0 1 0 0 0 1 0 0 0 1 Tower.ldr\n1 16 0 -24 0 1 0 0 0 1 0 0 0 1 tower.LDR\n\
+                    1 16 0 -24 0 1 0 0 0 1 0 0 0 1 Tower.ldr\n1 16 80 -24 0 1 0 0 0 1 0 0 0 1 tower.LDR\n\
                     0 FILE tower.ldr\n1 4 0 0 0 1 0 0 0 1 0 0 0 1 3003.dat\n0 STEP\n1 4 0 -24 0 1 0 0 0 1 0 0 0 1 3003.dat\n";
         let (lowered, diagnostics) = lower_text(text);
         assert!(diagnostics.is_empty(), "{diagnostics:?}");

@@ -125,6 +125,11 @@ pub fn write(lowered: &Lowered, source_name: &str, mode: &Mode) -> Written {
         }
         origins.push((header_start..text.len(), assembly.span));
         text.push_str(" {\n    contact interlocking\n");
+        // The main model is a scene on the table: an object that stands apart, or a figure
+        // drawn in mid-air, is built where it would stand.
+        if k == last {
+            text.push_str("    floating settle\n");
+        }
         for step in &assembly.steps {
             text.push_str("    step {\n");
             for instance in step {
