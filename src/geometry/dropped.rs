@@ -214,6 +214,8 @@ struct NeverUsable<'a> {
     parts: Vec<usize>,
     /// The reason of the part farthest from the arm's shoulder (`reason` for other kinds).
     farthest: &'a Dropped,
+    /// How many of `parts` no grasp holds in this view at all.
+    stranded: usize,
 }
 
 impl NeverUsable<'_> {
@@ -234,7 +236,21 @@ impl NeverUsable<'_> {
             d = d.with_secondary(asm.instances[i].span, format!("`{}`", asm.instances[i].name));
         }
         let more = if count > 5 { format!(" ({} more not shown)", count - 5) } else { String::new() };
-        d.help(format!("the sequencer uses their other grasps{more}"))
+        let help = match self.stranded {
+            0 => format!("the sequencer uses their other grasps{more}"),
+            n if n == count => {
+                let them = if count == 1 { "it" } else { "them" };
+                format!(
+                    "no other grasp holds {them} either: the step that places {them} cannot be built this way up{more}"
+                )
+            }
+            n => format!(
+                "the sequencer uses the other grasps of {} of them; no other grasp holds {} this way up{more}",
+                count - n,
+                crate::diag::count(n, "part"),
+            ),
+        };
+        d.help(help)
     }
 }
 
@@ -262,6 +278,8 @@ pub fn never_usable(model: &Model, geometry: &Geometry, reach: Option<&Reach>) -
                 Some(reach) => reach.dropped(geo.assembly, geo.orientation, i).collect(),
                 None => part.dropped.iter().map(|(g, why)| (*g, why)).collect(),
             };
+            let stranded =
+                (0..part.grasps.len()).all(|o| reach.is_some_and(|r| !r.usable(geo.assembly, geo.orientation, i, o)));
             for (grasp, reason) in dropped {
                 if told_by_check(geo.assembly, i, grasp, reason) {
                     continue;
@@ -272,6 +290,7 @@ pub fn never_usable(model: &Model, geometry: &Geometry, reach: Option<&Reach>) -
                 match groups.iter_mut().find(same) {
                     Some(group) => {
                         group.parts.push(i);
+                        group.stranded += usize::from(stranded);
                         if reason.needed() > group.farthest.needed() {
                             group.farthest = reason;
                         }
@@ -282,6 +301,7 @@ pub fn never_usable(model: &Model, geometry: &Geometry, reach: Option<&Reach>) -
                         reason,
                         parts: vec![i],
                         farthest: reason,
+                        stranded: usize::from(stranded),
                     }),
                 }
             }
