@@ -679,7 +679,7 @@ impl Builder<'_> {
             touching
         };
         for b in 0..parts.len() {
-            let probe = support_probe(&parts[b].bounds);
+            let probe = support_probe(&parts[b].bounds, &parts[b].body);
             let mut supporters = Vec::new();
             for a in index.query(&probe.aabb) {
                 if a != b
@@ -1060,17 +1060,40 @@ pub fn build_floor(assembly: &Assembly, bottoms: &[f64]) -> Vec<f64> {
     assembly.instances.iter().map(|i| per_step.get(i.step).copied().unwrap_or(0.0)).collect()
 }
 
-/// A thin slab just below the part's underside: what it intersects, the part rests on.
-pub fn support_probe(bounds: &Aabb) -> Volume {
-    let inset = 2.0 * TOLERANCE;
-    let min = Vector3::new(bounds.min.x + inset, bounds.min.y + inset, bounds.min.z - 4.0 * TOLERANCE);
-    let max = Vector3::new(bounds.max.x - inset, bounds.max.y - inset, bounds.min.z - 2.0 * TOLERANCE);
-    let half = ((max - min) / 2.0).map(|v| v.max(TOLERANCE / 4.0));
-    let centre = (min + max) / 2.0;
-    Volume::new(vec![Primitive {
-        pose: Isometry3::translation(centre.x, centre.y, centre.z),
-        shape: SharedShape::cuboid(half.x, half.y, half.z),
-    }])
+/// Thin slabs just below the part's underside (`bounds`, unshrunk), one under each piece of
+/// its `body` that reaches down to it: what they intersect, the part rests on. Its box
+/// alone would stand it on whatever lies under an overhang that no piece of it reaches
+/// down to (a hinge plate over a plate below, with only its fingers hanging down beside
+/// that plate).
+pub fn support_probe(bounds: &Aabb, body: &Volume) -> Volume {
+    let slab = |min: Vector3<f64>, max: Vector3<f64>| {
+        let min = Vector3::new(min.x, min.y, bounds.min.z - 4.0 * TOLERANCE);
+        let max = Vector3::new(max.x, max.y, bounds.min.z - 2.0 * TOLERANCE);
+        let half = ((max - min) / 2.0).map(|v| v.max(TOLERANCE / 4.0));
+        let centre = (min + max) / 2.0;
+        Primitive {
+            pose: Isometry3::translation(centre.x, centre.y, centre.z),
+            shape: SharedShape::cuboid(half.x, half.y, half.z),
+        }
+    };
+    // Pieces are shrunk by the tolerance: the lowest lies that far above the underside.
+    let reaches_down = |own: &Aabb| own.min.z <= bounds.min.z + 3.0 * TOLERANCE;
+    let mut slabs: Vec<Primitive> = body
+        .bounds
+        .iter()
+        .filter(|(own, _)| reaches_down(own))
+        .map(|(own, _)| {
+            let min = own.min.sup(&bounds.min).add_scalar(TOLERANCE);
+            let max = own.max.inf(&bounds.max).add_scalar(-TOLERANCE);
+            slab(min, max.sup(&min))
+        })
+        .collect();
+    if slabs.is_empty() {
+        // A body of no pieces (a mesh that could not be read): its box.
+        let inset = 2.0 * TOLERANCE;
+        slabs.push(slab(bounds.min.add_scalar(inset), bounds.max.add_scalar(-inset)));
+    }
+    Volume::new(slabs)
 }
 
 fn corners(bounds: &Aabb) -> [Point3<f64>; 8] {
@@ -1259,6 +1282,26 @@ mod tests {
             pose: Isometry3::translation(centre[0], centre[1], centre[2]),
             shape: SharedShape::cuboid(half[0], half[1], half[2]),
         }])
+    }
+
+    #[test]
+    fn a_part_rests_only_on_what_lies_under_a_piece_of_it_that_reaches_down() {
+        // A hinge plate: a plate 8 mm up, 16 mm square, with a finger at one edge hanging
+        // down to 3.2 mm; the block under the plate's other half is 5 mm below it.
+        let shrunk = |centre: [f64; 3], half: [f64; 3]| block(centre, half.map(|h| h - TOLERANCE));
+        let plate = shrunk([0.0, 0.0, 0.0088], [0.008, 0.008, 0.0008]);
+        let finger = shrunk([0.0, -0.006, 0.0056], [0.008, 0.002, 0.0024]);
+        let hinge = Volume::new(plate.primitives.into_iter().chain(finger.primitives).collect());
+        let bounds = Aabb { min: Vector3::new(-0.008, -0.008, 0.0032), max: Vector3::new(0.008, 0.008, 0.0096) };
+        let probe = support_probe(&bounds, &hinge);
+        let under_overhang = block([0.0, 0.004, 0.0016], [0.008, 0.004, 0.0016]);
+        let under_finger = block([0.0, -0.006, 0.0016], [0.008, 0.002, 0.0016]);
+        assert!(!probe.intersects(&under_overhang), "nothing of it reaches down there");
+        assert!(probe.intersects(&under_finger));
+        // A plain box rests on what lies anywhere under it.
+        let brick = shrunk([0.0, 0.0, 0.0064], [0.008, 0.008, 0.0032]);
+        let box_bounds = Aabb { min: Vector3::new(-0.008, -0.008, 0.0032), max: Vector3::new(0.008, 0.008, 0.0096) };
+        assert!(support_probe(&box_bounds, &brick).intersects(&under_overhang));
     }
 
     #[test]

@@ -163,7 +163,7 @@ fn held_in_assembly(
             }
             let part = &geo.parts[b];
             let rests = holder.bounds.max.z <= part.bounds.min.z + geometry::TOLERANCE
-                && geometry::support_probe(&part.bounds).intersects(&holder.body);
+                && geometry::support_probe(&part.bounds, &part.body).intersects(&holder.body);
             let overlaps = assembly.interlocking && part.body.intersects(&holder.body);
             if rests || overlaps || joins(a, b) {
                 held[b] = true;
@@ -346,7 +346,7 @@ fn verify_assembly(model: &Model, geometry: &Geometry, id: AssemblyId, copy: &Co
         let first_floor = *first_bottom.get_or_insert(part.bounds.min.z);
         let at = |level: f64| (part.bounds.min.z - level).abs() <= 2.0 * geometry::TOLERANCE;
         let on_base = at(floor) || (assembly.interlocking && !turned && at(first_floor));
-        let probe = geometry::support_probe(&part.bounds);
+        let probe = geometry::support_probe(&part.bounds, &part.body);
         // In an interlocking model, a part the body overlaps is joined to it and holds it.
         let joined = |a: usize| assembly.interlocking && part.body.intersects(&geo.parts[a].body);
         // A part that nothing holds in the whole assembly, alone or with the parts it holds
