@@ -305,14 +305,22 @@ assembly ring in pinch_only at (450 mm, 0, 0) {{
             "{}",
             d.message
         );
-        // `relax_steps` merges a failing step with later ones, and the blockers are earlier:
-        // the help must not suggest it, but moving `mid` to their step.
+        // `relax_steps` builds the steps that shut `mid` out together with its own: `mid`
+        // first, then the ring around it. Greedy, in file order, finds no such order.
         let help = d.help.as_deref().unwrap_or("");
-        assert!(!help.contains("relax"), "{help}");
-        assert!(help.contains("so move it to step 1 \"neighbours\" or an earlier step"), "{help}");
+        if sequencer == Sequencer::Greedy {
+            assert!(help.contains("so move it to step 1 \"neighbours\" or an earlier step"), "{help}");
+        } else {
+            let relax = help.contains("`--relax-steps`") && help.contains("placing `mid` (step 2) before step 1");
+            assert!(relax, "{help}");
+        }
         let text = outcome.checked.program.sources.text(d.primary.span);
         assert!(text.starts_with("mid: brick_1x2"), "points at `mid`: {text}");
     }
+    let relaxed = compile("late_mid.asm", &format!("{text}\nplan {{\n    relax_steps\n}}\n"), Some(exact()));
+    let order: Vec<String> = relaxed.order().into_iter().map(|(part, _, _)| part).collect();
+    let at = |name: &str| order.iter().position(|p| p == name);
+    assert!(at("mid") < at("west") && at("mid") < at("east"), "{order:?}");
 }
 
 // ---------------------------------------------------------------------------------------

@@ -315,6 +315,20 @@ struct Built {
     travel: f64,
 }
 
+/// The state of a build where a group of steps began.
+struct Begun {
+    /// The group's first step.
+    step: usize,
+    /// How many actions and turnovers came before it.
+    actions: usize,
+    turns: usize,
+    placed: Vec<bool>,
+    current: Orientation,
+    tool_at: Option<Vector3<f64>>,
+    travel: f64,
+    optimal: bool,
+}
+
 impl Built {
     /// Built before not built, then fewer turnovers and fewer fallbacks, in the order the
     /// objective ranks them (turnovers first unless it says otherwise); two that are not
@@ -418,16 +432,23 @@ impl Views<'_> {
         let mut current = start;
         let mut tool_at: Option<Vector3<f64>> = None;
         let mut step_index = 0;
+        // Where each group of steps began, for `relax_steps` to go back to.
+        let mut begun: Vec<Begun> = Vec::new();
         while step_index < assembly.steps.len() && !budget.cancelled() {
             let step = &assembly.steps[step_index];
-            let solve =
-                |orientation: Orientation, members: &[usize], placed: &[bool], budget: &mut search::Budget, tool_at| {
-                    match self.problem(orientation, members, placed, can_turn) {
-                        Some(problem) => problem.solve(self.which, budget, tool_at),
-                        None => Err(search::Failure { parts: Vec::new(), why: Unbuildable::Proved { minimal: false } }),
-                    }
-                };
-            let mut outcome = solve(current, &step.members, &placed, budget, tool_at).map(|s| (vec![(current, s)], 1));
+            begun.push(Begun {
+                step: step_index,
+                actions: built.actions.len(),
+                turns: built.turns.len(),
+                placed: placed.clone(),
+                current,
+                tool_at,
+                travel: built.travel,
+                optimal: built.optimal,
+            });
+            let mut outcome = self
+                .solve_in(current, &step.members, &placed, can_turn, budget, tool_at)
+                .map(|s| (vec![(current, s)], 1));
             // Where the instructions themselves make a step impossible, try it together
             // with the next steps, if allowed.
             if outcome.is_err() && self.relax {
@@ -435,48 +456,36 @@ impl Views<'_> {
                 for extra in 1..=MAX_MERGED_STEPS {
                     let Some(next) = assembly.steps.get(step_index + extra) else { break };
                     merged.extend(&next.members);
-                    if let Ok(solution) = solve(current, &merged, &placed, budget, tool_at) {
+                    if let Ok(solution) = self.solve_in(current, &merged, &placed, can_turn, budget, tool_at) {
                         outcome = Ok((vec![(current, solution)], extra + 1));
                         break;
                     }
                 }
             }
-            // Turned: the whole step one other way, else in parts, each the way that
-            // places the most of what is left.
-            if outcome.is_err() && can_turn {
-                let whole = orientations.iter().filter(|&&o| o != current).find_map(|&o| {
-                    let mut probe = self.probe(budget)?;
-                    let found = solve(o, &step.members, &placed, &mut probe, tool_at);
-                    self.spent(budget, &probe);
-                    found.ok().map(|s| (vec![(o, s)], 1))
-                });
-                let tool_bits = tool_at.map(|p: Vector3<f64>| [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()]);
-                let key = (self.assembly, current, step.members.clone(), placed.clone(), tool_bits);
-                let failed_before = self.failed_turns.is_some_and(|f| f.borrow().contains(&key));
-                outcome = match whole {
-                    Some(found) => Ok(found),
-                    None if failed_before || self.dead_every_way(&orientations, &step.members, &placed) => outcome,
-                    None => {
-                        let turned = self.turning_over(current, &orientations, &step.members, &placed, budget);
-                        let (phases, gave_up) = match turned {
-                            Ok(phases) => (Some(phases), None),
-                            Err(gave_up) => (
-                                self.in_phases(current, &orientations, &step.members, &placed, budget, tool_at),
-                                gave_up,
-                            ),
-                        };
-                        if let (None, Some(failed)) = (&phases, self.failed_turns)
-                            && !budget.cancelled()
-                        {
-                            failed.borrow_mut().insert(key);
-                        }
-                        let failure = outcome.err().expect("failed");
-                        phases.map(|phases| (phases, 1)).ok_or_else(|| match gave_up {
-                            Some(left) => gave_up_turning(failure, &left, step.members.len()),
-                            None => failure,
-                        })
-                    }
-                };
+            outcome = match outcome {
+                Err(failure) if can_turn => self
+                    .turned(current, &orientations, &step.members, &placed, budget, tool_at, failure)
+                    .map(|phases| (phases, 1)),
+                other => other,
+            };
+            // A step the parts of the steps before it shut out (a bush slid onto an axle
+            // behind one already there, a plate pushed up under tiles): built together
+            // with those steps, from where they began, if allowed.
+            if self.relax
+                && matches!(&outcome, Err(f) if matches!(f.why, Unbuildable::Proved { .. }))
+                && let Some((k, phases)) = self.with_steps_before(&begun, step_index, &orientations, can_turn, budget)
+            {
+                let from = &begun[k];
+                built.actions.truncate(from.actions);
+                built.turns.truncate(from.turns);
+                built.travel = from.travel;
+                built.optimal = from.optimal;
+                placed.clone_from(&from.placed);
+                current = from.current;
+                tool_at = from.tool_at;
+                outcome = Ok((phases, step_index + 1 - from.step));
+                step_index = from.step;
+                begun.truncate(k + 1);
             }
             match outcome {
                 Ok((phases, steps_used)) => {
@@ -518,6 +527,101 @@ impl Views<'_> {
             }
         }
         built
+    }
+
+    /// `members` placed now in `orientation`, as one step ([`Views::problem`]).
+    fn solve_in(
+        &self,
+        orientation: Orientation,
+        members: &[usize],
+        placed: &[bool],
+        can_turn: bool,
+        budget: &mut search::Budget,
+        tool_at: Option<Vector3<f64>>,
+    ) -> Result<search::Solution, search::Failure> {
+        match self.problem(orientation, members, placed, can_turn) {
+            Some(problem) => problem.solve(self.which, budget, tool_at),
+            None => Err(search::Failure { parts: Vec::new(), why: Unbuildable::Proved { minimal: false } }),
+        }
+    }
+
+    /// `members`, which do not go in the way the assembly sits (`failure` says why), with
+    /// the assembly turned: the whole of them one other way, else in phases found by the
+    /// search across views or, where it fails, one view at a time.
+    #[allow(clippy::too_many_arguments)]
+    fn turned(
+        &self,
+        current: Orientation,
+        orientations: &[Orientation],
+        members: &[usize],
+        placed: &[bool],
+        budget: &mut search::Budget,
+        tool_at: Option<Vector3<f64>>,
+        failure: search::Failure,
+    ) -> Result<Vec<(Orientation, search::Solution)>, search::Failure> {
+        let whole = orientations.iter().filter(|&&o| o != current).find_map(|&o| {
+            let mut probe = self.probe(budget)?;
+            let found = self.solve_in(o, members, placed, true, &mut probe, tool_at);
+            self.spent(budget, &probe);
+            found.ok().map(|s| vec![(o, s)])
+        });
+        if let Some(found) = whole {
+            return Ok(found);
+        }
+        let tool_bits = tool_at.map(|p: Vector3<f64>| [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()]);
+        let key = (self.assembly, current, members.to_vec(), placed.to_vec(), tool_bits);
+        let failed_before = self.failed_turns.is_some_and(|f| f.borrow().contains(&key));
+        if failed_before || self.dead_every_way(orientations, members, placed) {
+            return Err(failure);
+        }
+        let (phases, gave_up) = match self.turning_over(current, orientations, members, placed, budget) {
+            Ok(phases) => (Some(phases), None),
+            Err(gave_up) => (self.in_phases(current, orientations, members, placed, budget, tool_at), gave_up),
+        };
+        if let (None, Some(failed)) = (&phases, self.failed_turns)
+            && !budget.cancelled()
+        {
+            failed.borrow_mut().insert(key);
+        }
+        phases.ok_or_else(|| match gave_up {
+            Some(left) => gave_up_turning(failure, &left, members.len()),
+            None => failure,
+        })
+    }
+
+    /// Under `relax_steps`, step `step` (proved impossible where it stands) built together
+    /// with the groups of steps before it, from where the nearest such group began, back
+    /// at most [`MAX_MERGED_STEPS`] steps: the index into `begun` gone back to, and the
+    /// phases that build all of them.
+    fn with_steps_before(
+        &self,
+        begun: &[Begun],
+        step: usize,
+        orientations: &[Orientation],
+        can_turn: bool,
+        budget: &mut search::Budget,
+    ) -> Option<(usize, Vec<(Orientation, search::Solution)>)> {
+        let assembly = self.model.assembly(self.assembly);
+        // The last entry is the failed step's own.
+        let earlier = begun.len().checked_sub(1)?;
+        for k in (0..earlier).rev() {
+            let from = &begun[k];
+            if step - from.step > MAX_MERGED_STEPS || budget.cancelled() {
+                break;
+            }
+            let merged: Vec<usize> = assembly.steps[from.step..=step].iter().flat_map(|s| s.members.clone()).collect();
+            let found = match self.solve_in(from.current, &merged, &from.placed, can_turn, budget, from.tool_at) {
+                Ok(solution) => Ok(vec![(from.current, solution)]),
+                Err(failure) if can_turn => {
+                    self.turned(from.current, orientations, &merged, &from.placed, budget, from.tool_at, failure)
+                }
+                Err(failure) => Err(failure),
+            };
+            if let Ok(phases) = found {
+                return Some((k, phases));
+            }
+        }
+        None
     }
 
     /// Whether some part goes in in no orientation, whatever the order. What makes a part

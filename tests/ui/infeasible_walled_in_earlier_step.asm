@@ -1,8 +1,9 @@
 // mode: compile
 // A 1x1 brick goes in after the four 1x2 bricks around it: each pinch would close on a
 // neighbour of an earlier step on either side. The diagnostic names all four, each with
-// its own label saying which grasp it blocks, and since merging steps cannot put `core`
-// first, the help moves it to the walls' step rather than suggest `relax_steps`.
+// its own label saying which grasp it blocks, and since the walls' step is more steps back
+// than a relaxed build merges, the help moves it to that step rather than suggest
+// `relax_steps`.
 use "aux/cell.asm"::arm
 use std::grasps::{pinch_x, pinch_y}
 use std::tools::press
@@ -30,6 +31,15 @@ assembly walled in walls_pressed at (450 mm, 0, 0) {
         east: brick_1x2 at (1.5, 0) level 1
         north: brick_1x2 at (0, 1) level 1
         south: brick_1x2 at (0, -1) level 1
+    }
+    step "corner 1" {
+        ne: brick_1x1 at (2.5, 2.5) level 1
+    }
+    step "corner 2" {
+        nw: brick_1x1 at (-2.5, 2.5) level 1
+    }
+    step "corner 3" {
+        se: brick_1x1 at (2.5, -2.5) level 1
     }
     step "core" {
         core: brick_1x1 at (0, 0) level 1

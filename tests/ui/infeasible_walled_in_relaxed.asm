@@ -1,7 +1,7 @@
 // mode: compile
 // The walled-in 1x1 brick of infeasible_walled_in_earlier_step.asm with `relax_steps`
-// on: merging its step with the ones after it cannot put it before the walls, and the
-// help says so rather than suggest `relax_steps` again.
+// on: the walls' step is more steps back than a relaxed build merges, so nothing puts it
+// before the walls, and the help says so rather than suggest `relax_steps` again.
 use "aux/cell.asm"::arm
 use std::grasps::{pinch_x, pinch_y}
 use std::tools::press
@@ -33,6 +33,15 @@ assembly walled in walls_pressed at (450 mm, 0, 0) {
         east: brick_1x2 at (1.5, 0) level 1
         north: brick_1x2 at (0, 1) level 1
         south: brick_1x2 at (0, -1) level 1
+    }
+    step "corner 1" {
+        ne: brick_1x1 at (2.5, 2.5) level 1
+    }
+    step "corner 2" {
+        nw: brick_1x1 at (-2.5, 2.5) level 1
+    }
+    step "corner 3" {
+        se: brick_1x1 at (2.5, -2.5) level 1
     }
     step "core" {
         core: brick_1x1 at (0, 0) level 1
