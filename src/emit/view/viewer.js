@@ -304,11 +304,8 @@
         const closeTime = traj.times[traj.close], openTime = traj.times[traj.open];
         closed = t >= closeTime && t < openTime;
         if (t < openTime) {
-          // Where it ends, in the world, and so where it sits in the hand.
-          const groupWorld = new T.Matrix4().fromArray(action.frame);
-          const final = new T.Matrix4().multiplyMatrices(groupWorld, new T.Matrix4().fromArray(item.matrix));
-          const handT = new T.Matrix4().copy(flangeAt(pointConfiguration(traj, traj.open))).invert().multiply(final);
-          const flange = flangeAt(t < closeTime ? pointConfiguration(traj, traj.close) : configurationAt(traj, t));
+          const { groupWorld, handT, pickFlange } = carryOf(k, action, item);
+          const flange = t < closeTime ? pickFlange : flangeAt(configurationAt(traj, t));
           worldOf.multiplyMatrices(flange, handT);
           if (item.assembly !== null && item.assembly !== undefined) {
             const g = groups[item.assembly];
@@ -341,6 +338,21 @@
     }
     panel(k);
     report({ visible_parts: visible });
+  }
+  // Per action, where its item ends in the world and so where it sits in the hand: the
+  // same on every frame of the action, so worked out once.
+  const carries = new Map();
+  function carryOf(k, action, item) {
+    let carry = carries.get(k);
+    if (!carry) {
+      const traj = action.trajectory;
+      const groupWorld = new T.Matrix4().fromArray(action.frame);
+      const final = new T.Matrix4().multiplyMatrices(groupWorld, new T.Matrix4().fromArray(item.matrix));
+      const handT = new T.Matrix4().copy(flangeAt(pointConfiguration(traj, traj.open))).invert().multiply(final);
+      carry = { groupWorld: groupWorld, handT: handT, pickFlange: flangeAt(pointConfiguration(traj, traj.close)) };
+      carries.set(k, carry);
+    }
+    return carry;
   }
   function placeTime(action) {
     if (!action || !action.trajectory) return 0;
