@@ -358,7 +358,28 @@ impl Infeasible {
                 _ => None,
             })
         });
-        if reasons().any(Obstruction::out_of_reach) {
+        // An order found across the steps is the surest way out: said first, unless the
+        // file's own `before` constraints are what conflicts.
+        if let Some(crossings) = self.relaxing.as_ref().filter(|c| !c.is_empty() && !has_before) {
+            let names: Vec<String> = crossings
+                .iter()
+                .take(MAX_BLOCKERS_LABELLED)
+                .map(|c| {
+                    format!(
+                        "`{}` (step {}) before step {}",
+                        assembly.instances[c.instance].name,
+                        c.step + 1,
+                        c.before_step + 1
+                    )
+                })
+                .collect();
+            let more = crossings.len().saturating_sub(MAX_BLOCKERS_LABELLED);
+            let more = if more > 0 { format!(" and {more} more") } else { String::new() };
+            format!(
+                "the steps as written make this impossible, but an order that crosses them exists: `--relax-steps` (or `relax_steps` in the plan) builds it, placing {}{more}",
+                names.join(", ")
+            )
+        } else if reasons().any(Obstruction::out_of_reach) {
             "the arm cannot hold these parts where they go: move the assembly closer to the robot (`assembly ... in CELL at (...)`), or the robot closer to it".to_string()
         } else if let Some((part, other)) = slanted {
             format!(
@@ -387,25 +408,6 @@ impl Infeasible {
             )
         } else if has_before {
             "drop or reverse a `before` constraint among these parts, or let a part move to another step".to_string()
-        } else if let Some(crossings) = self.relaxing.as_ref().filter(|c| !c.is_empty()) {
-            let names: Vec<String> = crossings
-                .iter()
-                .take(MAX_BLOCKERS_LABELLED)
-                .map(|c| {
-                    format!(
-                        "`{}` (step {}) before step {}",
-                        assembly.instances[c.instance].name,
-                        c.step + 1,
-                        c.before_step + 1
-                    )
-                })
-                .collect();
-            let more = crossings.len().saturating_sub(MAX_BLOCKERS_LABELLED);
-            let more = if more > 0 { format!(" and {more} more") } else { String::new() };
-            format!(
-                "the steps as written make this impossible, but an order that crosses them exists: `--relax-steps` (or `relax_steps` in the plan) builds it, placing {}{more}",
-                names.join(", ")
-            )
         } else if reasons().any(Obstruction::crosses_steps) {
             // `relax_steps` is named only where a relaxed run found an order (above): here
             // it either was not tried or builds nothing.

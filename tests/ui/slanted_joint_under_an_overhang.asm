@@ -2,7 +2,8 @@
 // expect: error
 // A blade on a hub, its pin at 30 degrees from the side, under an overhang of the hub:
 // tilted so that the pin goes straight down, the blade (a step after the hub) would come
-// in through the overhang: no order exists, and the error names the hub in its way.
+// in through the overhang: no order of the steps as written exists, and the error names
+// the hub in its way; the help says that the blade before the hub's step builds it.
 use std::lego::plate_2x2
 use std::cells::workbench
 
