@@ -86,6 +86,10 @@ struct View {
     usable: Vec<bool>,
     /// On the fixture, or on a part placed before the step.
     supported: Vec<bool>,
+    /// Per part, the supporters that can hold it in this view without stopping it: each
+    /// with the options (a bit each) it leaves free. A supporter its sweep hits, or that
+    /// collides with every grasp, is left out: it can never be the one that holds it.
+    holders: Vec<Vec<(u32, u64)>>,
     orientation: Orientation,
     opening: bool,
 }
@@ -126,6 +130,11 @@ struct State {
     jitter: Vec<u32>,
     /// A part still to come lost a view since [`State::stranded`] last looked.
     lost: bool,
+    /// Scratch for [`State::touched_by`], kept to save allocating at every move, and
+    /// its marks of the (view, part) pairs already listed: those equal to `generation`.
+    touched: Vec<(usize, u32, bool)>,
+    stamp: Vec<u32>,
+    generation: u32,
 }
 
 /// The next of a fixed pseudo-random sequence (SplitMix64).
@@ -320,6 +329,31 @@ impl View {
             usable[l] = false;
         }
         let supported = problem.parts.iter().map(|p| p.supported).collect();
+        let holders = problem
+            .parts
+            .iter()
+            .zip(&options)
+            .map(|(part, options)| {
+                // The options (a bit each) that placing `s` leaves free. Past 64 options a
+                // mask cannot tell them apart: then any supporter may hold the part.
+                let leaves = |s: u32| {
+                    if options.len() > 64 {
+                        return u64::MAX;
+                    }
+                    options.iter().enumerate().filter(|(_, c)| !c.contains(&s)).fold(0, |mask, (o, _)| mask | 1 << o)
+                };
+                let mut holders: Vec<(u32, u64)> = part
+                    .supporters
+                    .iter()
+                    .filter(|s| !part.hits.contains(s))
+                    .map(|&s| (s as u32, leaves(s as u32)))
+                    .filter(|&(_, leaves)| leaves != 0)
+                    .collect();
+                holders.sort_unstable();
+                holders.dedup();
+                holders
+            })
+            .collect();
         View {
             held_up,
             hit_by,
@@ -329,6 +363,7 @@ impl View {
             height,
             usable,
             supported,
+            holders,
             orientation: view.orientation,
             opening: view.opening,
         }
@@ -364,6 +399,9 @@ impl State {
             ready: vec![BTreeSet::new(); views.len()],
             jitter,
             lost: false,
+            touched: Vec::new(),
+            stamp: vec![0; views.len() * m],
+            generation: 0,
         };
         for c in 0..m {
             state.live_views[c] = (0..views.len()).filter(|&v| state.live(views, v, c)).count() as u32;
@@ -427,7 +465,23 @@ impl State {
 
     /// Whether part `c` may still go in in view `v` some time.
     fn live(&self, views: &[View], v: usize, c: usize) -> bool {
-        self.open[v] && views[v].usable[c] && self.free[v][c] > 0 && self.swept[v][c] == 0
+        self.open[v] && views[v].usable[c] && self.free[v][c] > 0 && self.swept[v][c] == 0 && self.holdable(views, v, c)
+    }
+
+    /// Whether something holds `c` in view `v`, or may still: a supporter not yet placed
+    /// that leaves one of its free options free and is not in its way. Placing parts
+    /// only ever takes this away (a supporter placed holds it), so liveness stays
+    /// monotone.
+    fn holdable(&self, views: &[View], v: usize, c: usize) -> bool {
+        if self.support[v][c] > 0 {
+            return true;
+        }
+        let blocked = &self.blocked[v][c];
+        let free = match blocked.len() > 64 {
+            true => u64::MAX,
+            false => blocked.iter().enumerate().filter(|(_, b)| **b == 0).fold(0, |mask, (o, _)| mask | 1 << o),
+        };
+        views[v].holders[c].iter().any(|&(s, leaves)| !self.placed[s as usize] && leaves & free != 0)
     }
 
     /// Opens or closes view `v` (an opening view), keeping every part's live views.
@@ -613,7 +667,49 @@ impl State {
         }
     }
 
+    /// The parts whose liveness placing or taking out `i` may change, in each open view,
+    /// with their liveness before: the parts it holds up (a supporter they may still
+    /// wait for), whose grasps it blocks and whose sweeps it is in. Taken before any
+    /// count changes, since each count feeds every other's liveness.
+    fn touched_by(&mut self, views: &[View], i: usize) -> Vec<(usize, u32, bool)> {
+        let mut touched = std::mem::take(&mut self.touched);
+        touched.clear();
+        let m = self.placed.len();
+        self.generation = self.generation.wrapping_add(1);
+        if self.generation == 0 {
+            self.stamp.fill(0);
+            self.generation = 1;
+        }
+        for (v, view) in views.iter().enumerate() {
+            if !self.open[v] {
+                continue;
+            }
+            let parts = view.held_up[i].iter().chain(view.victims[i].iter().map(|(u, _)| u)).chain(&view.hit_by[i]);
+            for &u in parts {
+                let seen = &mut self.stamp[v * m + u as usize];
+                if *seen != self.generation {
+                    *seen = self.generation;
+                    touched.push((v, u, false));
+                }
+            }
+        }
+        for t in &mut touched {
+            t.2 = self.live(views, t.0, t.1 as usize);
+        }
+        touched
+    }
+
+    /// After `touched_by`'s parts' counts changed: their live views and keys.
+    fn retouch(&mut self, views: &[View], touched: Vec<(usize, u32, bool)>) {
+        for &(v, u, was) in &touched {
+            self.set_live(views, v, u as usize, was);
+            self.refresh(views, v, u);
+        }
+        self.touched = touched;
+    }
+
     fn place(&mut self, views: &[View], after: &[Vec<u32>], i: usize) {
+        let touched = self.touched_by(views, i);
         self.placed[i] = true;
         self.words[i / 64] |= 1 << (i % 64);
         self.count += 1;
@@ -634,53 +730,39 @@ impl State {
             }
             for &s in &view.held_up[i] {
                 self.support[v][s as usize] += 1;
-                self.refresh(views, v, s);
             }
             for &(u, o) in &view.victims[i] {
                 let (u, o) = (u as usize, o as usize);
-                let was = self.live(views, v, u);
                 self.blocked[v][u][o] += 1;
                 if self.blocked[v][u][o] == 1 {
                     self.free[v][u] -= 1;
                 }
-                self.set_live(views, v, u, was);
-                self.refresh(views, v, u as u32);
             }
             for &u in &view.hit_by[i] {
-                let u = u as usize;
-                let was = self.live(views, v, u);
-                self.swept[v][u] += 1;
-                self.set_live(views, v, u, was);
-                self.refresh(views, v, u as u32);
+                self.swept[v][u as usize] += 1;
             }
         }
+        self.retouch(views, touched);
     }
 
     fn unplace(&mut self, views: &[View], after: &[Vec<u32>], i: usize) {
+        let touched = self.touched_by(views, i);
         for (v, view) in views.iter().enumerate() {
             if !self.open[v] {
                 continue;
             }
             for &u in &view.hit_by[i] {
-                let u = u as usize;
-                let was = self.live(views, v, u);
-                self.swept[v][u] -= 1;
-                self.set_live(views, v, u, was);
-                self.refresh(views, v, u as u32);
+                self.swept[v][u as usize] -= 1;
             }
             for &(u, o) in &view.victims[i] {
                 let (u, o) = (u as usize, o as usize);
-                let was = self.live(views, v, u);
                 self.blocked[v][u][o] -= 1;
                 if self.blocked[v][u][o] == 0 {
                     self.free[v][u] += 1;
                 }
-                self.set_live(views, v, u, was);
-                self.refresh(views, v, u as u32);
             }
             for &s in &view.held_up[i] {
                 self.support[v][s as usize] -= 1;
-                self.refresh(views, v, s);
             }
         }
         for &s in &after[i] {
@@ -692,6 +774,7 @@ impl State {
         if self.live_views[i] == 0 {
             self.dead += 1;
         }
+        self.retouch(views, touched);
         for v in 0..views.len() {
             if !self.open[v] {
                 continue;
@@ -868,6 +951,35 @@ mod tests {
         check(&[upright, down, opening], &told, &phases);
         let views_used: Vec<usize> = phases.iter().map(|p| p.view).collect();
         assert_eq!(views_used, [2, 1]);
+    }
+
+    #[test]
+    fn a_part_whose_only_supporter_blocks_its_grasp_is_dead_from_the_start() {
+        // 1 rests only on 0, and 0 is in the way of 1's only grasp: it can go in neither
+        // before 0 (nothing holds it) nor after (no grasp is free). Known at once, not
+        // after every order of what else the step holds was tried.
+        let mut held = spec(false, &[0], true);
+        held.options = vec![(false, vec![0])];
+        let mut views = vec![spec(true, &[], true), held];
+        views.extend((0..20).map(|_| spec(true, &[], true)));
+        let told = vec![Vec::new(); views.len()];
+        let mut budget = budget();
+        let outcome = turning(&problems(&[views], &told), 0, &mut budget);
+        assert!(matches!(outcome, Turning::Infeasible), "not proved impossible");
+        assert_eq!(budget.nodes, 1, "searched before seeing it");
+    }
+
+    #[test]
+    fn a_supporter_in_the_way_of_one_grasp_leaves_the_other() {
+        // 1 rests only on 0, which blocks its first grasp but not its second.
+        let mut held = spec(false, &[0], true);
+        held.options = vec![(false, vec![0]), (true, Vec::new())];
+        let views = vec![vec![spec(true, &[], true), held]];
+        let told = vec![Vec::new(); 2];
+        let Turning::Found(phases) = turning(&problems(&views, &told), 0, &mut budget()) else {
+            panic!("no order found")
+        };
+        check(&views, &told, &phases);
     }
 
     /// Random parts in three views: each may be unusable in a view, held by the fixture or
