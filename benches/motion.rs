@@ -37,7 +37,7 @@ fn real_arm_bench(c: &mut Criterion) {
     let planned = driver::plan_for_arm(&FsWorld, &mut model, &arm).expect("sequenced");
     let motions =
         driver::plan_motion(&mut model, &planned, &arm, &asmc::cancel::Cancel::new(), &|| {}).expect("motion");
-    let tasks = motion::tasks(&model.model, &planned.analyzed.geometry, &planned.sequence);
+    let tasks = motion::tasks(&model.model, &planned.analyzed.geometry, &planned.sequence, &arm);
     let (task, last) = (tasks.last().expect("tasks"), motions.actions.last().expect("actions"));
     let scene = task.scene(&arm, false);
     let at_place = &last.points[last.place_index].positions;
@@ -59,7 +59,7 @@ fn motion_bench(c: &mut Criterion) {
     let mut checked = tower();
     let arm = driver::load_arm(&FsWorld, &mut checked).expect("the arm");
     let planned = driver::plan_for_arm(&FsWorld, &mut checked, &arm).expect("sequenced");
-    let tasks = motion::tasks(&checked.model, &planned.analyzed.geometry, &planned.sequence);
+    let tasks = motion::tasks(&checked.model, &planned.analyzed.geometry, &planned.sequence, &arm);
     // The last part: the whole tower but it stands in the cell.
     let task = tasks.last().expect("tasks");
     let scene = task.scene(&arm, false);

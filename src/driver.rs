@@ -586,7 +586,7 @@ pub fn plan_motion(
             return None;
         }
     };
-    let tasks = crate::motion::tasks(model, geometry, &planned.sequence);
+    let tasks = crate::motion::tasks(model, geometry, &planned.sequence, arm);
     // Each trajectory passed the verifier's collision check as it was planned.
     let problems = crate::verify::motion::verify_screened(arm, &tasks, &motions, step);
     if !problems.is_empty() {

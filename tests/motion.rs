@@ -277,7 +277,7 @@ fn the_motion_verifier_rejects_damaged_trajectories() {
     let motions =
         driver::plan_motion(&mut checked, &planned, &arm, &asmc::cancel::Cancel::new(), &|| {}).expect("motion");
     let model = &checked.model;
-    let tasks = asmc::motion::tasks(model, &planned.analyzed.geometry, &planned.sequence);
+    let tasks = asmc::motion::tasks(model, &planned.analyzed.geometry, &planned.sequence, &arm);
     let step = asmc::motion::verification_step(&arm.robot, &model.plan.motion);
     let verify = |m: &asmc::motion::Motions| -> Vec<String> {
         asmc::verify::motion::verify(&arm, &tasks, m, step).into_iter().map(|d| d.message).collect()
@@ -386,7 +386,7 @@ fn the_real_arm_builds_the_shared_ldraw_models() {
             .unwrap_or_else(|| panic!("{model} sequences: {:?}", checked.diagnostics));
         let motions = driver::plan_motion(&mut checked, &planned, &arm, &asmc::cancel::Cancel::new(), &|| {})
             .unwrap_or_else(|| panic!("{model} gets motion: {:?}", checked.diagnostics));
-        let tasks = asmc::motion::tasks(&checked.model, &planned.analyzed.geometry, &planned.sequence);
+        let tasks = asmc::motion::tasks(&checked.model, &planned.analyzed.geometry, &planned.sequence, &arm);
         let placed_parts: usize = planned
             .sequence
             .assemblies
@@ -833,5 +833,49 @@ assembly tower in bench at (450 mm, 0, 0) {
         assert!(between.xy().norm() < 1e-4, "the fingers are either side of the grasp point: {between:?}");
         assert!(((l - r).norm() - 0.0178).abs() < 1e-4, "the fingers are 17.8 mm apart: {}", (l - r).norm());
         assert!((l - r).normalize().dot(&across).abs() > 0.999, "they close across the brick's short side");
+    }
+}
+
+#[test]
+fn subassemblies_nested_three_deep_are_built_apart_from_the_feeder_and_each_other() {
+    // Three levels of subassemblies, each a 2x4 brick wide. The old layout built each level
+    // 0.1 m nearer the feeder than the one above it: the third on the feeder itself, where
+    // the tool picking a part came down onto the subassembly being built.
+    let text = "use std::lego::brick_2x4\nuse std::cells::workbench\n\n\
+        assembly tower in workbench at (400 mm, 0, 0) {\n\
+        \x20   assembly one {\n\
+        \x20       assembly two {\n\
+        \x20           assembly three {\n\
+        \x20               step { a: brick_2x4 at (0, 0, 0) }\n\
+        \x20               step { b: brick_2x4 at (0, 0, 9.6 mm) }\n\
+        \x20           }\n\
+        \x20           step { t: three at (0, 0, 0) }\n\
+        \x20           step { c: brick_2x4 at (0, 0, 19.2 mm) }\n\
+        \x20       }\n\
+        \x20       step { w: two at (0, 0, 0) }\n\
+        \x20       step { d: brick_2x4 at (0, 0, 28.8 mm) }\n\
+        \x20   }\n\
+        \x20   step { base: brick_2x4 at (0, 0, 0) }\n\
+        \x20   step { o: one at (0, 0, 9.6 mm) }\n\
+        }\n";
+    let path = Path::new("nested.asm");
+    let (checked, motions) = compile_with_motion(path, text.to_string());
+    assert!(motions.is_some(), "{:?}", checked.diagnostics);
+    let mut again = driver::check_text(&FsWorld, path, text.to_string());
+    assert!(driver::select_root(&mut again, None).is_none());
+    let arm = driver::load_arm(&FsWorld, &mut again).expect("the arm loads");
+    let planned = driver::plan_for_arm(&FsWorld, &mut again, &arm).expect("sequenced");
+    let fixtures = asmc::motion::Fixtures::new(&again.model, &planned.analyzed.geometry, Some(&arm.robot));
+    let root = again.model.root.expect("root");
+    let cell = again.model.cell(again.model.assembly(root).placement.expect("placed").0);
+    let feeder = cell.feeder.translation.vector.xy();
+    let spots: Vec<_> = (1..=3).map(|d| fixtures.at(d).translation.vector.xy()).collect();
+    for (d, spot) in spots.iter().enumerate() {
+        // A brick's half diagonal and the gripper's palm, at least, from the feeder.
+        assert!((spot - feeder).norm() > 0.12, "level {}: {spot:?} near the feeder", d + 1);
+        assert!((spot - fixtures.at(0).translation.vector.xy()).norm() > 0.15, "level {}: {spot:?}", d + 1);
+        for other in &spots[d + 1..] {
+            assert!((spot - other).norm() > 0.1, "{spot:?} and {other:?} share a place");
+        }
     }
 }

@@ -831,9 +831,10 @@ impl<'a> Layout<'a> {
             marks.push(("turnover", "turnover".to_string(), at(&station.pose)));
         }
         let depth = subassembly_depth(model, root, 0);
+        let fixtures = crate::motion::Fixtures::new(model, self.geometry, None);
         for d in 1..=depth {
             let label = if depth == 1 { "subassemblies".to_string() } else { format!("subassemblies, level {d}") };
-            marks.push(("sub", label, at(&crate::motion::fixture_pose(cell, &cell_t_root, d))));
+            marks.push(("sub", label, at(&fixtures.at(d))));
         }
         let points = shapes.iter().flat_map(|(_, _, p)| p.iter().copied()).chain(marks.iter().map(|m| m.2));
         let (mut lo, mut hi) = ((f64::INFINITY, f64::INFINITY), (f64::NEG_INFINITY, f64::NEG_INFINITY));

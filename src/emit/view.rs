@@ -326,6 +326,8 @@ struct Builder<'a> {
     library: Option<Library>,
     colours: HashMap<String, String>,
     cell_t_root: Pose,
+    /// Where subassemblies are built, as the motion stage has them.
+    fixtures: crate::motion::Fixtures,
     doc: ViewDoc,
     /// Part type → its mesh and `part_T_mesh` (declared solids) when not drawn from LDraw.
     declared_meshes: HashMap<PartTypeId, usize>,
@@ -354,6 +356,7 @@ impl<'a> Builder<'a> {
             library,
             colours,
             cell_t_root,
+            fixtures: crate::motion::Fixtures::new(model, input.geometry, input.robot),
             doc: ViewDoc::empty(title, input.source.clone()),
             declared_meshes: HashMap::new(),
             tool_states: HashMap::new(),
@@ -465,7 +468,7 @@ impl<'a> Builder<'a> {
         let index = self.doc.assemblies.len();
         let rest = match (depth, self.root_cell()) {
             (0, _) | (_, None) => self.cell_t_root,
-            (_, Some(cell)) => crate::motion::fixture_pose(cell, &self.cell_t_root, depth),
+            (_, Some(_)) => self.fixtures.at(depth),
         };
         self.doc.assemblies.push(AssemblyDoc {
             name: assembly.name.clone(),
@@ -592,7 +595,7 @@ impl<'a> Builder<'a> {
         let path = self.doc.assemblies[index].path.clone();
         let assembly = model.assembly(id);
         let cell = self.root_cell();
-        let fixture = cell.map(|c| crate::motion::fixture_pose(c, &self.cell_t_root, depth + 1));
+        let fixture = cell.map(|_| self.fixtures.at(depth + 1));
         let mut orientation = plan.actions.first().map_or(Orientation::ZUp, |a| a.orientation);
         // Subassemblies were listed depth first by `assembly_items`: find each one's index.
         let subs: Vec<Option<usize>> = self.doc.assemblies[index].items.iter().map(|i| i.assembly).collect();

@@ -7,6 +7,7 @@
 //! free-space queries, each in the world of its own action, are then planned in parallel.
 
 pub mod bench;
+mod fixtures;
 pub mod ik;
 pub mod rng;
 pub use crate::robot;
@@ -14,6 +15,8 @@ pub mod rrt;
 pub mod scene;
 pub mod spheres;
 pub mod trajectory;
+
+pub use fixtures::Fixtures;
 
 use std::collections::HashSet;
 use std::time::{Duration, Instant};
@@ -323,26 +326,15 @@ fn cell_obstacles(geometry: &Geometry, root: AssemblyId, cell_t_root: &Pose) -> 
         .collect()
 }
 
-/// Where subassemblies are built: halfway between the feeder and the assembly, where
-/// the arm works anyway, on the feeder's surface; one nested inside another a tenth of
-/// a metre further towards the feeder for each level, so the two do not share a place.
-pub fn fixture_pose(cell: &Cell, cell_t_root: &Pose, depth: usize) -> Pose {
-    let feeder = cell.feeder.translation.vector;
-    let root = cell_t_root.translation.vector;
-    let towards = Vector3::new(feeder.x - root.x, feeder.y - root.y, 0.0);
-    let step = if towards.norm() > 1e-9 { towards.normalize() * 0.1 } else { Vector3::new(0.1, 0.0, 0.0) };
-    let at = (feeder + root) / 2.0 + step * depth.saturating_sub(1) as f64;
-    Isometry3::translation(at.x, at.y, feeder.z)
-}
-
 /// The tasks of every action, in the plan's order (a subassembly's actions before its
 /// placement), each in the frame where its assembly is built.
-pub fn tasks(model: &Model, geometry: &Geometry, sequence: &Sequence) -> Vec<Task> {
+pub fn tasks(model: &Model, geometry: &Geometry, sequence: &Sequence, arm: &Arm) -> Vec<Task> {
     let root = model.root.expect("a root");
     let (cell_id, cell_t_root) = model.assembly(root).placement.expect("the root is in a cell");
     let cell = model.cell(cell_id);
     let mut out = Vec::new();
-    let fixture = |depth: usize| fixture_pose(cell, &cell_t_root, depth);
+    let fixtures = Fixtures::new(model, geometry, Some(&arm.robot));
+    let fixture = |depth: usize| fixtures.at(depth);
     let cell_bodies = cell_obstacles(geometry, root, &cell_t_root);
     let context = Context { model, geometry, sequence, cell, cell_bodies: &cell_bodies, fixtures: &fixture };
     collect(&context, 0, root, cell_t_root, &mut out);
@@ -505,7 +497,7 @@ pub fn plan(
     let total = Duration::try_from_secs_f64(settings.total.clamp(0.0, crate::model::MAX_TOTAL))
         .unwrap_or(Duration::from_secs(600));
     let out_of_time = || started.elapsed() > total;
-    let tasks = tasks(model, geometry, sequence);
+    let tasks = tasks(model, geometry, sequence, arm);
     let robot = &arm.robot;
     let range = settings.range.unwrap_or(0.2 * extent(robot));
     let resolution = resolution(robot, settings);
@@ -778,14 +770,12 @@ fn unreachable_diagnostic(
         matches!(&reason, crate::geometry::Dropped::Unreachable { hit: Some(_), .. }) && !reason.beyond_reach();
     let help = match (blocked, at_feeder) {
         (true, true) => {
-            "clear the space above the cell's `feeder` (or the build fixture, halfway between the feeder and the assembly), or move the feeder"
+            "clear the space above the cell's `feeder` (or the subassemblies' build fixtures), or move the feeder"
         }
         (true, false) => {
             "clear the space above the part's place, or move the assembly (`assembly ... in CELL at (...)`)"
         }
-        (false, true) => {
-            "move the cell's `feeder` (or the build fixture, halfway between the feeder and the assembly) within the arm's reach"
-        }
+        (false, true) => "move the cell's `feeder` (or the subassemblies' build fixtures) within the arm's reach",
         (false, false) => {
             "move the assembly closer to the robot, or the robot closer to it (`robot ... at (...)` in the cell)"
         }
