@@ -103,6 +103,8 @@ pub struct Task {
     /// A subassembly that goes in another way up than its build left it on its fixture:
     /// (how it sits, how it goes in). The arm cannot turn it over in its grip.
     pub goes_in_turned: Option<(Orientation, Orientation)>,
+    /// A subassembly, picked up from its build fixture rather than the feeder.
+    pub from_fixture: bool,
 }
 
 impl Task {
@@ -448,6 +450,7 @@ fn collect(context: &Context, depth: usize, id: AssemblyId, cell_t_assembly: Pos
             name: instance.name.clone(),
             part_names: part_names.clone(),
             goes_in_turned,
+            from_fixture: matches!(instance.kind, InstanceKind::Subassembly(_)),
         });
     }
 }
@@ -733,8 +736,17 @@ fn unreachable(arm: &Arm, task: &Task, at: KeyPose, contact: Option<String>) -> 
     };
     let flange = arm.base.inverse() * tcp * task.flange_t_tcp.inverse();
     let stretch = arm.reach.stretch(&flange.translation.vector);
-    unreachable_diagnostic(&task.name, task.span, at, stretch, contact)
+    // How far from straight down the tool holds a subassembly on its fixture: one that
+    // goes into its parent at a slant sits upright there, so the grasp is tilted.
+    let fixture = (task.from_fixture && at.at_feeder()).then(|| {
+        let approach = tcp.rotation * Vector3::z();
+        approach.dot(&-Vector3::z()).clamp(-1.0, 1.0).acos().to_degrees()
+    });
+    unreachable_diagnostic(&task.name, task.span, at, stretch, contact, fixture)
 }
+
+/// Tilts of the tool on a fixture below this many degrees are not worth a word.
+const SLANT_WORTH_SAYING: f64 = 5.0;
 
 /// E0803 for a subassembly that its build leaves one way up on its fixture and that goes
 /// in another: the arm, holding it from above, cannot turn it over.
@@ -762,8 +774,15 @@ fn unreachable_diagnostic(
     at: KeyPose,
     stretch: crate::geometry::Stretch,
     contact: Option<String>,
+    fixture: Option<f64>,
 ) -> Diagnostic {
     let at_feeder = at.at_feeder();
+    let where_ = match (fixture, at) {
+        (Some(_), KeyPose::AboveFeeder) => "above its build fixture",
+        (Some(_), KeyPose::DownToFeeder) => "down to it on its build fixture",
+        _ => at.phrase(),
+    };
+    let tilt = fixture.filter(|t| *t >= SLANT_WORTH_SAYING);
     let reason = crate::geometry::Dropped::Unreachable { stretch, hit: contact };
     let how = if reason.beyond_reach() { format!("it {}", reason.describe()) } else { reason.describe() };
     let blocked =
@@ -780,8 +799,18 @@ fn unreachable_diagnostic(
             "move the assembly closer to the robot, or the robot closer to it (`robot ... at (...)` in the cell)"
         }
     };
-    Diagnostic::new(Code::Unreachable, span, format!("the arm cannot reach `{part}` {}: {how}", at.phrase()))
-        .label("this part")
+    let (how, help) = match tilt {
+        Some(t) => (
+            format!(
+                "{how}; it goes into its parent turned from the way its build leaves it, so on its fixture the tool would hold it {t:.0}° from straight down"
+            ),
+            "build this submodel turned the way it goes into its parent, so that it is held straight from above, or compile with `--no-motion`",
+        ),
+        None => (how, help),
+    };
+    let label = if fixture.is_some() { "this subassembly" } else { "this part" };
+    Diagnostic::new(Code::Unreachable, span, format!("the arm cannot reach `{part}` {where_}: {how}"))
+        .label(label)
         .help(help)
 }
 
@@ -1153,7 +1182,7 @@ mod tests {
     fn an_unreachable_key_pose_says_where_how_far_and_what_to_move() {
         let span = crate::source::Span { file: crate::source::FileId(0), start: 0, end: 2 };
         let stretch = |needed| crate::geometry::Stretch { shoulder: "shoulder_pitch".into(), needed, reach: 0.7 };
-        let far = unreachable_diagnostic("b1", span, KeyPose::AbovePlace, stretch(0.8204), None);
+        let far = unreachable_diagnostic("b1", span, KeyPose::AbovePlace, stretch(0.8204), None, None);
         assert_eq!(far.code, Code::Unreachable);
         assert_eq!(
             far.message,
@@ -1166,22 +1195,37 @@ mod tests {
             KeyPose::DownToFeeder,
             stretch(0.5),
             Some("`link_4` hits `shelf`".into()),
+            None,
         );
         assert_eq!(
             feeder.message,
             "the arm cannot reach `b1` down to the part at the feeder: no collision-free arm pose reaches it (`link_4` hits `shelf`)"
         );
         assert!(feeder.help.as_deref().is_some_and(|h| h.starts_with("clear the space above the cell's `feeder`")));
-        let ik = unreachable_diagnostic("b1", span, KeyPose::BackUp, stretch(0.5), None);
+        let ik = unreachable_diagnostic("b1", span, KeyPose::BackUp, stretch(0.5), None, None);
         assert!(
             ik.message.contains("back up from its place: inverse kinematics finds no arm pose that reaches it, though it is within reach: the flange would be 500 mm from"),
             "{}",
             ik.message
         );
         assert!(ik.help.as_deref().is_some_and(|h| h.contains("closer to the robot")));
-        let nan = unreachable_diagnostic("b1", span, KeyPose::AboveFeeder, stretch(f64::NAN), None);
+        let nan = unreachable_diagnostic("b1", span, KeyPose::AboveFeeder, stretch(f64::NAN), None, None);
         assert!(nan.message.contains("it is far beyond the arm's reach"), "{}", nan.message);
         assert!(nan.help.as_deref().is_some_and(|h| h.starts_with("move the cell's `feeder`")));
+        // A subassembly is picked up from its fixture, not the feeder; one that goes in
+        // turned (at a slant, say) would be held tilted there, and the help says how to
+        // build it instead.
+        let slanted = unreachable_diagnostic("dish", span, KeyPose::AboveFeeder, stretch(0.5), None, Some(44.0));
+        assert!(
+            slanted.message.starts_with("the arm cannot reach `dish` above its build fixture: "),
+            "{}",
+            slanted.message
+        );
+        assert!(slanted.message.ends_with("the tool would hold it 44° from straight down"), "{}", slanted.message);
+        assert!(slanted.help.as_deref().is_some_and(|h| h.starts_with("build this submodel turned")));
+        let straight = unreachable_diagnostic("dish", span, KeyPose::DownToFeeder, stretch(0.5), None, Some(0.0));
+        assert!(straight.message.starts_with("the arm cannot reach `dish` down to it on its build fixture: "));
+        assert!(!straight.message.contains("turned"), "{}", straight.message);
     }
     use crate::model::{MIN_RESOLUTION, MotionSettings, PlanSettings};
     use crate::source::{FileId, FsWorld, Span};
