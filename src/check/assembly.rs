@@ -228,23 +228,15 @@ impl<'p> Checker<'p> {
                 Stmt::Before { first, then, span } => befores.push((first, then, *span)),
                 Stmt::Prop { key, values, pose, block, span } => match key.name.as_str() {
                     "grid" | "assembly" => {}
-                    "contact" => {
+                    "contact" | "floating" => {
                         let prop = super::Prop { key, values, pose, block: block.as_ref(), span: *span };
-                        match self
-                            .single(&prop, "a contact rule")
-                            .and_then(|e| self.symbol(e, &["exact", "interlocking"], "contact rule"))
-                        {
-                            Some(rule) => interlocking = rule == "interlocking",
-                            None => ok = false,
-                        }
-                    }
-                    "floating" => {
-                        let prop = super::Prop { key, values, pose, block: block.as_ref(), span: *span };
-                        match self
-                            .single(&prop, "a floating rule")
-                            .and_then(|e| self.symbol(e, &["error", "settle"], "floating rule"))
-                        {
-                            Some(rule) => settle_floating = rule == "settle",
+                        let (options, what, flag, set) = if key.name == "contact" {
+                            (&["exact", "interlocking"], "contact rule", &mut interlocking, "interlocking")
+                        } else {
+                            (&["error", "settle"], "floating rule", &mut settle_floating, "settle")
+                        };
+                        match self.single(&prop, &format!("a {what}")).and_then(|e| self.symbol(e, options, what)) {
+                            Some(rule) => *flag = rule == set,
                             None => ok = false,
                         }
                     }

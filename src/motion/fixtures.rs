@@ -56,12 +56,11 @@ impl Fixtures {
             return Fixtures { cell_t_root: Pose::identity(), levels: Vec::new() };
         };
         let cell = model.cell(cell_id);
-        // Any way up, an assembly stays within half its box's diagonal of its centre.
         let extent = |id: AssemblyId| {
             geometry.get(id).filter(|g| !g.parts.is_empty()).map(|g| {
                 let b = g.bounds();
                 let centre = cell_t_root * nalgebra::Point3::from((b.min + b.max) / 2.0);
-                (Vector2::new(centre.x, centre.y), (b.max - b.min).norm() / 2.0)
+                (Vector2::new(centre.x, centre.y), radius_of(g))
             })
         };
         let (root_centre, root_radius) = extent(root).unwrap_or((cell_t_root.translation.vector.xy(), 0.0));
@@ -178,14 +177,7 @@ fn level_radii(model: &Model, geometry: &Geometry, root: AssemblyId) -> Vec<f64>
         if next.is_empty() {
             break;
         }
-        let radius = next
-            .iter()
-            .filter_map(|&s| geometry.get(s))
-            .map(|g| {
-                let b = g.bounds();
-                (b.max - b.min).norm() / 2.0
-            })
-            .fold(0.0, f64::max);
+        let radius = next.iter().filter_map(|&s| geometry.get(s)).map(radius_of).fold(0.0, f64::max);
         radii.push(radius);
         let mut unique = next;
         unique.sort_unstable_by_key(|a| a.0);
@@ -193,6 +185,12 @@ fn level_radii(model: &Model, geometry: &Geometry, root: AssemblyId) -> Vec<f64>
         level = unique;
     }
     radii
+}
+
+/// How far an assembly reaches from its centre, whichever way up: half its box's diagonal.
+fn radius_of(assembly: &crate::geometry::AssemblyGeometry) -> f64 {
+    let b = assembly.bounds();
+    (b.max - b.min).norm() / 2.0
 }
 
 /// How far the tool reaches out sideways from its TCP, at its widest opening.
