@@ -825,3 +825,26 @@ fn a_hub_joins_an_axle_anywhere_along_it_both_ways() {
     assert!(ways.iter().any(|w| w.contains("+x")) && ways.iter().any(|w| w.contains("-x")), "{ways:?}");
     assert!(geometry.parts[hub].joins.iter().all(|j| !j.goes_down()), "{ways:?}");
 }
+
+#[test]
+fn a_subassembly_that_goes_in_at_a_slant_is_turned_that_way_at_the_station_and_taken_from_above() {
+    // The radar truck's dish is built upright and goes into the truck tilted 136° (LDraw
+    // line 386). Held from above on its fixture, the tool would have to come at it from
+    // below; the station turns it to the slant it goes in at, so that the arm takes it
+    // straight down there and sets it in straight down. The plan, motion included, is
+    // written and `asmc verify` accepts it.
+    let Some(shared) = shared() else { return };
+    let dir = tempfile::tempdir().expect("temp dir");
+    let model = shared.join("ldraw-dev/omr_889-1_radar_truck_packed.mpd");
+    let plan = dir.path().join("plan.json");
+    succeeds(asmc_with_libraries(&shared).arg("compile").arg(&model).arg("-o").arg(&plan).output().expect("runs"));
+    let doc: asmc::emit::plan_doc::PlanDoc =
+        serde_json::from_str(&std::fs::read_to_string(&plan).expect("plan")).expect("a plan");
+    let dish = "m889_truck_1.m889_truck_radar_dish_1";
+    let placed = doc.actions.iter().position(|a| a.part == dish && a.kind == "subassembly").expect("the dish goes in");
+    let turn = &doc.actions[placed - 1];
+    assert_eq!((turn.kind.as_str(), turn.part.as_str()), ("turn_over", dish), "turned right before it goes in");
+    assert!(turn.orientation.starts_with('(') && turn.orientation.ends_with(") up"), "{}", turn.orientation);
+    assert!(doc.actions[placed].trajectory.is_some(), "the dish's placement has a motion");
+    succeeds(asmc_with_libraries(&shared).arg("verify").arg(&model).arg(&plan).output().expect("runs"));
+}

@@ -315,13 +315,14 @@ pub fn build(model: &Model, root: AssemblyId, world: &dyn World, diagnostics: &m
     for &a in &order {
         let up = builder.assembly(a, a == root, Orientation::ZUp, Pose::identity());
         let bounds = up.bounds();
-        // Also every way the subassembly goes into a view of its parent (built before it):
-        // its build may end that way, or the station turn it so, before it is placed.
+        // Also every way the subassembly goes into a view of its parent (built before it),
+        // at a slant too: its build may end that way, or the station turn it so, before it
+        // is placed.
         let mut ways = turn_candidates(model.assembly(a), &up);
         for parent in assemblies.iter().chain(turned.iter()) {
             for instance in &model.assembly(parent.assembly).instances {
                 if instance.kind == InstanceKind::Subassembly(a)
-                    && let Some(o) = Orientation::of_placement(&(parent.turn * instance.pose))
+                    && let o = Orientation::of_any_placement(&(parent.turn * instance.pose))
                     && o != Orientation::ZUp
                     && !ways.contains(&o)
                 {

@@ -142,6 +142,13 @@ impl Orientation {
         Orientation::making(&-up)
     }
 
+    /// How a subassembly at `view_T_sub` sits, slanted or not: [`Orientation::of_placement`]
+    /// where an axis is near enough, else tilted, so that the station can turn it that way
+    /// before the tool takes it from above.
+    pub fn of_any_placement(view_t_sub: &Pose) -> Orientation {
+        Orientation::with_up(&(view_t_sub.rotation.inverse() * Vector3::z()))
+    }
+
     /// The orientation in which a part moving `direction` (assembly frame) moves straight
     /// down, if the direction is near enough to an axis.
     pub fn making(direction: &Vector3<f64>) -> Option<Orientation> {

@@ -284,8 +284,8 @@ fn gave_up_turning(failure: search::Failure, left: &[usize], of: usize) -> searc
 }
 
 /// Sets [`Action::picked`] on every placement of a subassembly that its build leaves one
-/// way up and that goes in another (its parent is turned meanwhile): the station turns it
-/// over first. Returns how many turnovers that adds.
+/// way up and that goes in another (its parent is turned meanwhile, or it goes in at a
+/// slant): the station turns it that way first, so that the tool takes it from above. Returns how many turnovers that adds.
 fn turn_subassemblies_for_placing(model: &Model, geometry: &Geometry, plans: &mut [AssemblyPlan]) -> usize {
     let sits: Vec<(AssemblyId, Orientation)> = plans.iter().map(|p| (p.assembly, p.sits())).collect();
     let mut added = 0;
@@ -295,8 +295,8 @@ fn turn_subassemblies_for_placing(model: &Model, geometry: &Geometry, plans: &mu
             let InstanceKind::Subassembly(sub) = assembly.instances[action.instance].kind else { continue };
             let Some(view) = geometry.view(plan.assembly, action.orientation) else { continue };
             let sits = sits.iter().find(|(a, _)| *a == sub).map_or(Orientation::ZUp, |(_, o)| *o);
-            let goes_in = Orientation::of_placement(&(view.turn * assembly.instances[action.instance].pose));
-            if let Some(goes_in) = goes_in.filter(|&o| o != sits && geometry.view(sub, o).is_some()) {
+            let goes_in = Orientation::of_any_placement(&(view.turn * assembly.instances[action.instance].pose));
+            if goes_in != sits && geometry.view(sub, goes_in).is_some() {
                 action.picked = Some(goes_in);
                 added += 1;
             }

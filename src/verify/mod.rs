@@ -264,14 +264,14 @@ fn verify_assembly(model: &Model, geometry: &Geometry, id: AssemblyId, copy: &Co
         if let Some(picked) = picked {
             // A subassembly turned over before it is placed: at a station, and the way it
             // goes in.
-            let goes_in = Orientation::of_placement(&(geo.turn * instance.pose));
-            if !matches!(instance.kind, crate::model::InstanceKind::Subassembly(_)) || goes_in != Some(picked) {
+            let goes_in = Orientation::of_any_placement(&(geo.turn * instance.pose));
+            if !matches!(instance.kind, crate::model::InstanceKind::Subassembly(_)) || goes_in != picked {
                 out.push(violation(
                     format!(
                         "`{}` is turned {} before it is placed, but it goes in {}",
                         instance.name,
                         picked.words(),
-                        goes_in.map_or("at a slant".to_string(), Orientation::words)
+                        goes_in.words()
                     ),
                     "turned the wrong way",
                     "turn it the way it goes in, or not at all",
