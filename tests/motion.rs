@@ -879,3 +879,55 @@ fn subassemblies_nested_three_deep_are_built_apart_from_the_feeder_and_each_othe
         }
     }
 }
+
+/// A shared dev model planned with the real cell's KR5 and motion: its tasks, motions and arm.
+fn with_motion(name: &str) -> Option<(Vec<asmc::motion::Task>, asmc::motion::Motions, asmc::motion::Arm)> {
+    let dir = shared_urdf()?;
+    let shared = dir.join("../..");
+    let world = asmc::source::Configured {
+        library: Some(shared.join("data/ldraw-parts")),
+        shadow: Some(shared.join("data/ldraw-shadow")),
+        ..asmc::source::Configured::new(FsWorld)
+    };
+    let path = shared.join("data/ldraw-dev").join(name);
+    let text = String::from_utf8_lossy(&std::fs::read(&path).expect("the model")).into_owned();
+    let mut checked = driver::check_text(&world, &path, text);
+    assert!(driver::select_root(&mut checked, None).is_none());
+    let arm = driver::load_arm(&world, &mut checked).expect("the arm loads");
+    let planned = driver::plan_for_arm(&world, &mut checked, &arm).expect("it sequences");
+    let motions = driver::plan_motion(&mut checked, &planned, &arm, &asmc::cancel::Cancel::new(), &|| {});
+    let motions = motions.unwrap_or_else(|| panic!("{name}: {:?}", checked.diagnostics));
+    let tasks = asmc::motion::tasks(&checked.model, &planned.analyzed.geometry, &planned.sequence, &arm);
+    Some((tasks, motions, arm))
+}
+
+#[test]
+fn the_arm_goes_home_before_a_turnover() {
+    // The manned mech's seat and thighs are turned over between two of their parts: the
+    // seat, turned from on its side to upside down, lies where the arm had just backed up
+    // from its last part. The action before each turnover ends back at the arm's home, the
+    // next starts there, and every trajectory verifies (it did not plan before: E0804).
+    let Some((tasks, motions, arm)) = with_motion("moc_horvath_manned_mech_new.mpd") else { return };
+    let at_home = |q: &[f64]| asmc::motion::ik::distance(q, &arm.home) < 1e-9;
+    let turned: Vec<usize> = (1..tasks.len()).filter(|&k| tasks[k].turned_first).collect();
+    assert!(turned.len() >= 3, "the seat and both thighs are turned: {turned:?}");
+    for k in turned {
+        let before = &motions.actions[k - 1].points;
+        assert!(at_home(&before.last().expect("points").positions), "{} ends at home", tasks[k - 1].name);
+        assert!(at_home(&motions.actions[k].points[0].positions), "{} starts at home", tasks[k].name);
+    }
+}
+
+#[test]
+fn the_arm_goes_home_where_the_next_tool_opened_for_its_part_would_hit_what_is_placed() {
+    // In the salt flats speeder, a wide plate follows a narrow one: where the arm backs up
+    // from the narrow one, the gripper opened for the wide plate would hit the part beside
+    // it. That action ends at home instead, though nothing is turned, and the whole build
+    // verifies (it did not plan before: E0804).
+    let Some((tasks, motions, arm)) = with_motion("moc_horvath_salt_flats_speeder_new.mpd") else { return };
+    let at_home = |q: &[f64]| asmc::motion::ik::distance(q, &arm.home) < 1e-9;
+    let homed = (1..tasks.len())
+        .filter(|&k| !tasks[k].turned_first && at_home(&motions.actions[k].points[0].positions))
+        .count();
+    assert!(homed >= 1, "some action starts at home without a turnover");
+}

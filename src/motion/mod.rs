@@ -105,6 +105,10 @@ pub struct Task {
     pub goes_in_turned: Option<(Orientation, Orientation)>,
     /// A subassembly, picked up from its build fixture rather than the feeder.
     pub from_fixture: bool,
+    /// The station turns an assembly over right before this action (this one's, or the
+    /// subassembly it places): what was built lies another way now, perhaps where the arm
+    /// last was, so the action before ends back at the arm's home.
+    pub turned_first: bool,
 }
 
 impl Task {
@@ -377,7 +381,8 @@ fn collect(context: &Context, depth: usize, id: AssemblyId, cell_t_assembly: Pos
         let instance = &assembly.instances[action.instance];
         let Some(geo) = geometry.view(id, action.orientation) else { continue };
         // Turned over: what is built so far now lies the new way.
-        if sitting != Some(action.orientation) {
+        let turned_first = sitting != Some(action.orientation);
+        if turned_first {
             sitting = Some(action.orientation);
             placed = context.cell_bodies.to_vec();
             for &done in &placed_instances {
@@ -451,6 +456,7 @@ fn collect(context: &Context, depth: usize, id: AssemblyId, cell_t_assembly: Pos
             part_names: part_names.clone(),
             goes_in_turned,
             from_fixture: matches!(instance.kind, InstanceKind::Subassembly(_)),
+            turned_first: turned_first || action.picked.is_some(),
         });
     }
 }
@@ -463,8 +469,12 @@ struct Keys {
     /// back up (empty): dense Cartesian paths.
     descend_pick: Vec<Vec<f64>>,
     descend_place: Vec<Vec<f64>>,
-    /// Where the action ends: back above the place.
+    /// Above the place, where the action ends unless it goes on back `home`.
     place_above: Vec<f64>,
+    /// The arm's home, when the next action cannot start where this one ends: it follows
+    /// a turnover ([`Task::turned_first`]), or its tool, opened for its own part, would hit
+    /// what is placed there. The arm goes back home, empty, first.
+    home: Option<Vec<f64>>,
 }
 
 /// Plans every action's motion. `progress` is called after each action is planned.
@@ -518,6 +528,15 @@ pub fn plan(
         }
         let scene_before = task.scene(arm, false);
         let scene_after = task.scene(arm, true);
+        // What was built is turned over before this action, or this action's tool, opened
+        // for its part, would hit what is placed where the last one ended: the one before
+        // goes home first.
+        if (task.turned_first || !scene_before.valid(&previous, &task.tool, &no_held))
+            && let Some(last) = keys.last_mut()
+        {
+            last.home = Some(arm.home.clone());
+            previous = arm.home.clone();
+        }
         let target = |tcp: &Pose| to_base * tcp * task.flange_t_tcp.inverse();
         let solve = |tcp: &Pose, seed: &[f64], scene: &Scene, held: &Attached, rng: &mut Rng| {
             ik::solve_near(robot, &target(tcp), seed, &[&arm.home], 24, rng, &mut |q| scene.valid(q, &task.tool, held))
@@ -557,7 +576,7 @@ pub fn plan(
             if let Some(q) = descend_place.iter().rev().skip(1).find(|q| !scene_after.valid(q, &task.tool, &no_held)) {
                 return Err((KeyPose::BackUp, hit(q, &scene_after, &no_held)));
             }
-            Ok(Keys { start: previous.clone(), pick_above, descend_pick, descend_place, place_above })
+            Ok(Keys { start: previous.clone(), pick_above, descend_pick, descend_place, place_above, home: None })
         })();
         checks[k] = scene_before.checks.get() + scene_after.checks.get();
         match result {
@@ -998,6 +1017,7 @@ impl ActionPlanner<'_> {
         let off_path = (resolution * DEVIATION).min(verification_step / 2.0);
         let mut rng = Rng::new(seed.wrapping_mul(0x100_0000_01b3).wrapping_add(k as u64));
         let scene = task.scene(arm, false);
+        let scene_after = task.scene(arm, true);
         let rrt_settings = rrt::Settings {
             range,
             resolution,
@@ -1006,12 +1026,16 @@ impl ActionPlanner<'_> {
             cancel: cancel.clone(),
         };
         let mut counts = rrt::Counts::default();
+        let free_in =
+            |scene: &Scene, from: &[f64], to: &[f64], held: &Attached, rng: &mut Rng, counts: &mut rrt::Counts| {
+                let mut valid = |q: &[f64]| scene.valid(q, &task.tool, held);
+                let mut path = rrt::plan(from, to, bounds, &rrt_settings, rng, &mut valid, counts)?;
+                trajectory::shortcut(&mut path, 60, resolution, rng, &mut valid);
+                trajectory::smooth(&mut path, SMOOTHING_PASSES, resolution * DEVIATION, resolution, &mut valid);
+                Some(path)
+            };
         let free = |from: &[f64], to: &[f64], held: &Attached, rng: &mut Rng, counts: &mut rrt::Counts| {
-            let mut valid = |q: &[f64]| scene.valid(q, &task.tool, held);
-            let mut path = rrt::plan(from, to, bounds, &rrt_settings, rng, &mut valid, counts)?;
-            trajectory::shortcut(&mut path, 60, resolution, rng, &mut valid);
-            trajectory::smooth(&mut path, SMOOTHING_PASSES, resolution * DEVIATION, resolution, &mut valid);
-            Some(path)
+            free_in(&scene, from, to, held, rng, counts)
         };
         let to_pick = free(&key.start, &key.pick_above, &Vec::new(), &mut rng, &mut counts);
         let transfer = free(
@@ -1021,11 +1045,18 @@ impl ActionPlanner<'_> {
             &mut rng,
             &mut counts,
         );
-        let (Some(to_pick), Some(transfer)) = (&to_pick, &transfer) else {
+        // Home, empty, with the part in its place: the station turns what was built next.
+        let retreat = match &key.home {
+            Some(home) => free_in(&scene_after, &key.place_above, home, &Vec::new(), &mut rng, &mut counts),
+            None => Some(Vec::new()),
+        };
+        let (Some(to_pick), Some(transfer), Some(retreat)) = (&to_pick, &transfer, &retreat) else {
             let leg = if to_pick.is_none() {
                 "from where the arm was to above the part"
-            } else {
+            } else if transfer.is_none() {
                 "from where the part is picked up to above its place"
+            } else {
+                "back home from above its place, to make room for the next action"
             };
             return Err(Diagnostic::new(
             Code::NoMotion,
@@ -1037,7 +1068,7 @@ impl ActionPlanner<'_> {
             "raise the `timeout` of `motion rrt_connect(...)` in the plan, or give the arm more room around this part",
         ));
         };
-        let (to_pick, transfer) = (to_pick.clone(), transfer.clone());
+        let (to_pick, transfer, retreat) = (to_pick.clone(), transfer.clone(), retreat.clone());
         let mut points = Vec::new();
         let mut phases = Vec::new();
         let mut t = 0.0;
@@ -1062,6 +1093,9 @@ impl ActionPlanner<'_> {
         push(&key.descend_place, Phase::Holding, &mut points, &mut phases, &mut t);
         let place_index = points.len() - 1;
         push(&up(&key.descend_place), Phase::Released, &mut points, &mut phases, &mut t);
+        if !retreat.is_empty() {
+            push(&retreat, Phase::Released, &mut points, &mut phases, &mut t);
+        }
         phases.dedup_by(|b, a| a.1 == b.1);
         Ok(ActionMotion {
             points,
