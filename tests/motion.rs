@@ -953,3 +953,15 @@ fn a_part_set_into_a_narrow_spot_is_carried_to_higher_above_it_and_lowered_strai
         .count();
     assert!(staged >= 1, "some part is lowered from the staging pose");
 }
+
+#[test]
+fn a_finger_the_sequencer_lets_lie_flush_against_a_placed_part_is_no_collision_for_the_arm() {
+    // The Ferrari 512 S's slopes go in with a finger of the gripper flush against the
+    // plate beside them: the sequencer's grasp volume, its boxes 0.05 mm in from each face
+    // as the placed parts' are, is clear. The arm's tool has the same boxes, so the same
+    // placement is free for the motion stage too (E0803 "the tool hits `plate_1x2_2`"
+    // before), and the whole build gets verified trajectories.
+    let Some((tasks, motions, _)) = with_motion("omr_40193_ferrari_512_s.mpd") else { return };
+    assert_eq!(tasks.len(), motions.actions.len());
+    assert!(tasks.iter().any(|t| t.name == "ldraw_54200_2"), "the slope is placed");
+}

@@ -22,6 +22,7 @@ use std::collections::HashSet;
 use std::time::{Duration, Instant};
 
 use nalgebra::{Isometry3, Vector3};
+use parry3d_f64::shape::SharedShape;
 use rayon::prelude::*;
 
 use crate::cancel::Cancel;
@@ -310,8 +311,22 @@ pub fn verification_step(robot: &Robot, settings: &crate::model::MotionSettings)
 fn attached_tool(tool: &crate::model::Tool, opening: f64) -> Attached {
     crate::geometry::tool_solids(tool, opening)
         .into_iter()
-        .map(|(pose, shape)| (tool.flange_t_tcp * pose, shape))
+        .map(|(pose, shape)| (tool.flange_t_tcp * pose, as_sequenced(shape)))
         .collect()
+}
+
+/// A box of the tool as the sequencer's grasp volumes have it, `TOLERANCE` in from each
+/// face (meshes are kept as they are there too): a finger flush against the next part,
+/// which the sequencer allows, is not a collision here either.
+fn as_sequenced(shape: SharedShape) -> SharedShape {
+    use crate::geometry::TOLERANCE;
+    match shape.as_cuboid() {
+        Some(c) => {
+            let half = c.half_extents.map(|h| (h - TOLERANCE).max(TOLERANCE / 4.0));
+            SharedShape::cuboid(half.x, half.y, half.z)
+        }
+        None => shape,
+    }
 }
 
 /// The cell's table and fixtures in the cell frame, from the shapes geometry already
