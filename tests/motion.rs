@@ -933,28 +933,6 @@ fn the_arm_goes_home_where_the_next_tool_opened_for_its_part_would_hit_what_is_p
 }
 
 #[test]
-fn a_part_set_into_a_narrow_spot_is_carried_to_higher_above_it_and_lowered_straight() {
-    // In the Formula 1, RRT-Connect finds no way, holding some parts, to just above their
-    // places between the parts around them (E0804 before). The move from the pick ends
-    // 80 mm higher up the approach instead and comes down from there in a straight line;
-    // the whole build gets verified trajectories.
-    let Some((tasks, motions, arm)) = with_motion("omr_392-1_formula_1.mpd") else { return };
-    let staged = tasks
-        .iter()
-        .zip(&motions.actions)
-        .filter(|(task, motion)| {
-            let back = task.place_above.translation.vector - task.place.translation.vector;
-            let staging = task.place_above.translation.vector + back.normalize() * 0.08;
-            motion.points.iter().any(|p| {
-                let tcp = arm.base * arm.robot.flange_pose(&p.positions) * task.flange_t_tcp;
-                (tcp.translation.vector - staging).norm() < 1e-4
-            })
-        })
-        .count();
-    assert!(staged >= 1, "some part is lowered from the staging pose");
-}
-
-#[test]
 fn a_finger_the_sequencer_lets_lie_flush_against_a_placed_part_is_no_collision_for_the_arm() {
     // The Ferrari 512 S's slopes go in with a finger of the gripper flush against the
     // plate beside them: the sequencer's grasp volume, its boxes 0.05 mm in from each face

@@ -486,10 +486,6 @@ struct Keys {
     descend_place: Vec<Vec<f64>>,
     /// Above the place, where the action ends unless it goes on back `home`.
     place_above: Vec<f64>,
-    /// Straight up from above the place, holding the part, to a pose [`STAGING_RISE`]
-    /// higher: where the move from the pick ends instead when it finds no way to above the
-    /// place itself (a narrow spot between placed parts). Empty where that rise is not free.
-    rise: Vec<Vec<f64>>,
     /// The arm's home, when the next action cannot start where this one ends: it follows
     /// a turnover ([`Task::turned_first`]), or its tool, opened for its own part, would hit
     /// what is placed there. The arm goes back home, empty, first.
@@ -595,12 +591,7 @@ pub fn plan(
             if let Some(q) = descend_place.iter().rev().skip(1).find(|q| !scene_after.valid(q, &task.tool, &no_held)) {
                 return Err((KeyPose::BackUp, hit(q, &scene_after, &no_held)));
             }
-            let staging = staging_pose(&task.place, &task.place_above);
-            let rise = cartesian(robot, &task.place_above, &staging, &place_above, &target, &mut |q| {
-                scene_before.valid(q, &task.tool, &task.held)
-            })
-            .unwrap_or_default();
-            Ok(Keys { start: previous.clone(), pick_above, descend_pick, descend_place, place_above, rise, home: None })
+            Ok(Keys { start: previous.clone(), pick_above, descend_pick, descend_place, place_above, home: None })
         })();
         checks[k] = scene_before.checks.get() + scene_after.checks.get();
         match result {
@@ -739,21 +730,6 @@ fn cartesian(
         path.push(q);
     }
     Ok(path)
-}
-
-/// How much higher than above the place the move from the pick may end, to come down
-/// from there in a straight line where it finds no way to above the place itself.
-const STAGING_RISE: f64 = 0.08;
-
-/// Mixed into an action's seed for the move to the staging pose.
-const STAGING_STREAM: u64 = 0x5354_4147_494e_4721;
-
-/// `place_above` moved [`STAGING_RISE`] farther back along the approach.
-fn staging_pose(place: &Pose, place_above: &Pose) -> Pose {
-    let back = place_above.translation.vector - place.translation.vector;
-    let direction = if back.norm() > 1e-9 { back.normalize() } else { Vector3::z() };
-    Isometry3::translation(direction.x * STAGING_RISE, direction.y * STAGING_RISE, direction.z * STAGING_RISE)
-        * place_above
 }
 
 /// The key pose of an action the arm failed to reach, in the order they are solved.
@@ -1077,19 +1053,13 @@ impl ActionPlanner<'_> {
             free_in(&scene, from, to, held, rng, counts)
         };
         let to_pick = free(&key.start, &key.pick_above, &Vec::new(), &mut rng, &mut counts);
-        let lifted = key.descend_pick.first().unwrap_or(&key.pick_above);
-        let mut transfer = free(lifted, &key.place_above, &task.held, &mut rng, &mut counts);
-        // No way to just above the place: to higher up, then straight down. A random
-        // stream of its own from here on, so that the rest does not depend on where the
-        // first try stopped.
-        let mut staged = false;
-        if transfer.is_none()
-            && let Some(staging) = key.rise.last().filter(|_| key.rise.len() > 1)
-        {
-            rng = Rng::new(seed.wrapping_mul(0x100_0000_01b3).wrapping_add(k as u64) ^ STAGING_STREAM);
-            transfer = free(lifted, staging, &task.held, &mut rng, &mut counts);
-            staged = transfer.is_some();
-        }
+        let transfer = free(
+            key.descend_pick.first().unwrap_or(&key.pick_above),
+            &key.place_above,
+            &task.held,
+            &mut rng,
+            &mut counts,
+        );
         // Home, empty, with the part in its place: the station turns what was built next.
         let retreat = match &key.home {
             Some(home) => free_in(&scene_after, &key.place_above, home, &Vec::new(), &mut rng, &mut counts),
@@ -1135,9 +1105,6 @@ impl ActionPlanner<'_> {
         push(&key.descend_pick, Phase::Empty, &mut points, &mut phases, &mut t);
         push(&up(&key.descend_pick), Phase::Holding, &mut points, &mut phases, &mut t);
         push(&transfer, Phase::Holding, &mut points, &mut phases, &mut t);
-        if staged {
-            push(&up(&key.rise), Phase::Holding, &mut points, &mut phases, &mut t);
-        }
         push(&key.descend_place, Phase::Holding, &mut points, &mut phases, &mut t);
         let place_index = points.len() - 1;
         push(&up(&key.descend_place), Phase::Released, &mut points, &mut phases, &mut t);
