@@ -285,7 +285,8 @@ fn gave_up_turning(failure: search::Failure, left: &[usize], of: usize) -> searc
 
 /// Sets [`Action::picked`] on every placement of a subassembly that its build leaves one
 /// way up and that goes in another (its parent is turned meanwhile, or it goes in at a
-/// slant): the station turns it that way first, so that the tool takes it from above. Returns how many turnovers that adds.
+/// slant): the station turns it that way first, so that the tool takes it from above.
+/// Returns how many turnovers that adds.
 fn turn_subassemblies_for_placing(model: &Model, geometry: &Geometry, plans: &mut [AssemblyPlan]) -> usize {
     let sits: Vec<(AssemblyId, Orientation)> = plans.iter().map(|p| (p.assembly, p.sits())).collect();
     let mut added = 0;
