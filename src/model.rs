@@ -654,6 +654,14 @@ pub const MAX_TIME_BUDGET: f64 = 1e6;
 /// The longest `timeout` of a motion planner, per action: one hour. `Duration` cannot
 /// hold every `f64`, and a longer wait for one action is surely a typo.
 pub const MAX_TIMEOUT: f64 = 3600.0;
+/// The default `iterations` of RRT-Connect per free-space move: five times what the
+/// hardest move of the shared LDraw models needs (about 9,400, the Formula 1's).
+pub const DEFAULT_ITERATIONS: u64 = 50_000;
+/// The most `iterations` per move: beyond, a move would take hours.
+pub const MAX_ITERATIONS: u64 = 100_000_000;
+/// The default `timeout` per action: well past what the default `iterations` take on this
+/// project's CI machines (a few seconds), so that the iterations decide.
+pub const DEFAULT_TIMEOUT: f64 = 60.0;
 /// The default and the longest `total` time of the motion stage: ten minutes, and a day.
 pub const DEFAULT_TOTAL: f64 = 600.0;
 /// The longest `total` time of the motion stage: a day, in seconds.
@@ -674,8 +682,11 @@ pub struct MotionSettings {
     pub range: Option<f64>,
     /// Edge collision-check resolution in joint space; `None`: 0.25 % of the extent.
     pub resolution: Option<f64>,
-    /// How long RRT-Connect may search for each action's free-space moves, seconds
-    /// (1 s by default).
+    /// How many iterations RRT-Connect may take for each free-space move: the bound that
+    /// decides, so that what is found does not depend on how fast the machine is.
+    pub iterations: u64,
+    /// How long RRT-Connect may search for each action's free-space moves, seconds: a
+    /// guard against a machine far slower than expected, past which the action fails.
     pub timeout: f64,
     /// The seed of the planner's random numbers, so a plan is the same on every run and
     /// machine.
@@ -705,7 +716,14 @@ impl Default for PlanSettings {
             sequencer: Sequencer::Exact { time_budget: 10.0, node_budget: 1_000_000 },
             objective: vec![Objective::Turnovers, Objective::Fallbacks, Objective::Cost, Objective::Travel],
             relax_steps: false,
-            motion: MotionSettings { range: None, resolution: None, timeout: 1.0, seed: 0, total: DEFAULT_TOTAL },
+            motion: MotionSettings {
+                range: None,
+                resolution: None,
+                iterations: DEFAULT_ITERATIONS,
+                timeout: DEFAULT_TIMEOUT,
+                seed: 0,
+                total: DEFAULT_TOTAL,
+            },
         }
     }
 }

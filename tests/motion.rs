@@ -340,18 +340,33 @@ fn the_motion_verifier_rejects_damaged_trajectories() {
     assert!(asmc::verify::motion::collision(&arm, &tasks[1], &motions.actions[1], step).is_none());
 }
 
-/// A query with no solution ends in its diagnostic at the time limit, not in a hang: the
-/// UI test `motion_no_path` walls the feeder off from the assembly, with a 0.3 s limit.
+/// A query with no solution ends in its diagnostic once its iterations are spent: the UI
+/// test `motion_no_path` walls the feeder off from the assembly, with 2,000 iterations.
+/// Where the clock runs out first (a timeout far shorter than the iterations take), the
+/// diagnostic names the timeout instead, and the compile still ends at it.
 #[test]
-fn an_impossible_query_ends_at_its_time_limit() {
+fn an_impossible_query_ends_at_its_iterations_or_its_timeout() {
     let path = Path::new("tests/ui/motion_no_path.asm");
     let text = std::fs::read_to_string(path).expect("the UI input");
+    let messages = |checked: &Checked| -> Vec<String> {
+        checked.diagnostics.iter().filter(|d| d.code.as_str() == "E0804").map(|d| d.message.clone()).collect()
+    };
+    let (checked, motions) = compile_with_motion(path, text.clone());
+    assert!(motions.is_none());
+    let by_iterations = messages(&checked);
+    assert_eq!(by_iterations.len(), 2, "{:?}", checked.diagnostics);
+    assert!(by_iterations.iter().all(|m| m.ends_with("within 2,000 iterations")), "{by_iterations:?}");
+
+    let clocked = text.replace("rrt_connect(iterations: 2000)", "rrt_connect(iterations: 100000000, timeout: 0.2 s)");
+    assert_ne!(clocked, text, "the UI input sets its iterations");
     let started = std::time::Instant::now();
-    let (checked, motions) = compile_with_motion(path, text);
+    let (checked, motions) = compile_with_motion(path, clocked);
     let elapsed = started.elapsed().as_secs_f64();
     assert!(motions.is_none());
-    assert!(checked.diagnostics.iter().any(|d| d.code.as_str() == "E0804"), "{:?}", checked.diagnostics);
-    // Both actions' queries run in parallel, each until its 0.3 s deadline.
+    let by_clock = messages(&checked);
+    assert_eq!(by_clock.len(), 2, "{:?}", checked.diagnostics);
+    assert!(by_clock.iter().all(|m| m.ends_with("within 0.2 s")), "{by_clock:?}");
+    // Both actions' queries run in parallel, each until its 0.2 s deadline.
     assert!(elapsed < 5.0, "took {elapsed:.1} s");
 }
 
@@ -942,4 +957,16 @@ fn a_finger_the_sequencer_lets_lie_flush_against_a_placed_part_is_no_collision_f
     let Some((tasks, motions, _)) = with_motion("omr_40193_ferrari_512_s.mpd") else { return };
     assert_eq!(tasks.len(), motions.actions.len());
     assert!(tasks.iter().any(|t| t.name == "ldraw_54200_2"), "the slope is placed");
+}
+
+#[test]
+fn a_move_that_needs_thousands_of_iterations_is_found_on_any_machine() {
+    // The small shuttle's hardest move, `ldraw_3048b_1` carried from the feeder to above its
+    // place, takes RRT-Connect about 5,000 iterations: more than the one second it was
+    // allowed on this project's machines, so it failed with E0804 (a faster machine would
+    // have found it). Bounded by its iterations, it is found on any machine, the same way.
+    let Some((tasks, motions, _)) = with_motion("moc_horvath_small_shuttle_new.mpd") else { return };
+    assert_eq!(tasks.len(), motions.actions.len());
+    let hardest = motions.actions.iter().map(|a| a.iterations).max().unwrap_or(0);
+    assert!(hardest > 2_000, "the hardest move took {hardest} iterations");
 }

@@ -297,9 +297,11 @@ impl Checker<'_> {
             return Some(value);
         }
         let (bound, side) = if value < min { (min, "at least") } else { (max, "at most") };
+        // A count has no unit.
+        let with_unit = |v: f64| if unit.is_empty() { shown(v) } else { format!("{} {unit}", shown(v)) };
         self.report(
-            Diagnostic::new(Code::OutOfRange, span, format!("{what} must be {side} {} {unit}", shown(bound / scale)))
-                .label(format!("this is {} {unit}", shown(value / scale)))
+            Diagnostic::new(Code::OutOfRange, span, format!("{what} must be {side} {}", with_unit(bound / scale)))
+                .label(format!("this is {}", with_unit(value / scale)))
                 .help(help.to_string()),
         );
         None

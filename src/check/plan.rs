@@ -73,6 +73,20 @@ impl Checker<'_> {
         ok.then_some(settings)
     }
 
+    /// A whole number ≥ 0 (E0405 otherwise); `example` shows one in the help.
+    fn whole(&mut self, env: Env, e: &ast::Expr, what: &str, example: &str) -> Option<u64> {
+        let v = self.non_negative(env, e, Dim::COUNT, what)?;
+        if v.fract() == 0.0 && v < u64::MAX as f64 {
+            return Some(v as u64);
+        }
+        self.report(
+            Diagnostic::new(Code::OutOfRange, e.span, format!("{what} must be a whole number"))
+                .label("not whole")
+                .help(format!("e.g. `{example}`")),
+        );
+        None
+    }
+
     fn sequencer(&mut self, env: Env, expr: &ast::Expr) -> Option<Sequencer> {
         let (name, call) = match &expr.kind {
             ExprKind::Path(p) => (p.to_text(), None),
@@ -146,7 +160,7 @@ impl Checker<'_> {
         let ExprKind::Call(call) = &expr.kind else {
             return self.type_error(
                 expr,
-                "`rrt_connect(range: ..., resolution: ..., timeout: ..., seed: ...)`",
+                "`rrt_connect(range: ..., resolution: ..., iterations: ..., timeout: ..., seed: ...)`",
                 describe(expr),
             );
         };
@@ -162,7 +176,7 @@ impl Checker<'_> {
             );
             return None;
         }
-        let slots = self.bind_args(call, &["range", "resolution", "timeout", "seed", "total"], &[])?;
+        let slots = self.bind_args(call, &["range", "resolution", "timeout", "seed", "total", "iterations"], &[])?;
         let mut settings = PlanSettings::default().motion;
         let mut ok = true;
         if let Some(e) = slots[0] {
@@ -191,16 +205,8 @@ impl Checker<'_> {
             });
         }
         if let Some(e) = slots[3] {
-            match self.non_negative(env, e, Dim::COUNT, "the seed") {
-                Some(v) if v.fract() == 0.0 && v < u64::MAX as f64 => settings.seed = v as u64,
-                Some(_) => {
-                    self.report(
-                        Diagnostic::new(Code::OutOfRange, e.span, "the seed must be a whole number")
-                            .label("not whole")
-                            .help("e.g. `seed: 7`"),
-                    );
-                    ok = false;
-                }
+            match self.whole(env, e, "the seed", "seed: 7") {
+                Some(v) => settings.seed = v,
                 None => ok = false,
             }
         }
@@ -210,6 +216,16 @@ impl Checker<'_> {
                 ok = false;
                 0.0
             });
+        }
+        if let Some(e) = slots[5] {
+            let help = "the iterations are for each free-space move, from 1 to 100,000,000";
+            let bounds = (1.0, MAX_ITERATIONS as f64);
+            match self.whole(env, e, "the iterations", "iterations: 20000") {
+                Some(v) if self.within(v as f64, e.span, bounds, ("", 1.0), "the iterations", help).is_some() => {
+                    settings.iterations = v
+                }
+                _ => ok = false,
+            }
         }
         ok.then_some(settings)
     }

@@ -300,7 +300,8 @@ codes! {
          at the part it stopped before. No plan is written. Raise `total`, or build fewer parts.";
     NoMotion = "E0804", Error, "no motion found",
         "RRT-Connect found no collision-free motion for an action within the plan's motion \
-         `timeout`. The arm may be boxed in by placed parts or fixtures, or the timeout too short.";
+         `iterations` (per free-space move) or `timeout` (per action, on the clock); the message \
+         says which. The arm may be boxed in by placed parts or fixtures, or the bound too low.";
 
     Io = "E0601", Error, "cannot read input",
         "An input file given on the command line cannot be read.";

@@ -210,6 +210,8 @@ pub struct MotionDoc {
     pub range: Option<f64>,
     /// `null`: chosen from the robot's joint ranges.
     pub resolution: Option<f64>,
+    /// RRT-Connect iterations per free-space move.
+    pub iterations: u64,
     pub timeout: f64,
     pub seed: u64,
     /// Seconds the whole motion stage may take.
@@ -408,6 +410,7 @@ pub fn model_doc(model: &Model, sources: &SourceMap, source: &str) -> Option<Mod
                 planner: "rrt_connect",
                 range: model.plan.motion.range,
                 resolution: model.plan.motion.resolution,
+                iterations: model.plan.motion.iterations,
                 timeout: model.plan.motion.timeout,
                 seed: model.plan.motion.seed,
                 total: model.plan.motion.total,

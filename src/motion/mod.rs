@@ -630,6 +630,7 @@ pub fn plan(
         acceleration: &acceleration,
         range,
         verification_step: step,
+        iterations: settings.iterations.max(1),
         timeout,
         seed: settings.seed,
         cancel,
@@ -1006,7 +1007,9 @@ struct ActionPlanner<'a> {
     range: f64,
     /// The verifier checks every `verification_step` ([`verification_step`]).
     verification_step: f64,
-    /// Per query.
+    /// Per free-space move: the bound that decides what is found.
+    iterations: u64,
+    /// Per action, on the clock: only a guard.
     timeout: Duration,
     seed: u64,
     cancel: &'a Cancel,
@@ -1024,8 +1027,18 @@ impl ActionPlanner<'_> {
         resolution: f64,
         key_checks: u64,
     ) -> Result<ActionMotion, Diagnostic> {
-        let ActionPlanner { arm, bounds, velocity, acceleration, range, verification_step, timeout, seed, cancel } =
-            *self;
+        let ActionPlanner {
+            arm,
+            bounds,
+            velocity,
+            acceleration,
+            range,
+            verification_step,
+            iterations,
+            timeout,
+            seed,
+            cancel,
+        } = *self;
         // The timing's corners may leave the path by this much, which is also how far the
         // velocities may drift from one point to the next: the verifier allows one of its
         // steps, and the timing keeps within half of one even at a coarse planning resolution.
@@ -1033,18 +1046,19 @@ impl ActionPlanner<'_> {
         let mut rng = Rng::new(seed.wrapping_mul(0x100_0000_01b3).wrapping_add(k as u64));
         let scene = task.scene(arm, false);
         let scene_after = task.scene(arm, true);
-        let rrt_settings = rrt::Settings {
-            range,
-            resolution,
-            deadline: Instant::now() + timeout,
-            max_iterations: 200_000,
-            cancel: cancel.clone(),
-        };
+        let deadline = Instant::now() + timeout;
         let mut counts = rrt::Counts::default();
+        // Whether a move that found nothing ran out of its iterations (else of time).
+        let out_of_iterations = std::cell::Cell::new(false);
         let free_in =
             |scene: &Scene, from: &[f64], to: &[f64], held: &Attached, rng: &mut Rng, counts: &mut rrt::Counts| {
                 let mut valid = |q: &[f64]| scene.valid(q, &task.tool, held);
-                let mut path = rrt::plan(from, to, bounds, &rrt_settings, rng, &mut valid, counts)?;
+                let max_iterations = counts.iterations.saturating_add(iterations);
+                let settings = rrt::Settings { range, resolution, deadline, max_iterations, cancel: cancel.clone() };
+                let Some(mut path) = rrt::plan(from, to, bounds, &settings, rng, &mut valid, counts) else {
+                    out_of_iterations.set(counts.iterations >= max_iterations);
+                    return None;
+                };
                 trajectory::shortcut(&mut path, 60, resolution, rng, &mut valid);
                 trajectory::smooth(&mut path, SMOOTHING_PASSES, resolution * DEVIATION, resolution, &mut valid);
                 Some(path)
@@ -1052,19 +1066,18 @@ impl ActionPlanner<'_> {
         let free = |from: &[f64], to: &[f64], held: &Attached, rng: &mut Rng, counts: &mut rrt::Counts| {
             free_in(&scene, from, to, held, rng, counts)
         };
+        // Each leg only once the one before was found: the action fails at the first that
+        // is not.
         let to_pick = free(&key.start, &key.pick_above, &Vec::new(), &mut rng, &mut counts);
-        let transfer = free(
-            key.descend_pick.first().unwrap_or(&key.pick_above),
-            &key.place_above,
-            &task.held,
-            &mut rng,
-            &mut counts,
-        );
+        let transfer = to_pick.as_ref().and_then(|_| {
+            let from = key.descend_pick.first().unwrap_or(&key.pick_above);
+            free(from, &key.place_above, &task.held, &mut rng, &mut counts)
+        });
         // Home, empty, with the part in its place: the station turns what was built next.
-        let retreat = match &key.home {
+        let retreat = transfer.as_ref().and_then(|_| match &key.home {
             Some(home) => free_in(&scene_after, &key.place_above, home, &Vec::new(), &mut rng, &mut counts),
             None => Some(Vec::new()),
-        };
+        });
         let (Some(to_pick), Some(transfer), Some(retreat)) = (&to_pick, &transfer, &retreat) else {
             let leg = if to_pick.is_none() {
                 "from where the arm was to above the part"
@@ -1073,15 +1086,21 @@ impl ActionPlanner<'_> {
             } else {
                 "back home from above its place, to make room for the next action"
             };
+            let (within, raise) = if out_of_iterations.get() {
+                (format!("{} iterations", crate::diag::thousands(iterations)), "iterations")
+            } else {
+                (format!("{:.1} s", timeout.as_secs_f64()), "timeout")
+            };
             return Err(Diagnostic::new(
-            Code::NoMotion,
-            task.span,
-            format!("no collision-free motion found for `{}` {leg} within {:.1} s", task.name, timeout.as_secs_f64()),
-        )
-        .label("while planning this part's action")
-        .help(
-            "raise the `timeout` of `motion rrt_connect(...)` in the plan, or give the arm more room around this part",
-        ));
+                Code::NoMotion,
+                task.span,
+                format!("no collision-free motion found for `{}` {leg} within {within}", task.name),
+            )
+            .label("while planning this part's action")
+            .help(format!(
+                "raise the `{raise}` of `motion rrt_connect(...)` in the plan, or give the arm more room around this \
+                 part"
+            )));
         };
         let (to_pick, transfer, retreat) = (to_pick.clone(), transfer.clone(), retreat.clone());
         let mut points = Vec::new();

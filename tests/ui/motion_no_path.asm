@@ -2,7 +2,7 @@
 // The feeder and the assembly are both behind the arm, 150° to either side of +x. The
 // short way between them, through 180°, is past the shoulder's ±170° limit, and the
 // long way, through 0°, is walled off: every pose is reachable but no motion leads from
-// the feeder to the assembly, so the planner gives up at its time limit.
+// the feeder to the assembly, so the planner gives up after its iterations.
 use std::lego::{plate_4x4, brick_2x2}
 use std::robots::kr5_sixx
 use std::grasps::{pinch_x, pinch_y, top}
@@ -27,5 +27,5 @@ assembly across in walled at (-364 mm, 210 mm, 0) {
 }
 
 plan {
-    motion rrt_connect(timeout: 0.3 s)
+    motion rrt_connect(iterations: 2000)
 }
