@@ -1139,10 +1139,35 @@ fn sweep_box(bounds: &Aabb, pose: &Pose, direction: &Vector3<f64>, distance: f64
         let box_pose = pose * Isometry3::translation(centre.x, centre.y, centre.z);
         return Volume::new(vec![Primitive { pose: box_pose, shape: SharedShape::cuboid(half.x, half.y, half.z) }]);
     }
-    let mut points: Vec<Point3<f64>> = corners(&shrunk).iter().map(|c| pose * c).collect();
-    points.extend(points.clone().into_iter().map(|p| p + back));
-    hull_volume(&points)
+    // Otherwise a hull, made in the box's own frame: there it depends only on the box and
+    // the sweep, which repeat from part to part (a model has many of one part, turned the
+    // same way), so each is made once.
+    let key = [shrunk.min, shrunk.max, local_back].map(|v| v.map(f64::to_bits));
+    let shape = SWEPT_HULLS.with_borrow_mut(|hulls| {
+        if hulls.len() >= MAX_SWEPT_HULLS {
+            hulls.clear();
+        }
+        hulls
+            .entry(key)
+            .or_insert_with(|| {
+                let mut points: Vec<Point3<f64>> = corners(&shrunk).to_vec();
+                points.extend(corners(&shrunk).map(|c| c + local_back));
+                SharedShape::convex_hull(&points)
+            })
+            .clone()
+    });
+    Volume::new(shape.map(|shape| Primitive { pose: *pose, shape }).into_iter().collect())
 }
+
+/// The hulls [`sweep_box`] made, by box and sweep in the box's frame (the bits of both).
+type SweptHulls = HashMap<[Vector3<u64>; 3], Option<SharedShape>>;
+
+thread_local! {
+    static SWEPT_HULLS: std::cell::RefCell<SweptHulls> = std::cell::RefCell::new(HashMap::new());
+}
+
+/// At most this many hulls are kept (a few hundred bytes each); then the store starts again.
+const MAX_SWEPT_HULLS: usize = 1 << 16;
 
 fn hull_volume(points: &[Point3<f64>]) -> Volume {
     match SharedShape::convex_hull(points) {
@@ -1283,6 +1308,28 @@ mod tests {
             pose: Isometry3::translation(centre[0], centre[1], centre[2]),
             shape: SharedShape::cuboid(half[0], half[1], half[2]),
         }])
+    }
+
+    #[test]
+    fn a_box_swept_at_a_slant_to_its_axes_is_its_hull_at_both_ends_made_once_per_orientation() {
+        // A 10 × 10 × 10 mm box turned 30° about x, swept 20 mm up (it is lowered along -z).
+        let turned = UnitQuaternion::from_euler_angles(30f64.to_radians(), 0.0, 0.0);
+        let bounds = Aabb { min: Vector3::repeat(-0.005), max: Vector3::repeat(0.005) };
+        let at = |x: f64| Isometry3::from_parts(Translation3::new(x, 0.0, 0.0), turned);
+        let down = Vector3::new(0.0, 0.0, -1.0);
+        let swept = sweep_box(&bounds, &at(0.0), &down, 0.02);
+        let probe = |z: f64| block([0.0, 0.0, z], [0.0005; 3]);
+        assert!(swept.intersects(&probe(0.0)), "the box where it is placed");
+        assert!(swept.intersects(&probe(0.012)), "halfway up the sweep");
+        assert!(swept.intersects(&probe(0.02)), "where the sweep starts");
+        assert!(!swept.intersects(&probe(0.03)), "above the sweep");
+        assert!(!swept.intersects(&probe(-0.009)), "below the box");
+        // Another of the same box, turned the same way elsewhere: the same hull, moved.
+        let other = sweep_box(&bounds, &at(0.1), &down, 0.02);
+        let (a, b) = (&swept.primitives[0].shape, &other.primitives[0].shape);
+        assert!(std::sync::Arc::ptr_eq(&a.0, &b.0), "one hull for both");
+        assert!(other.intersects(&block([0.1, 0.0, 0.012], [0.0005; 3])));
+        assert!(!other.intersects(&probe(0.012)));
     }
 
     #[test]
