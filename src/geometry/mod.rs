@@ -1118,10 +1118,18 @@ fn transformed_bounds(bounds: &Aabb, pose: &Pose) -> Aabb {
     out
 }
 
+/// A box's half extents [`TOLERANCE`] in from each face, at least `TOLERANCE / 4`: the box a
+/// tool's solid is checked as, by the sequencer (its grasp volumes, swept) and by the
+/// motion stage alike, so that a finger flush against a placed part is free in both.
+pub fn inset(half: Vector3<f64>) -> Vector3<f64> {
+    half.map(|h| (h - TOLERANCE).max(TOLERANCE / 4.0))
+}
+
 /// The convex hull of a box (in `pose`'s frame) at its place and `distance` back along
 /// `direction` (the direction it moves while placed, in the assembly frame).
 fn sweep_box(bounds: &Aabb, pose: &Pose, direction: &Vector3<f64>, distance: f64) -> Volume {
-    let shrunk = Aabb { min: bounds.min.add_scalar(TOLERANCE), max: bounds.max.add_scalar(-TOLERANCE) };
+    let (centre, half) = ((bounds.min + bounds.max) / 2.0, inset((bounds.max - bounds.min) / 2.0));
+    let shrunk = Aabb { min: centre - half, max: centre + half };
     let back = -direction * distance;
     // Swept along one of its own axes, a box stays a box: cheaper to build and to test
     // than a hull, and the usual case (straight down along the tool axis).

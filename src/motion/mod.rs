@@ -319,10 +319,9 @@ fn attached_tool(tool: &crate::model::Tool, opening: f64) -> Attached {
 /// face (meshes are kept as they are there too): a finger flush against the next part,
 /// which the sequencer allows, is not a collision here either.
 fn as_sequenced(shape: SharedShape) -> SharedShape {
-    use crate::geometry::TOLERANCE;
     match shape.as_cuboid() {
         Some(c) => {
-            let half = c.half_extents.map(|h| (h - TOLERANCE).max(TOLERANCE / 4.0));
+            let half = crate::geometry::inset(c.half_extents);
             SharedShape::cuboid(half.x, half.y, half.z)
         }
         None => shape,
