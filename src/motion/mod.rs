@@ -106,6 +106,9 @@ pub struct Task {
     pub goes_in_turned: Option<(Orientation, Orientation)>,
     /// A subassembly, picked up from its build fixture rather than the feeder.
     pub from_fixture: bool,
+    /// Where the part's assembly is a subassembly: its name, and where its build fixture
+    /// stands (x and y in the cell, metres).
+    pub built_on_fixture: Option<(String, [f64; 2])>,
     /// The station turns an assembly over right before this action (this one's, or the
     /// subassembly it places): what was built lies another way now, perhaps where the arm
     /// last was, so the action before ends back at the arm's home.
@@ -470,6 +473,10 @@ fn collect(context: &Context, depth: usize, id: AssemblyId, cell_t_assembly: Pos
             part_names: part_names.clone(),
             goes_in_turned,
             from_fixture: matches!(instance.kind, InstanceKind::Subassembly(_)),
+            built_on_fixture: (depth > 0).then(|| {
+                let at = cell_t_assembly.translation.vector;
+                (assembly.name.clone(), [at.x, at.y])
+            }),
             turned_first: turned_first || action.picked.is_some(),
         });
     }
@@ -776,7 +783,8 @@ fn unreachable(arm: &Arm, task: &Task, at: KeyPose, contact: Option<String>) -> 
         let approach = tcp.rotation * Vector3::z();
         approach.dot(&-Vector3::z()).clamp(-1.0, 1.0).acos().to_degrees()
     });
-    unreachable_diagnostic(&task.name, task.span, at, stretch, contact, fixture)
+    let on_fixture = task.built_on_fixture.as_ref().filter(|_| !at.at_feeder());
+    unreachable_diagnostic(&task.name, task.span, at, stretch, contact, fixture, on_fixture)
 }
 
 /// Tilts of the tool on a fixture below this many degrees are not worth a word.
@@ -809,13 +817,20 @@ fn unreachable_diagnostic(
     stretch: crate::geometry::Stretch,
     contact: Option<String>,
     fixture: Option<f64>,
+    on_fixture: Option<&(String, [f64; 2])>,
 ) -> Diagnostic {
     let at_feeder = at.at_feeder();
-    let where_ = match (fixture, at) {
+    let mut where_ = match (fixture, at) {
         (Some(_), KeyPose::AboveFeeder) => "above its build fixture",
         (Some(_), KeyPose::DownToFeeder) => "down to it on its build fixture",
         _ => at.phrase(),
-    };
+    }
+    .to_string();
+    if let Some((assembly, [x, y])) = on_fixture {
+        let mm = |v: f64| format!("{:.0} mm", v * 1000.0);
+        where_ =
+            format!("{where_} in `{assembly}`, which is built on a fixture at ({}, {}) in the cell", mm(*x), mm(*y));
+    }
     let tilt = fixture.filter(|t| *t >= SLANT_WORTH_SAYING);
     let reason = crate::geometry::Dropped::Unreachable { stretch, hit: contact };
     let how = if reason.beyond_reach() { format!("it {}", reason.describe()) } else { reason.describe() };
@@ -841,6 +856,16 @@ fn unreachable_diagnostic(
             "build this submodel turned the way it goes into its parent, so that it is held straight from above, or compile with `--no-motion`",
         ),
         None => (how, help),
+    };
+    let help = match on_fixture {
+        // The fixture is laid out for room, within reach of its centre: a subassembly too
+        // big for the arm's reach around it has parts the arm cannot get to there.
+        Some((assembly, _)) => format!(
+            "the arm cannot get to this part of `{assembly}` on its build fixture: build the subassembly's parts in the \
+             assembly that places it (in LDraw, the submodel's lines in the model that uses it), or use a cell whose arm \
+             reaches farther"
+        ),
+        None => help.to_string(),
     };
     let label = if fixture.is_some() { "this subassembly" } else { "this part" };
     Diagnostic::new(Code::Unreachable, span, format!("the arm cannot reach `{part}` {where_}: {how}"))
@@ -1249,7 +1274,7 @@ mod tests {
     fn an_unreachable_key_pose_says_where_how_far_and_what_to_move() {
         let span = crate::source::Span { file: crate::source::FileId(0), start: 0, end: 2 };
         let stretch = |needed| crate::geometry::Stretch { shoulder: "shoulder_pitch".into(), needed, reach: 0.7 };
-        let far = unreachable_diagnostic("b1", span, KeyPose::AbovePlace, stretch(0.8204), None, None);
+        let far = unreachable_diagnostic("b1", span, KeyPose::AbovePlace, stretch(0.8204), None, None, None);
         assert_eq!(far.code, Code::Unreachable);
         assert_eq!(
             far.message,
@@ -1263,26 +1288,46 @@ mod tests {
             stretch(0.5),
             Some("`link_4` hits `shelf`".into()),
             None,
+            None,
         );
         assert_eq!(
             feeder.message,
             "the arm cannot reach `b1` down to the part at the feeder: no collision-free arm pose reaches it (`link_4` hits `shelf`)"
         );
         assert!(feeder.help.as_deref().is_some_and(|h| h.starts_with("clear the space above the cell's `feeder`")));
-        let ik = unreachable_diagnostic("b1", span, KeyPose::BackUp, stretch(0.5), None, None);
+        let built = ("building".to_string(), [-0.145, -0.447]);
+        let on_fixture = unreachable_diagnostic(
+            "b1",
+            span,
+            KeyPose::AbovePlace,
+            stretch(0.5),
+            Some("link `link_1` hits link `link_3`".into()),
+            None,
+            Some(&built),
+        );
+        assert_eq!(
+            on_fixture.message,
+            "the arm cannot reach `b1` above its place in `building`, which is built on a fixture at (-145 mm, -447 mm) in the cell: no collision-free arm pose reaches it (link `link_1` hits link `link_3`)"
+        );
+        assert!(
+            on_fixture.help.as_deref().is_some_and(|h| h.starts_with("the arm cannot get to this part of `building`")),
+            "{:?}",
+            on_fixture.help
+        );
+        let ik = unreachable_diagnostic("b1", span, KeyPose::BackUp, stretch(0.5), None, None, None);
         assert!(
             ik.message.contains("back up from its place: inverse kinematics finds no arm pose that reaches it, though it is within reach: the flange would be 500 mm from"),
             "{}",
             ik.message
         );
         assert!(ik.help.as_deref().is_some_and(|h| h.contains("closer to the robot")));
-        let nan = unreachable_diagnostic("b1", span, KeyPose::AboveFeeder, stretch(f64::NAN), None, None);
+        let nan = unreachable_diagnostic("b1", span, KeyPose::AboveFeeder, stretch(f64::NAN), None, None, None);
         assert!(nan.message.contains("it is far beyond the arm's reach"), "{}", nan.message);
         assert!(nan.help.as_deref().is_some_and(|h| h.starts_with("move the cell's `feeder`")));
         // A subassembly is picked up from its fixture, not the feeder; one that goes in
         // turned (at a slant, say) would be held tilted there, and the help says how to
         // build it instead.
-        let slanted = unreachable_diagnostic("dish", span, KeyPose::AboveFeeder, stretch(0.5), None, Some(44.0));
+        let slanted = unreachable_diagnostic("dish", span, KeyPose::AboveFeeder, stretch(0.5), None, Some(44.0), None);
         assert!(
             slanted.message.starts_with("the arm cannot reach `dish` above its build fixture: "),
             "{}",
@@ -1290,7 +1335,7 @@ mod tests {
         );
         assert!(slanted.message.ends_with("the tool would hold it 44° from straight down"), "{}", slanted.message);
         assert!(slanted.help.as_deref().is_some_and(|h| h.starts_with("build this submodel turned")));
-        let straight = unreachable_diagnostic("dish", span, KeyPose::DownToFeeder, stretch(0.5), None, Some(0.0));
+        let straight = unreachable_diagnostic("dish", span, KeyPose::DownToFeeder, stretch(0.5), None, Some(0.0), None);
         assert!(straight.message.starts_with("the arm cannot reach `dish` down to it on its build fixture: "));
         assert!(!straight.message.contains("turned"), "{}", straight.message);
     }
