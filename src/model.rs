@@ -648,8 +648,13 @@ pub enum Objective {
     Travel,
 }
 
+/// Search nodes that stand for one second of a `budget: T` (about what one core of a
+/// 2020s machine expands): a time budget is counted in nodes, never read off a clock, so
+/// that the plan does not depend on the machine's speed or load.
+pub const NODES_PER_SECOND: f64 = 1_000_000.0;
+
 /// The longest `exact` time budget, 10⁶ s (about 11.6 days): it is counted in nodes
-/// (`sequence::search::NODES_PER_SECOND` per second), and more than that is surely a typo.
+/// ([`NODES_PER_SECOND`] per second), and more than that is surely a typo.
 pub const MAX_TIME_BUDGET: f64 = 1e6;
 /// The longest `timeout` of a motion planner, per action: one hour. `Duration` cannot
 /// hold every `f64`, and a longer wait for one action is surely a typo.

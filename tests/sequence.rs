@@ -882,3 +882,22 @@ fn a_search_out_of_budget_is_byte_identical_across_runs() {
     }
     assert!(json.contains("\"nodes\": 20001"), "the budget, counted exactly");
 }
+
+/// `budget: T` or `nodes: N` given alone bounds the search by itself: the other, left at
+/// its default, does not cut it short (`budget: 120 s` used to stop at the default
+/// million nodes, no longer than no budget at all). Given together, the smaller wins.
+#[test]
+fn a_search_budget_given_alone_is_the_whole_bound() {
+    let sequencer = |args: &str| {
+        let text = format!("plan {{\n    sequencer exact({args})\n}}\n");
+        let checked = driver::check_text(&FsWorld, Path::new("budget.asm"), text);
+        assert!(!checked.has_errors(), "{args}: {:?}", checked.diagnostics);
+        checked.model.plan.sequencer.clone()
+    };
+    assert_eq!(sequencer("budget: 120 s"), Sequencer::Exact { time_budget: 120.0, node_budget: 120_000_000 });
+    assert_eq!(sequencer("nodes: 50_000_000"), Sequencer::Exact { time_budget: 50.0, node_budget: 50_000_000 });
+    assert_eq!(
+        sequencer("budget: 2 s, nodes: 5_000_000"),
+        Sequencer::Exact { time_budget: 2.0, node_budget: 5_000_000 }
+    );
+}

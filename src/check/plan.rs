@@ -137,6 +137,14 @@ impl Checker<'_> {
                         }
                         node_budget = v as u64;
                     }
+                    // One bound given alone is the search's bound: the other, left at its
+                    // default, would cut it short (`budget: 120 s` stopped at the default
+                    // million nodes).
+                    match (slots[0].is_some(), slots[1].is_some()) {
+                        (true, false) => node_budget = (time_budget * NODES_PER_SECOND).min(u64::MAX as f64) as u64,
+                        (false, true) => time_budget = (node_budget as f64 / NODES_PER_SECOND).min(MAX_TIME_BUDGET),
+                        _ => {}
+                    }
                 }
                 Some(Sequencer::Exact { time_budget, node_budget })
             }

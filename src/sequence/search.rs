@@ -25,10 +25,7 @@ const EXACT_LIMIT: usize = 64;
 const TRAVEL_WINDOW: usize = 24;
 const TRAVEL_SWEEPS: usize = 8;
 
-/// Search nodes that stand for one second of a `budget: T` (about what one core of a
-/// 2020s machine expands): a time budget is counted in nodes, never read off a clock, so
-/// that the plan does not depend on the machine's speed or load.
-pub const NODES_PER_SECOND: f64 = 1_000_000.0;
+pub use crate::model::NODES_PER_SECOND;
 
 /// The search's allowance, in nodes; the same on every machine.
 pub struct Budget {
