@@ -664,8 +664,9 @@ pub const MAX_TIMEOUT: f64 = 3600.0;
 pub const DEFAULT_ITERATIONS: u64 = 50_000;
 /// The most `iterations` per move: beyond, a move would take hours.
 pub const MAX_ITERATIONS: u64 = 100_000_000;
-/// The default `timeout` per action: well past what the default `iterations` take on this
-/// project's CI machines (a few seconds), so that the iterations decide.
+/// The default `timeout` per action: well past what the default `iterations` take, so that
+/// the iterations decide (the lunar MPV's two moves that spend all of theirs took 15 s
+/// together in a release build here).
 pub const DEFAULT_TIMEOUT: f64 = 60.0;
 /// The default and the longest `total` time of the motion stage: ten minutes, and a day.
 pub const DEFAULT_TOTAL: f64 = 600.0;

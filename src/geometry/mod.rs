@@ -1142,7 +1142,8 @@ fn sweep_box(bounds: &Aabb, pose: &Pose, direction: &Vector3<f64>, distance: f64
         } else {
             extended.min[k] += local_back[k];
         }
-        let half = ((extended.max - extended.min) / 2.0).map(|v| v.max(TOLERANCE / 4.0));
+        // `shrunk` is already at least `TOLERANCE / 4` from its centre each way.
+        let half = (extended.max - extended.min) / 2.0;
         let centre = (extended.min + extended.max) / 2.0;
         let box_pose = pose * Isometry3::translation(centre.x, centre.y, centre.z);
         return Volume::new(vec![Primitive { pose: box_pose, shape: SharedShape::cuboid(half.x, half.y, half.z) }]);
