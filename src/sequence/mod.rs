@@ -152,6 +152,16 @@ const MAX_PHASES: usize = 12;
 /// orientations may expand for one step: 300,000 nodes by default.
 const TURNING_SHARE: u64 = 300;
 
+/// Why the search across orientations found no order for a step.
+enum TurningFailed {
+    /// No order exists, in any orientation, turning or not.
+    Proved,
+    /// It ran out of its share of the budget; the members its deepest attempt left.
+    OutOfBudget(Vec<usize>),
+    /// The orientation the assembly is in has no view set up (none to start from).
+    NotSetUp,
+}
+
 /// How many following steps an impossible step may be merged with under `relax_steps`.
 const MAX_MERGED_STEPS: usize = 3;
 
@@ -577,7 +587,14 @@ impl Views<'_> {
         }
         let (phases, gave_up) = match self.turning_over(current, orientations, members, placed, budget) {
             Ok(phases) => (Some(phases), None),
-            Err(gave_up) => (self.in_phases(current, orientations, members, placed, budget, tool_at), gave_up),
+            // Proved over every view: building in phases, view by view, cannot do better.
+            Err(TurningFailed::Proved) => (None, None),
+            Err(TurningFailed::OutOfBudget(left)) => {
+                (self.in_phases(current, orientations, members, placed, budget, tool_at), Some(left))
+            }
+            Err(TurningFailed::NotSetUp) => {
+                (self.in_phases(current, orientations, members, placed, budget, tool_at), None)
+            }
         };
         if let (None, Some(failed)) = (&phases, self.failed_turns)
             && !budget.cancelled()
@@ -644,8 +661,8 @@ impl Views<'_> {
 
     /// A step that no one orientation builds, as phases, from a search over the orders
     /// that turn the assembly between parts ([`search::turning`]). Where it finds none:
-    /// the members its deepest attempt left, if it ran out of its budget
-    /// ([`TURNING_SHARE`]).
+    /// whether that is proved, or the members its deepest attempt left when it ran out of
+    /// its budget ([`TURNING_SHARE`]).
     fn turning_over(
         &self,
         start: Orientation,
@@ -653,14 +670,14 @@ impl Views<'_> {
         members: &[usize],
         placed: &[bool],
         budget: &mut search::Budget,
-    ) -> Result<Vec<(Orientation, search::Solution)>, Option<Vec<usize>>> {
+    ) -> Result<Vec<(Orientation, search::Solution)>, TurningFailed> {
         let mut problems = Vec::new();
         for &o in orientations {
             if let Some(problem) = self.problem(o, members, placed, true) {
                 problems.push(search::ViewProblem { problem, orientation: o, opening: false });
             }
         }
-        let first = problems.iter().position(|p| p.orientation == start).ok_or(None)?;
+        let first = problems.iter().position(|p| p.orientation == start).ok_or(TurningFailed::NotSetUp)?;
         // An interlocking assembly not yet begun may also start on the fixture at another
         // level.
         for floor in self.floors(start, members, placed) {
@@ -675,8 +692,10 @@ impl Views<'_> {
             search::Turning::Found(phases) => {
                 Ok(phases.into_iter().map(|phase| (problems[phase.view].orientation, phase.solution)).collect())
             }
-            search::Turning::Infeasible => Err(None),
-            search::Turning::OutOfBudget { left } => Err(Some(left.into_iter().map(|l| members[l]).collect())),
+            search::Turning::Infeasible => Err(TurningFailed::Proved),
+            search::Turning::OutOfBudget { left } => {
+                Err(TurningFailed::OutOfBudget(left.into_iter().map(|l| members[l]).collect()))
+            }
         }
     }
 

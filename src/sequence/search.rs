@@ -6,6 +6,7 @@ use std::collections::HashMap;
 use nalgebra::Vector3;
 
 mod complete;
+mod forced;
 mod turning;
 
 pub use turning::{Turning, ViewProblem, turning};

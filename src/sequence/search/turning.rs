@@ -15,6 +15,10 @@
 //!   row);
 //! - every state proved dead is remembered, up to a memory bound.
 //!
+//! Before it searches, the precedences every order must obey are propagated
+//! ([`forced_precedences`]): they often prove at once that there is no order, and
+//! otherwise join the file's as bounds on each part.
+//!
 //! An assembly of which nothing is built yet may also start on the fixture at another
 //! level (a chassis whose wheels hang below it): such an *opening* view is the start
 //! orientation with the fixture elsewhere, entered only before the first part and closed
@@ -23,6 +27,7 @@
 use std::collections::{BTreeSet, HashSet};
 use std::ops::Bound;
 
+use super::forced::forced_precedences;
 use super::{Budget, Solution, StepProblem};
 use crate::geometry::Orientation;
 
@@ -69,13 +74,13 @@ const HARMLESS_LOOKS: usize = 16;
 const LATER: u8 = 2;
 
 /// One view of the step, in the parts' local indices.
-struct View {
+pub(super) struct View {
     /// Parts this one holds up in this view.
     held_up: Vec<Vec<u32>>,
     /// Parts whose sweep in this view hits this one.
     hit_by: Vec<Vec<u32>>,
     /// Per option, the parts that make it collide.
-    options: Vec<Vec<Vec<u32>>>,
+    pub(super) options: Vec<Vec<Vec<u32>>>,
     /// `(u, o)`: option `o` of part `u` collides once this part is placed.
     victims: Vec<Vec<(u32, u32)>>,
     fallback: Vec<Vec<bool>>,
@@ -83,9 +88,9 @@ struct View {
     height: Vec<u32>,
     /// Neither held by joints the tool cannot make this way, nor stopped by what is
     /// already built.
-    usable: Vec<bool>,
+    pub(super) usable: Vec<bool>,
     /// On the fixture, or on a part placed before the step.
-    supported: Vec<bool>,
+    pub(super) supported: Vec<bool>,
     /// Per part, the supporters that can hold it in this view without stopping it: each
     /// with the options (a bit each) it leaves free. A supporter its sweep hits, or that
     /// collides with every grasp, is left out: it can never be the one that holds it.
@@ -157,12 +162,22 @@ fn splitmix(state: &mut u64) -> u64 {
 /// allowance nor memory proves there is no order.
 pub fn turning(problems: &[ViewProblem], start: usize, budget: &mut Budget) -> Turning {
     let views: Vec<View> = problems.iter().map(View::new).collect();
-    let after = told_after(&problems[start].problem);
+    let mut after = told_after(&problems[start].problem);
+    match forced_precedences(problems, &views, &after) {
+        Ok(forced) => {
+            for (then, firsts) in forced.into_iter().enumerate() {
+                for first in firsts {
+                    after[first as usize].push(then as u32);
+                }
+            }
+        }
+        Err(_) => return Turning::Infeasible,
+    }
     let mut dead_states: HashSet<Box<[u64]>> = HashSet::new();
     let mut deepest = Deepest { count: 0, placed: vec![false; problems[start].problem.parts.len()] };
     for restart in 0u64.. {
         let allowance = RESTART_NODES * luby(restart + 1);
-        let mut state = State::new(&views, &problems[start].problem, start, restart);
+        let mut state = State::new(&views, &after, start, restart);
         match search(&views, &after, &mut state, &mut dead_states, budget, allowance, &mut deepest) {
             Attempt::Found(path) => return Turning::Found(phases(problems, start, &path)),
             Attempt::Infeasible { complete: true } => return Turning::Infeasible,
@@ -373,13 +388,16 @@ impl View {
 impl State {
     /// The state before the step's first part; on restart `restart` (from 0), the parts
     /// of about one height in another order.
-    fn new(views: &[View], problem: &StepProblem, start: usize, restart: u64) -> State {
-        let m = problem.parts.len();
+    fn new(views: &[View], after: &[Vec<u32>], start: usize, restart: u64) -> State {
+        let m = after.len();
         let spread = (m as u64 / 8).max(4);
         let mut seed = restart;
         let jitter =
             (0..m).map(|_| if restart == 0 { 0 } else { (splitmix(&mut seed) % (spread + 1)) as u32 }).collect();
-        let unmet = problem.parts.iter().map(|p| p.told_after.len() as u32).collect();
+        let mut unmet = vec![0; m];
+        for &then in after.iter().flatten() {
+            unmet[then as usize] += 1;
+        }
         let support = views.iter().map(|v| v.supported.iter().map(|&s| s as u32).collect()).collect();
         let mut state = State {
             placed: vec![false; m],
@@ -966,7 +984,25 @@ mod tests {
         let mut budget = budget();
         let outcome = turning(&problems(&[views], &told), 0, &mut budget);
         assert!(matches!(outcome, Turning::Infeasible), "not proved impossible");
-        assert_eq!(budget.nodes, 1, "searched before seeing it");
+        assert_eq!(budget.nodes, 0, "searched before seeing it");
+    }
+
+    #[test]
+    fn two_parts_each_in_the_way_of_the_others_grasps_are_proved_impossible_before_any_search() {
+        // In every view, 0's only grasp hits 1 and 1's hits 0: whichever goes in first
+        // blocks the other. The forced precedences (0 before 1, 1 before 0) say so at once.
+        let mut first = spec(true, &[], true);
+        first.options = vec![(false, vec![1])];
+        let mut second = spec(true, &[], true);
+        second.options = vec![(false, vec![0])];
+        let mut view = vec![first, second];
+        view.extend((0..30).map(|_| spec(true, &[], true)));
+        let told = vec![Vec::new(); view.len()];
+        let views = vec![view.clone(), view];
+        let mut budget = budget();
+        let outcome = turning(&problems(&views, &told), 0, &mut budget);
+        assert!(matches!(outcome, Turning::Infeasible), "not proved impossible");
+        assert_eq!(budget.nodes, 0, "searched before seeing it");
     }
 
     #[test]
