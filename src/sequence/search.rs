@@ -540,22 +540,32 @@ impl StepProblem {
             }
             _ if !budget.explain => (component.to_vec(), component.to_vec(), Unbuildable::Proved { minimal: false }),
             _ => {
-                // Proved: shrink the set while the budget lasts.
+                // Proved: shrink the set while the budget lasts. A large one loses runs of
+                // parts at a time first, halving the run, so that a small conflict among
+                // many parts costs a few searches, not one per part; the last round takes
+                // out one part at a time.
                 let mut own = budget.fresh();
                 let mut set: Vec<usize> = component.to_vec();
                 let mut minimal = true;
-                let mut i = 0;
-                while i < set.len() {
-                    let mut without = set.clone();
-                    without.remove(i);
-                    match self.complete(&without, &mut own) {
-                        complete::Outcome::Infeasible if !without.is_empty() => set = without,
-                        complete::Outcome::OutOfBudget { .. } => {
-                            minimal = false;
-                            break;
+                let mut run = if set.len() > EXACT_LIMIT { set.len() / 2 } else { 1 };
+                'shrink: loop {
+                    let mut i = 0;
+                    while i < set.len() {
+                        let end = (i + run).min(set.len());
+                        let without: Vec<usize> = set[..i].iter().chain(&set[end..]).copied().collect();
+                        match self.complete(&without, &mut own) {
+                            complete::Outcome::Infeasible if !without.is_empty() => set = without,
+                            complete::Outcome::OutOfBudget { .. } => {
+                                minimal = false;
+                                break 'shrink;
+                            }
+                            _ => i = end,
                         }
-                        _ => i += 1,
                     }
+                    if run == 1 {
+                        break;
+                    }
+                    run /= 2;
                 }
                 budget.nodes += own.nodes;
                 (set.clone(), set, Unbuildable::Proved { minimal })
@@ -1268,6 +1278,30 @@ mod tests {
                 Err((_, _, Unbuildable::GreedyStuck)) => prop_assert!(false, "the exact sequencer reported greedy's failure"),
             }
         }
+    }
+
+    /// A conflict between two parts of a long chain (each part held by the one before):
+    /// 51 rests on 50, whose grasp 51 blocks, and 50's on 51... only those two are named,
+    /// and the set is shrunk by runs, not one search per part.
+    #[test]
+    fn a_conflict_of_two_parts_in_a_large_component_is_named_alone() {
+        let n = 200;
+        let mut specs: Vec<Spec> = (0..n)
+            .map(|i| Spec {
+                options: vec![(false, vec![])],
+                preds: vec![],
+                supporters: if i == 0 { vec![] } else { vec![i - 1] },
+            })
+            .collect();
+        specs[51].options = vec![(false, vec![50])];
+        let problem = problem(&specs);
+        let mut budget = Budget::new(&exact(10_000_000), &Cancel::new());
+        let Err((named, _, why)) = problem.order(&exact(10_000_000), &mut budget, None) else {
+            panic!("51 can go in neither before 50 (nothing holds it) nor after (its grasp is blocked)");
+        };
+        assert_eq!(why, Unbuildable::Proved { minimal: true });
+        assert_eq!(named, vec![50, 51]);
+        assert!(budget.nodes < 20 * n as u64, "{} nodes: a search per part", budget.nodes);
     }
 
     /// The trap the heuristic and greedy both fall into: `a` looks harmless to place first
