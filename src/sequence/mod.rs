@@ -587,8 +587,13 @@ impl Views<'_> {
         }
         let (phases, gave_up) = match self.turning_over(current, orientations, members, placed, budget) {
             Ok(phases) => (Some(phases), None),
-            // Proved over every view: building in phases, view by view, cannot do better.
-            Err(TurningFailed::Proved) => (None, None),
+            // Proved over every view: building in phases, view by view, cannot do better,
+            // unless its first phase may stand on the fixture at another level in another
+            // view, which the search across views only tries in the view it starts in.
+            Err(TurningFailed::Proved) if !self.may_start_on_a_floor(placed) => (None, None),
+            Err(TurningFailed::Proved) => {
+                (self.in_phases(current, orientations, members, placed, budget, tool_at), None)
+            }
             Err(TurningFailed::OutOfBudget(left)) => {
                 (self.in_phases(current, orientations, members, placed, budget, tool_at), Some(left))
             }
@@ -834,14 +839,19 @@ impl Views<'_> {
         (solution.actions.len() - loose, solution.actions.len())
     }
 
+    /// Whether the assembly may still stand on the fixture at a level other than its
+    /// lowest ([`Views::floors`]): an interlocking one of which nothing is built yet.
+    fn may_start_on_a_floor(&self, placed: &[bool]) -> bool {
+        self.model.assembly(self.assembly).interlocking && !placed.iter().any(|&p| p)
+    }
+
     /// Where else the fixture may hold an interlocking assembly of which nothing is placed
     /// yet: at the undersides of `members` above the lowest, those of the most parts first
     /// (at most [`MAX_FLOORS`]). A chassis goes on the fixture first, and the wheels that hang
     /// below it go on once it is turned over.
     fn floors(&self, orientation: Orientation, members: &[usize], placed: &[bool]) -> Vec<f64> {
-        let assembly = self.model.assembly(self.assembly);
         let Some(geo) = self.geometry.view(self.assembly, orientation) else { return Vec::new() };
-        if !assembly.interlocking || placed.iter().any(|&p| p) {
+        if !self.may_start_on_a_floor(placed) {
             return Vec::new();
         }
         let mut bottoms: Vec<f64> = members.iter().map(|&m| geo.parts[m].bounds.min.z).collect();
