@@ -587,18 +587,13 @@ impl Views<'_> {
         }
         let (phases, gave_up) = match self.turning_over(current, orientations, members, placed, budget) {
             Ok(phases) => (Some(phases), None),
-            // Proved over every view: building in phases, view by view, cannot do better,
+            // Proved over every view, building in phases, view by view, cannot do better,
             // unless its first phase may stand on the fixture at another level in another
             // view, which the search across views only tries in the view it starts in.
             Err(TurningFailed::Proved) if !self.may_start_on_a_floor(placed) => (None, None),
-            Err(TurningFailed::Proved) => {
-                (self.in_phases(current, orientations, members, placed, budget, tool_at), None)
-            }
-            Err(TurningFailed::OutOfBudget(left)) => {
-                (self.in_phases(current, orientations, members, placed, budget, tool_at), Some(left))
-            }
-            Err(TurningFailed::NotSetUp) => {
-                (self.in_phases(current, orientations, members, placed, budget, tool_at), None)
+            Err(failed) => {
+                let phases = self.in_phases(current, orientations, members, placed, budget, tool_at);
+                (phases, if let TurningFailed::OutOfBudget(left) = failed { Some(left) } else { None })
             }
         };
         if let (None, Some(failed)) = (&phases, self.failed_turns)

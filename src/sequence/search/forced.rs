@@ -23,8 +23,8 @@ struct Way {
     holders: Option<Vec<u32>>,
 }
 
-/// Per part, the parts it must come after (beyond those the file puts first); `Err(part)`:
-/// no order exists, and `part` is where the propagation found it.
+/// Per part, every part it must come after (those the file puts first among them), or
+/// `None`: no order exists.
 ///
 /// Every view counts as open for good, opening views included: a relaxation, so what
 /// it proves of the relaxed step holds of the step.
@@ -32,13 +32,13 @@ pub(super) fn forced_precedences(
     problems: &[ViewProblem],
     views: &[View],
     after: &[Vec<u32>],
-) -> Result<Vec<Vec<u32>>, usize> {
+) -> Option<Vec<Vec<u32>>> {
     let m = after.len();
     let mut ways: Vec<Vec<Way>> = (0..m).map(|c| ways_of(problems, views, c)).collect();
     let mut order = Closure::new(m);
     for (first, thens) in after.iter().enumerate() {
         for &then in thens {
-            order.add(first, then as usize).map_err(|_| first)?;
+            order.add(first, then as usize).ok()?;
         }
     }
     // Each pass either changes something or ends the loop; bounded anyway, since what has
@@ -54,10 +54,10 @@ pub(super) fn forced_precedences(
             let before = ways.len();
             ways.retain(open);
             changed |= ways.len() != before;
-            let Some((first, rest)) = ways.split_first() else { return Err(c) };
+            let (first, rest) = ways.split_first()?;
             for &q in &first.after {
-                if rest.iter().all(|w| w.after.contains(&q)) {
-                    changed |= order.add(c, q as usize).map_err(|_| c)?;
+                if rest.iter().all(|w| w.after.binary_search(&q).is_ok()) {
+                    changed |= order.add(c, q as usize).ok()?;
                 }
             }
             let mut holder = None;
@@ -66,23 +66,14 @@ pub(super) fn forced_precedences(
                 None => false,
             });
             if one_holder && let Some(h) = holder {
-                changed |= order.add(h as usize, c).map_err(|_| c)?;
+                changed |= order.add(h as usize, c).ok()?;
             }
         }
         if !changed {
             break;
         }
     }
-    let told: Vec<Vec<bool>> = {
-        let mut told = vec![vec![false; m]; m];
-        for (first, thens) in after.iter().enumerate() {
-            for &then in thens {
-                told[then as usize][first] = true;
-            }
-        }
-        told
-    };
-    Ok((0..m).map(|c| (0..m).filter(|&p| order.precedes(p, c) && !told[c][p]).map(|p| p as u32).collect()).collect())
+    Some((0..m).map(|c| order.firsts(c).map(|p| p as u32).collect()).collect())
 }
 
 /// The ways part `c` may go in, over every view where it is usable.
@@ -92,18 +83,16 @@ fn ways_of(problems: &[ViewProblem], views: &[View], c: usize) -> Vec<Way> {
         if !view.usable[c] {
             continue;
         }
-        let part = &problem.problem.parts[c];
-        for conflicts in &view.options[c] {
-            let mut after: Vec<u32> = conflicts.iter().copied().chain(part.hits.iter().map(|&h| h as u32)).collect();
+        let hits = &problem.problem.parts[c].hits;
+        for (o, conflicts) in view.options[c].iter().enumerate() {
+            let mut after: Vec<u32> = conflicts.iter().copied().chain(hits.iter().map(|&h| h as u32)).collect();
             after.sort_unstable();
             after.dedup();
-            let holders = (!view.supported[c]).then(|| {
-                let mut hs: Vec<u32> =
-                    part.supporters.iter().map(|&s| s as u32).filter(|s| after.binary_search(s).is_err()).collect();
-                hs.sort_unstable();
-                hs.dedup();
-                hs
-            });
+            // The view's holders already leave out those the sweep hits; past 64 options
+            // their masks cannot tell options apart, and any of them counts.
+            let leaves = |mask: u64| o >= 64 || mask >> o & 1 == 1;
+            let holders = (!view.supported[c])
+                .then(|| view.holders[c].iter().filter(|&&(_, mask)| leaves(mask)).map(|&(s, _)| s).collect());
             ways.push(Way { after, holders });
         }
     }
@@ -125,6 +114,11 @@ impl Closure {
     fn new(m: usize) -> Closure {
         let words = m.div_ceil(64).max(1);
         Closure { words, succ: vec![0; m * words], pred: vec![0; m * words] }
+    }
+
+    /// The parts that come before `b`.
+    fn firsts(&self, b: usize) -> impl Iterator<Item = usize> + '_ {
+        bits(&self.pred[b * self.words..(b + 1) * self.words])
     }
 
     fn precedes(&self, a: usize, b: usize) -> bool {

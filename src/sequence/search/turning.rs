@@ -94,7 +94,7 @@ pub(super) struct View {
     /// Per part, the supporters that can hold it in this view without stopping it: each
     /// with the options (a bit each) it leaves free. A supporter its sweep hits, or that
     /// collides with every grasp, is left out: it can never be the one that holds it.
-    holders: Vec<Vec<(u32, u64)>>,
+    pub(super) holders: Vec<Vec<(u32, u64)>>,
     orientation: Orientation,
     opening: bool,
 }
@@ -162,16 +162,13 @@ fn splitmix(state: &mut u64) -> u64 {
 /// allowance nor memory proves there is no order.
 pub fn turning(problems: &[ViewProblem], start: usize, budget: &mut Budget) -> Turning {
     let views: Vec<View> = problems.iter().map(View::new).collect();
-    let mut after = told_after(&problems[start].problem);
-    match forced_precedences(problems, &views, &after) {
-        Ok(forced) => {
-            for (then, firsts) in forced.into_iter().enumerate() {
-                for first in firsts {
-                    after[first as usize].push(then as u32);
-                }
-            }
+    let told = told_after(&problems[start].problem);
+    let Some(firsts) = forced_precedences(problems, &views, &told) else { return Turning::Infeasible };
+    let mut after = vec![Vec::new(); told.len()];
+    for (then, firsts) in firsts.into_iter().enumerate() {
+        for first in firsts {
+            after[first as usize].push(then as u32);
         }
-        Err(_) => return Turning::Infeasible,
     }
     let mut dead_states: HashSet<Box<[u64]>> = HashSet::new();
     let mut deepest = Deepest { count: 0, placed: vec![false; problems[start].problem.parts.len()] };
