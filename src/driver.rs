@@ -46,6 +46,24 @@ pub struct CompileOptions {
     pub until: Until,
     /// Looked at between stages and inside the sequencer's and motion planner's loops.
     pub cancel: crate::cancel::Cancel,
+    /// Subassemblies to form before geometry, as a plan that formed them records them
+    /// (`asmc verify` of such a plan).
+    pub formed: Vec<FormedSpec>,
+}
+
+/// A subassembly formed of parts that hang, by names: the instances `parts` of the
+/// assembly `parent` become the assembly `subassembly`, placed at `pose`
+/// (`parent_T_subassembly`).
+#[derive(Clone, Debug)]
+pub struct FormedSpec {
+    /// The assembly the parts are taken from.
+    pub parent: String,
+    /// The new assembly's name.
+    pub subassembly: String,
+    /// The instances of `parent` it holds, all of one step.
+    pub parts: Vec<String>,
+    /// Where its frame lies in `parent`'s.
+    pub pose: crate::pose::Pose,
 }
 
 /// How far [`compile`] goes. Each stage needs the ones before it.
@@ -160,6 +178,9 @@ pub fn compile(
     let mut checked = check_text(world, path, text);
     if let Some(missing) = select_root(&mut checked, options.assembly.as_deref()) {
         checked.diagnostics.push(missing);
+    }
+    if !checked.has_errors() {
+        form_again(&mut checked, &options.formed);
     }
     let seconds = || started.elapsed().as_secs_f64();
     let timings = Timings { check: Some(seconds()), ..Timings::default() };
@@ -335,20 +356,26 @@ pub struct Analyzed {
 
 /// Runs geometry and graph on the chosen root; their diagnostics join `checked`'s.
 pub fn analyze(world: &dyn World, checked: &mut Checked) -> Option<Analyzed> {
-    let root = checked.model.root?;
     let mut diagnostics = Diagnostics::default();
-    let geometry = settled_geometry(world, checked, root, &mut diagnostics);
-    for d in crate::geometry::never_usable(&checked.model, &geometry, None) {
+    let analyzed = analyze_model(world, &mut checked.model, &mut diagnostics);
+    checked.diagnostics.extend(diagnostics.into_sorted());
+    analyzed
+}
+
+/// [`analyze`] on a model, its diagnostics in `diagnostics`: `None` without a root, or
+/// where geometry found errors.
+fn analyze_model(world: &dyn World, model: &mut Model, diagnostics: &mut Diagnostics) -> Option<Analyzed> {
+    let root = model.root?;
+    let geometry = settled_geometry(world, model, root, diagnostics);
+    for d in crate::geometry::never_usable(model, &geometry, None) {
         diagnostics.push(d);
     }
     if diagnostics.has_errors() {
         // Overlapping or floating parts: no graph is worth building (a pile of parts at one
         // spot would make every pair an edge).
-        checked.diagnostics.extend(diagnostics.into_sorted());
         return None;
     }
-    let graph = crate::graph::build(&checked.model, &geometry);
-    checked.diagnostics.extend(diagnostics.into_sorted());
+    let graph = crate::graph::build(model, &geometry);
     Some(Analyzed { geometry, graph })
 }
 
@@ -356,7 +383,7 @@ pub fn analyze(world: &dyn World, checked: &mut Checked) -> Option<Analyzed> {
 /// down lowered in the model first (each with W0704), and the geometry built again.
 fn settled_geometry(
     world: &dyn World,
-    checked: &mut Checked,
+    model: &mut Model,
     root: crate::model::AssemblyId,
     diagnostics: &mut Diagnostics,
 ) -> crate::geometry::Geometry {
@@ -365,20 +392,20 @@ fn settled_geometry(
     const ROUNDS: usize = 4;
     for _ in 0..ROUNDS {
         let mut round = Diagnostics::default();
-        let geometry = crate::geometry::build(&checked.model, root, world, &mut round);
+        let geometry = crate::geometry::build(model, root, world, &mut round);
         if geometry.settle.is_empty() {
             diagnostics.extend(round);
             return geometry;
         }
         for group in &geometry.settle {
-            diagnostics.push(crate::geometry::settle(&mut checked.model, group));
+            diagnostics.push(crate::geometry::settle(model, group));
         }
     }
     // Whatever still floats is E0702.
-    for assembly in &mut checked.model.assemblies {
+    for assembly in &mut model.assemblies {
         assembly.settle_floating = false;
     }
-    crate::geometry::build(&checked.model, root, world, diagnostics)
+    crate::geometry::build(model, root, world, diagnostics)
 }
 
 /// The geometry of the chosen root whatever its diagnostics say (they are dropped): to
@@ -462,37 +489,58 @@ fn sequence_and_verify(
     if cancel.is_cancelled() {
         return Err(None);
     }
-    let reach_of = |geometry: &crate::geometry::Geometry| match how.arm {
-        Some(arm) => crate::motion::reach(arm, &checked.model, geometry),
-        None => crate::geometry::Reach::default(),
-    };
-    let mut reach = reach_of(&analyzed.geometry);
+    let reach = reach_for(how, &checked.model, &analyzed.geometry);
     let warnings = crate::geometry::never_usable(&checked.model, &analyzed.geometry, Some(&reach));
     checked.diagnostics.extend(warnings);
     if checked.has_errors() {
         return Err(None);
     }
-    let model = &checked.model;
-    let which = how.sequencer.clone().unwrap_or_else(|| model.plan.sequencer.clone());
-    let failed_turns = crate::sequence::FailedTurns::default();
-    let sequence_on = |analyzed: &Analyzed, reach: &crate::geometry::Reach| {
-        failed_turns.borrow_mut().clear();
-        let options = crate::sequence::Options {
-            sequencer: &which,
-            relax_steps: relax,
-            cancel,
-            only: None,
-            failed_turns: Some(&failed_turns),
-        };
-        crate::sequence::sequence(model, &analyzed.geometry, &analyzed.graph, reach, &options)
-    };
-    let mut sequence = sequence_on(&analyzed, &reach);
-    // The views the joints call for build no order: every view, then. A build that
-    // succeeds on the first views is kept as it is.
-    if !sequence.infeasible.is_empty() && !cancel.is_cancelled() && turn_every_way(world, model, &mut analyzed) {
-        reach = reach_of(&analyzed.geometry);
-        sequence = sequence_on(&analyzed, &reach);
+    let which = how.sequencer.clone().unwrap_or_else(|| checked.model.plan.sequencer.clone());
+    let mut failed_turns = crate::sequence::FailedTurns::default();
+    let (mut sequence, mut reach) =
+        sequence_every_view(world, &checked.model, &mut analyzed, reach, how, &which, relax, &failed_turns);
+    // Parts that hang, joined in the hand first: kept where that builds more steps.
+    const GROUPING_ROUNDS: usize = 3;
+    for _ in 0..GROUPING_ROUNDS {
+        if sequence.infeasible.is_empty() || cancel.is_cancelled() {
+            break;
+        }
+        let groups = crate::sequence::hanging_groups(&checked.model, &analyzed.geometry, &sequence.infeasible);
+        if groups.is_empty() {
+            break;
+        }
+        let mut trial = checked.model.clone();
+        let mut notes = Vec::new();
+        for group in &groups {
+            let parent = checked.model.assembly(group.assembly);
+            let members: Vec<String> = group.members.iter().map(|&i| parent.instances[i].name.clone()).collect();
+            let name = fresh_assembly_name(&trial, &parent.name);
+            notes.push(group.to_diagnostic(&checked.model, &name));
+            // Its frame on its lowest underside, so that it stands on its own fixture.
+            let upright = analyzed.geometry.get(group.assembly).expect("a failed assembly has geometry");
+            let bottom = group.members.iter().map(|&i| upright.parts[i].bounds.min.z).fold(f64::INFINITY, f64::min);
+            let pose = crate::pose::Pose::translation(0.0, 0.0, bottom);
+            // Forming one group renumbers its assembly's instances: the next finds its
+            // members by name.
+            form_named(&mut trial, group.assembly, &members, name, pose).expect("the members are in the assembly");
+        }
+        let mut ignored = Diagnostics::default();
+        let Some(mut trial_analyzed) = analyze_model(world, &mut trial, &mut ignored) else { break };
+        if ignored.has_errors() {
+            break;
+        }
+        let trial_turns = crate::sequence::FailedTurns::default();
+        let trial_reach = reach_for(how, &trial, &trial_analyzed.geometry);
+        let (trial_sequence, trial_reach) =
+            sequence_every_view(world, &trial, &mut trial_analyzed, trial_reach, how, &which, relax, &trial_turns);
+        if cancel.is_cancelled() || trial_sequence.infeasible.len() >= sequence.infeasible.len() {
+            break;
+        }
+        checked.model = trial;
+        checked.diagnostics.extend(notes);
+        (analyzed, sequence, reach, failed_turns) = (trial_analyzed, trial_sequence, trial_reach, trial_turns);
     }
+    let model = &checked.model;
     if cancel.is_cancelled() {
         return Err(None);
     }
@@ -560,6 +608,119 @@ fn sequence_and_verify(
     } else {
         Err(None)
     }
+}
+
+/// The grasps `how`'s arm cannot use where each part goes (none without an arm).
+fn reach_for(how: &Sequencing, model: &Model, geometry: &crate::geometry::Geometry) -> crate::geometry::Reach {
+    match how.arm {
+        Some(arm) => crate::motion::reach(arm, model, geometry),
+        None => crate::geometry::Reach::default(),
+    }
+}
+
+/// Sequences `model` on the views the joints call for, and where they build no order,
+/// on every view (a build that succeeds on the first views is kept as it is); returns the
+/// sequence with the reach it was found with.
+#[allow(clippy::too_many_arguments)]
+fn sequence_every_view(
+    world: &dyn World,
+    model: &Model,
+    analyzed: &mut Analyzed,
+    reach: crate::geometry::Reach,
+    how: &Sequencing,
+    which: &crate::model::Sequencer,
+    relax: bool,
+    failed_turns: &crate::sequence::FailedTurns,
+) -> (crate::sequence::Sequence, crate::geometry::Reach) {
+    let sequence_on = |analyzed: &Analyzed, reach: &crate::geometry::Reach| {
+        failed_turns.borrow_mut().clear();
+        let options = crate::sequence::Options {
+            sequencer: which,
+            relax_steps: relax,
+            cancel: &how.cancel,
+            only: None,
+            failed_turns: Some(failed_turns),
+        };
+        crate::sequence::sequence(model, &analyzed.geometry, &analyzed.graph, reach, &options)
+    };
+    let sequence = sequence_on(analyzed, &reach);
+    if !sequence.infeasible.is_empty() && !how.cancel.is_cancelled() && turn_every_way(world, model, analyzed) {
+        let reach = reach_for(how, model, &analyzed.geometry);
+        return (sequence_on(analyzed, &reach), reach);
+    }
+    (sequence, reach)
+}
+
+/// Forms the subassemblies `formed` names in the checked model, in order; each that cannot
+/// be formed (a name the model lacks) is an E0802 at the root assembly.
+fn form_again(checked: &mut Checked, formed: &[FormedSpec]) {
+    for spec in formed {
+        let model = &mut checked.model;
+        let parent = model.assemblies.iter().position(|a| a.name == spec.parent);
+        let result = match parent {
+            Some(p) => {
+                form_named(model, crate::model::AssemblyId(p as u32), &spec.parts, spec.subassembly.clone(), spec.pose)
+                    .map(|_| ())
+            }
+            None => Err(format!("there is no assembly `{}`", spec.parent)),
+        };
+        if let Err(why) = result {
+            let file_start = Span::new(checked.program.module(checked.program.entry).file, 0, 0);
+            let span = model.root.map_or(file_start, |r| model.assembly(r).span);
+            checked.diagnostics.push(
+                Diagnostic::new(
+                    Code::PlanInvalid,
+                    span,
+                    format!(
+                        "the plan forms the subassembly `{}` of `{}`, which this file cannot: {why}",
+                        spec.subassembly, spec.parent
+                    ),
+                )
+                .label("the assembly the plan is for")
+                .help("the plan does not match this file: compile the file again, or give the plan it was made from"),
+            );
+        }
+    }
+}
+
+/// [`Model::form_subassembly`] of the instances named `members` of `parent`, which must
+/// all be in one step; what is wrong, in words, otherwise.
+fn form_named(
+    model: &mut Model,
+    parent: crate::model::AssemblyId,
+    members: &[String],
+    name: String,
+    pose: crate::pose::Pose,
+) -> Result<crate::model::AssemblyId, String> {
+    let assembly = model.assembly(parent);
+    let mut indices = Vec::with_capacity(members.len());
+    for member in members {
+        match assembly.instances.iter().position(|i| &i.name == member) {
+            Some(i) => indices.push(i),
+            None => return Err(format!("`{}` places no `{member}`", assembly.name)),
+        }
+    }
+    indices.sort_unstable();
+    indices.dedup();
+    if indices.len() < 2 || indices.len() != members.len() {
+        return Err(format!("a subassembly formed of `{}` needs two different instances or more", assembly.name));
+    }
+    let step = assembly.instances[indices[0]].step;
+    if indices.iter().any(|&i| assembly.instances[i].step != step) {
+        return Err(format!("the parts of a subassembly formed of `{}` must all be of one step", assembly.name));
+    }
+    if model.assemblies.iter().any(|a| a.name == name) {
+        return Err(format!("an assembly is named `{name}` already"));
+    }
+    Ok(model.form_subassembly(parent, &indices, name, pose))
+}
+
+/// `{parent}_group_{n}` with the smallest `n` from 1 that no assembly of `model` is named.
+fn fresh_assembly_name(model: &Model, parent: &str) -> String {
+    (1..)
+        .map(|n| format!("{parent}_group_{n}"))
+        .find(|name| model.assemblies.iter().all(|a| &a.name != name))
+        .expect("some number is free")
 }
 
 /// Motion for every action of a verified plan, itself verified: `None` (with the

@@ -595,6 +595,7 @@ fn compile(file: &Path, output: Option<&Path>, options: &CompileOptions, format:
         relax_steps: options.relax_steps,
         until: if options.no_motion || options.emit == Emit::PlanText { Until::Plan } else { Until::Motion },
         cancel: asmc::cancel::Cancel::new(),
+        formed: Vec::new(),
     };
     let bar = progress_bar();
     let compiled = match compile_file(file, &choices, format, &|event| match event {
@@ -748,7 +749,16 @@ fn render(file: &Path, plan: Option<&Path>, output: Option<&Path>, assembly: Opt
         },
     };
     let until = if doc.is_some() { Until::Graph } else { Until::Plan };
-    let mut compiled = match run_to(file, assembly, until, MessageFormat::Human) {
+    let formed = match (&doc, plan) {
+        (Some(doc), Some(path)) => match formed_specs(doc, path) {
+            Ok(formed) => formed,
+            Err(code) => return code,
+        },
+        _ => Vec::new(),
+    };
+    let options =
+        driver::CompileOptions { assembly: assembly.map(str::to_string), until, formed, ..Default::default() };
+    let mut compiled = match compile_file(file, &options, MessageFormat::Human, &|_| {}) {
         Ok(compiled) => compiled,
         Err(code) => return code,
     };
@@ -832,10 +842,18 @@ fn view(file: &Path, output: Option<&Path>, args: &ViewArgs) -> u8 {
     } else {
         Until::Motion
     };
+    let formed = match (&from_file, &args.plan) {
+        (Some(doc), Some(path)) => match formed_specs(doc, path) {
+            Ok(formed) => formed,
+            Err(code) => return code,
+        },
+        _ => Vec::new(),
+    };
     let options = driver::CompileOptions {
         assembly: args.assembly.clone(),
         relax_steps: args.relax_steps,
         until,
+        formed,
         ..Default::default()
     };
     let mut compiled = match compile_file(file, &options, MessageFormat::Human, &|_| {}) {
@@ -951,7 +969,17 @@ fn verify(file: &Path, plan: &Path, assembly: Option<&str>, format: MessageForma
             return EXIT_USAGE;
         }
     };
-    let mut compiled = match run_to(file, assembly, Until::Graph, format) {
+    let formed = match formed_specs(&doc, plan) {
+        Ok(formed) => formed,
+        Err(code) => return code,
+    };
+    let options = driver::CompileOptions {
+        assembly: assembly.map(str::to_string),
+        until: Until::Graph,
+        formed,
+        ..Default::default()
+    };
+    let mut compiled = match compile_file(file, &options, format, &|_| {}) {
         Ok(compiled) => compiled,
         Err(code) => return code,
     };
@@ -1045,6 +1073,30 @@ fn write_output(output: Option<&Path>, text: &str, inputs: &SourceMap) -> u8 {
 /// Reads `file` and runs the pipeline on it up to `until`, for the assembly named (or the
 /// only one placed in a cell). `Err` carries the exit code when the file cannot be read
 /// (already reported).
+/// The subassemblies a plan formed (`formed`), to form again before it is read back.
+fn formed_specs(doc: &plan_doc::PlanDoc, plan: &Path) -> Result<Vec<driver::FormedSpec>, u8> {
+    doc.formed
+        .iter()
+        .map(|f| match f.pose.pose() {
+            Some(pose) => Ok(driver::FormedSpec {
+                parent: f.assembly.clone(),
+                subassembly: f.subassembly.clone(),
+                parts: f.parts.clone(),
+                pose,
+            }),
+            None => {
+                err_line!(
+                    "error[{}]: {} is not an asmc plan: the pose of the formed subassembly `{}` is not finite",
+                    Code::Io.as_str(),
+                    plan.display(),
+                    f.subassembly
+                );
+                Err(EXIT_USAGE)
+            }
+        })
+        .collect()
+}
+
 fn run_to(file: &Path, assembly: Option<&str>, until: Until, format: MessageFormat) -> Result<driver::Compiled, u8> {
     let options = driver::CompileOptions { assembly: assembly.map(str::to_string), until, ..Default::default() };
     compile_file(file, &options, format, &|_| {})

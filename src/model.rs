@@ -38,7 +38,7 @@ pub struct AssemblyId(pub u32);
 
 /// Every item the program declares that checked cleanly, in SI units, in tables indexed
 /// by the id types.
-#[derive(Debug, Default)]
+#[derive(Clone, Debug, Default)]
 pub struct Model {
     /// Every part type (templates are not types), indexed by [`PartTypeId`].
     pub part_types: Vec<PartType>,
@@ -56,6 +56,21 @@ pub struct Model {
     pub root: Option<AssemblyId>,
     /// The `plan` block's settings, or the defaults.
     pub plan: PlanSettings,
+    /// The subassemblies asmc formed of parts that hang in a step no order builds
+    /// (`hanging group`), in the order they were formed: [`Model::form_subassembly`].
+    pub formed: Vec<Formed>,
+}
+
+/// A subassembly asmc formed of some instances of one step of `parent`, which it replaces
+/// there: the parts are joined in the hand (on the fixture) first, then placed as one unit.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Formed {
+    /// The assembly the instances were taken from.
+    pub parent: AssemblyId,
+    /// The new assembly, whose instances they are now.
+    pub subassembly: AssemblyId,
+    /// `parent_T_subassembly`: where the new assembly's frame lies in the parent's.
+    pub pose: Pose,
 }
 
 impl Model {
@@ -83,6 +98,93 @@ impl Model {
     pub fn assembly(&self, id: AssemblyId) -> &Assembly {
         &self.assemblies[id.0 as usize]
     }
+    /// Moves the instances `members` of `parent` (all of one step; sorted, no repeats) into
+    /// a new assembly `name` of one step, placed in their step as one instance of that name
+    /// where the first of them was, at `parent_t_group`: each part keeps its place.
+    /// `before` constraints among them move with them; one between a member and another
+    /// instance binds the new instance instead. Recorded in [`Model::formed`].
+    pub fn form_subassembly(
+        &mut self,
+        parent: AssemblyId,
+        members: &[usize],
+        name: String,
+        parent_t_group: Pose,
+    ) -> AssemblyId {
+        let id = AssemblyId(self.assemblies.len() as u32);
+        let old = &self.assemblies[parent.0 as usize];
+        let step = old.instances[members[0]].step;
+        let grouped = |i: usize| members.binary_search(&i).is_ok();
+        // Where each old instance goes: `Ok` in the parent, `Err` in the new assembly.
+        let mut kept = Vec::new();
+        let mut moved = Vec::new();
+        let mut place = Vec::with_capacity(old.instances.len());
+        // The members are sorted: none lies before the first.
+        let group_at = members[0];
+        for (i, instance) in old.instances.iter().enumerate() {
+            if i == members[0] {
+                kept.push(Instance {
+                    name: name.clone(),
+                    kind: InstanceKind::Subassembly(id),
+                    pose: parent_t_group,
+                    step,
+                    span: instance.span,
+                });
+            }
+            if grouped(i) {
+                place.push(Err(moved.len()));
+                moved.push(Instance { step: 0, pose: parent_t_group.inverse() * instance.pose, ..instance.clone() });
+            } else {
+                place.push(Ok(kept.len()));
+                kept.push(instance.clone());
+            }
+        }
+        let in_parent = |i: usize| match place[i] {
+            Ok(k) => k,
+            Err(_) => group_at,
+        };
+        let steps = old
+            .steps
+            .iter()
+            .enumerate()
+            .map(|(k, s)| {
+                let mut members: Vec<usize> =
+                    s.members.iter().filter(|&&i| !grouped(i)).map(|&i| in_parent(i)).collect();
+                if k == step {
+                    members.push(group_at);
+                    members.sort_unstable();
+                }
+                Step { members, ..s.clone() }
+            })
+            .collect();
+        let mut before = Vec::new();
+        let mut inner = Vec::new();
+        for b in &old.before {
+            match (place[b.first], place[b.then]) {
+                (Err(first), Err(then)) => inner.push(Before { first, then, span: b.span }),
+                _ if in_parent(b.first) == in_parent(b.then) => {}
+                _ => before.push(Before { first: in_parent(b.first), then: in_parent(b.then), span: b.span }),
+            }
+        }
+        let new = Assembly {
+            name,
+            placement: None,
+            steps: vec![Step { name: None, members: (0..moved.len()).collect(), span: old.steps[step].span }],
+            instances: moved,
+            before: inner,
+            interlocking: old.interlocking,
+            settle_floating: false,
+            group_hanging: old.group_hanging,
+            span: old.span,
+        };
+        let parent_assembly = &mut self.assemblies[parent.0 as usize];
+        parent_assembly.instances = kept;
+        parent_assembly.steps = steps;
+        parent_assembly.before = before;
+        self.assemblies.push(new);
+        self.formed.push(Formed { parent, subassembly: id, pose: parent_t_group });
+        id
+    }
+
     /// The cell the root assembly is built in, if it names one.
     pub fn root_cell(&self) -> Option<&Cell> {
         let (cell, _) = self.root.and_then(|r| self.assembly(r).placement)?;
@@ -613,6 +715,11 @@ pub struct Assembly {
     /// way (a display scene's separate objects, a figure in mid-air), with a warning;
     /// `floating error`, the default, makes it E0702.
     pub settle_floating: bool,
+    /// `hanging group`: where no order builds a step, the parts of it that hang from
+    /// others of the step (held only by parts above them or beside them) are joined to
+    /// those first, as a subassembly placed as one unit, if that builds the step;
+    /// `hanging error`, the default, reports the step.
+    pub group_hanging: bool,
     /// The assembly's name in its declaration.
     pub span: Span,
 }
@@ -731,5 +838,72 @@ impl Default for PlanSettings {
                 total: DEFAULT_TOTAL,
             },
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::source::FileId;
+
+    fn instance(name: &str, step: usize, z: f64) -> Instance {
+        Instance {
+            name: name.to_string(),
+            kind: InstanceKind::Part(PartTypeId(0)),
+            pose: Pose::translation(0.0, 0.0, z),
+            step,
+            span: Span::new(FileId(0), 0, 0),
+        }
+    }
+
+    #[test]
+    fn forming_a_subassembly_keeps_every_part_where_it_was_and_renumbers_the_rest() {
+        let span = Span::new(FileId(0), 0, 0);
+        let names = ["a", "b", "c", "d", "e"];
+        let steps = [0, 1, 1, 1, 1];
+        let mut model = Model::default();
+        model.assemblies.push(Assembly {
+            name: "top".to_string(),
+            placement: None,
+            instances: names.iter().zip(steps).enumerate().map(|(i, (n, s))| instance(n, s, i as f64)).collect(),
+            steps: vec![
+                Step { name: None, members: vec![0], span },
+                Step { name: Some("second".to_string()), members: vec![1, 2, 3, 4], span },
+            ],
+            before: vec![
+                Before { first: 1, then: 3, span }, // inside the group
+                Before { first: 3, then: 4, span }, // from the group to another
+                Before { first: 0, then: 2, span }, // unrelated
+            ],
+            interlocking: true,
+            settle_floating: true,
+            group_hanging: true,
+            span,
+        });
+        let lift = Pose::translation(0.0, 0.0, 0.5);
+        let new = model.form_subassembly(AssemblyId(0), &[1, 3], "top_group_1".to_string(), lift);
+        assert_eq!(new, AssemblyId(1));
+        let top = model.assembly(AssemblyId(0));
+        let kept: Vec<&str> = top.instances.iter().map(|i| i.name.as_str()).collect();
+        assert_eq!(kept, ["a", "top_group_1", "c", "e"]);
+        assert_eq!(top.instances[1].kind, InstanceKind::Subassembly(new));
+        assert_eq!(top.instances[1].step, 1);
+        assert_eq!(top.steps[1].members, [1, 2, 3]);
+        assert_eq!(top.steps[1].name.as_deref(), Some("second"));
+        let before: Vec<(usize, usize)> = top.before.iter().map(|b| (b.first, b.then)).collect();
+        assert_eq!(before, [(1, 3), (0, 2)]);
+        let group = model.assembly(new);
+        let moved: Vec<&str> = group.instances.iter().map(|i| i.name.as_str()).collect();
+        assert_eq!(moved, ["b", "d"]);
+        assert_eq!(group.steps.len(), 1);
+        assert_eq!(group.steps[0].members, [0, 1]);
+        assert_eq!(group.before.iter().map(|b| (b.first, b.then)).collect::<Vec<_>>(), [(0, 1)]);
+        assert!(group.interlocking && group.group_hanging && !group.settle_floating && group.placement.is_none());
+        // Each moved part lies where it was: the group's pose times its pose in the group.
+        for (k, original_z) in [(0, 1.0), (1, 3.0)] {
+            let world = top.instances[1].pose * group.instances[k].pose;
+            assert!((world.translation.vector.z - original_z).abs() < 1e-12, "{k}: {world}");
+        }
+        assert_eq!(model.formed, [Formed { parent: AssemblyId(0), subassembly: new, pose: lift }]);
     }
 }

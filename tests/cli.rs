@@ -623,6 +623,47 @@ fn a_plan_for_another_version_of_the_file_is_refused_with_the_names_it_does_not_
 }
 
 #[test]
+fn a_plan_that_formed_a_subassembly_verifies_with_it_and_not_without() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let plan = dir.path().join("plan.json");
+    let plan_path = plan.to_str().expect("utf-8");
+    let file = "tests/ui/hanging_plate_grouped.asm";
+    let made = asmc(&["compile", "--no-motion", file, "-o", plan_path]);
+    assert_eq!(made.status.code(), Some(0), "{}", stderr(&made));
+    assert!(stderr(&made).contains("W0806"), "{}", stderr(&made));
+    let mut doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&plan).expect("plan")).expect("JSON");
+    assert_eq!(doc["formed"][0]["subassembly"], "bridge_group_1", "{doc}");
+    assert_eq!(doc["formed"][0]["parts"], serde_json::json!(["deck", "under"]), "{doc}");
+    let placed: Vec<&str> =
+        doc["actions"].as_array().expect("actions").iter().filter_map(|a| a["part"].as_str()).collect();
+    assert_eq!(placed, ["west", "east", "bridge_group_1.under", "bridge_group_1.deck", "bridge_group_1"]);
+    for command in ["verify", "render"] {
+        let args: Vec<&str> = match command {
+            "verify" => vec!["verify", file, plan_path],
+            _ => vec!["render", file, "--plan", plan_path, "-o", "/dev/null"],
+        };
+        let out = asmc(&args);
+        assert_eq!(out.status.code(), Some(0), "{command}: {}", stderr(&out));
+    }
+    // Without the record, the file has no `bridge_group_1`: the plan is refused.
+    doc["formed"] = serde_json::json!([]);
+    std::fs::write(&plan, doc.to_string()).expect("write");
+    let out = asmc(&["verify", file, plan_path]);
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    assert!(stderr(&out).contains("names no assembly of this file: `bridge_group_1`"), "{}", stderr(&out));
+    // A record naming a part the file lacks is refused by name.
+    doc["formed"] = serde_json::json!([{
+        "assembly": "bridge", "subassembly": "bridge_group_1", "parts": ["deck", "nope"],
+        "pose": {"position": [0.0, 0.0, 0.0064], "quaternion": [0.0, 0.0, 0.0, 1.0]}
+    }]);
+    std::fs::write(&plan, doc.to_string()).expect("write");
+    let out = asmc(&["verify", file, plan_path]);
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    assert!(stderr(&out).contains("places no `nope`"), "{}", stderr(&out));
+}
+
+#[test]
 fn the_objective_order_decides_between_fallbacks_and_cost() {
     // The press is a fallback but cheaper than the pinch: minimising fallbacks first
     // pinches both bricks, minimising cost first presses both.

@@ -12,7 +12,7 @@ use crate::source::Span;
 use crate::syntax::ast::{self, Block, DeclKind, ExprKind, Ident, Stmt};
 use crate::units::Dim;
 
-const ASSEMBLY_PROPS: &[&str] = &["grid", "step", "assembly", "contact", "floating"];
+const ASSEMBLY_PROPS: &[&str] = &["grid", "step", "assembly", "contact", "floating", "hanging"];
 
 fn instance_name(stmt: &Stmt) -> Option<&str> {
     match stmt {
@@ -139,6 +139,7 @@ impl<'p> Checker<'p> {
         }
         let mut interlocking = false;
         let mut settle_floating = false;
+        let mut group_hanging = false;
 
         let mut grid = source.grid;
         let mut own_grid = false;
@@ -228,12 +229,14 @@ impl<'p> Checker<'p> {
                 Stmt::Before { first, then, span } => befores.push((first, then, *span)),
                 Stmt::Prop { key, values, pose, block, span } => match key.name.as_str() {
                     "grid" | "assembly" => {}
-                    "contact" | "floating" => {
+                    "contact" | "floating" | "hanging" => {
                         let prop = super::Prop { key, values, pose, block: block.as_ref(), span: *span };
-                        let (options, what, flag, set) = if key.name == "contact" {
-                            (&["exact", "interlocking"], "contact rule", &mut interlocking, "interlocking")
-                        } else {
-                            (&["error", "settle"], "floating rule", &mut settle_floating, "settle")
+                        let (options, what, flag, set) = match key.name.as_str() {
+                            "contact" => {
+                                (&["exact", "interlocking"], "contact rule", &mut interlocking, "interlocking")
+                            }
+                            "floating" => (&["error", "settle"], "floating rule", &mut settle_floating, "settle"),
+                            _ => (&["error", "group"], "hanging rule", &mut group_hanging, "group"),
                         };
                         match self.single(&prop, &format!("a {what}")).and_then(|e| self.symbol(e, options, what)) {
                             Some(rule) => *flag = rule == set,
@@ -436,6 +439,7 @@ impl<'p> Checker<'p> {
             before,
             interlocking,
             settle_floating,
+            group_hanging,
             span: self.program.sources.original(source.name.span),
         });
         Some(id)

@@ -243,6 +243,16 @@ codes! {
          twice or never, out of step order, unsupported when placed, lowered through a placed \
          part, or held by a tool that hits a placed part. asmc never writes such a plan.";
 
+    PartsGrouped = "W0806", Warning, "hanging parts joined first, as a subassembly",
+        "No order builds a step part by part: some of its parts hang (nothing below holds \
+         them; their studs go up into the parts above, or they clip on from the side), in an \
+         assembly that says `hanging group`, as every assembly of an imported LDraw model \
+         does. asmc joins each such part to the parts of its step it hangs from, first, on \
+         the fixture (turned over where the hanging parts need it), and places that \
+         subassembly as one unit, as a person holding them in the hand would. It does so \
+         only where that builds the step. The plan's `formed` lists each subassembly and its \
+         parts, and `asmc verify` forms the same ones. To build the step part by part, give \
+         the hanging parts something to rest on, or write `hanging error`.";
     SequencerGaveUp = "E0805", Error, "no build order found within the budget",
         "The sequencer's search ran out of its budget before it found an order for a step or \
          proved that none exists. The parts labelled are those its deepest attempt could not \

@@ -34,6 +34,18 @@ impl PoseDoc {
         let q = pose.rotation.coords;
         PoseDoc { position: round3(&t), quaternion: [round(q.x), round(q.y), round(q.z), round(q.w)] }
     }
+
+    /// The pose it writes down (the quaternion normalised), if its numbers are finite
+    /// and the quaternion is not zero.
+    pub fn pose(&self) -> Option<Isometry3<f64>> {
+        let [x, y, z] = self.position;
+        let [qx, qy, qz, qw] = self.quaternion;
+        let q = nalgebra::Quaternion::new(qw, qx, qy, qz);
+        if !(self.position.iter().chain(&self.quaternion).all(|v| v.is_finite()) && q.norm() > 1e-6) {
+            return None;
+        }
+        Some(Isometry3::from_parts(nalgebra::Translation3::new(x, y, z), nalgebra::UnitQuaternion::from_quaternion(q)))
+    }
 }
 
 /// Rounds away the last bits of float noise so output is stable and readable.

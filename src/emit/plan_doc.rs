@@ -24,8 +24,37 @@ pub struct PlanDoc {
     /// With `relax_steps`: parts placed before a part of an earlier step.
     #[serde(default)]
     pub crossings: Vec<CrossingDoc>,
+    /// The subassemblies asmc formed of parts that hang (`hanging group`, W0806), in the
+    /// order it formed them: `asmc verify` forms them again before it checks the actions.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub formed: Vec<FormedDoc>,
     #[serde(default)]
     pub stats: Option<StatsDoc>,
+}
+
+#[derive(Serialize, Deserialize)]
+pub struct FormedDoc {
+    /// The assembly whose parts it took.
+    pub assembly: String,
+    /// The new subassembly's name, which the actions that build it name.
+    pub subassembly: String,
+    /// Its parts, by their names in `assembly`.
+    pub parts: Vec<String>,
+    /// `assembly_T_subassembly`: where the subassembly's frame lies, on its lowest
+    /// underside.
+    pub pose: PoseDoc,
+}
+
+impl FormedDoc {
+    /// What the model records of a formed subassembly, written down.
+    pub fn new(model: &Model, formed: &crate::model::Formed) -> FormedDoc {
+        FormedDoc {
+            assembly: model.assembly(formed.parent).name.clone(),
+            subassembly: model.assembly(formed.subassembly).name.clone(),
+            parts: model.assembly(formed.subassembly).instances.iter().map(|i| i.name.clone()).collect(),
+            pose: PoseDoc::new(&formed.pose),
+        }
+    }
 }
 
 #[derive(Serialize, Deserialize)]
@@ -295,6 +324,7 @@ pub fn plan_doc(model: &Model, geometry: &Geometry, sequence: &Sequence, sources
         }),
         actions,
         crossings,
+        formed: model.formed.iter().map(|f| FormedDoc::new(model, f)).collect(),
     }
 }
 

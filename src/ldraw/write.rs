@@ -124,7 +124,7 @@ pub fn write(lowered: &Lowered, source_name: &str, mode: &Mode) -> Written {
             let _ = write!(text, " in {cell} at ({}, 0, 0)", mm(*x));
         }
         origins.push((header_start..text.len(), assembly.span));
-        text.push_str(" {\n    contact interlocking\n");
+        text.push_str(" {\n    contact interlocking\n    hanging group\n");
         // The main model is a scene on the table: an object that stands apart, or a figure
         // drawn in mid-air, is built where it would stand.
         if k == last {

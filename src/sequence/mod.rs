@@ -9,6 +9,7 @@
 //! dynamic programming over placed-sets when it is small enough, else by a heuristic that
 //! places the most constrained part first; the result says which.
 
+mod hanging;
 mod reason;
 mod search;
 
@@ -48,6 +49,7 @@ impl AssemblyPlan {
     }
 }
 
+pub use hanging::{HangingGroup, hanging_groups};
 pub use reason::{Obstruction, Order, OtherStep};
 pub use search::{NODES_PER_SECOND, Unbuildable};
 
