@@ -355,13 +355,27 @@ pub fn turn_every_way(model: &Model, world: &dyn World, geometry: &mut Geometry)
         diagnostics: &mut unreported,
         settle: Vec::new(),
     };
-    let mut added = Vec::new();
+    let mut added: Vec<AssemblyGeometry> = Vec::new();
     for up in &geometry.assemblies {
         let a = up.assembly;
         let bounds = up.bounds();
-        let ways = Orientation::ALL.into_iter().chain(tilts(up));
-        for o in ways.filter(|&o| geometry.view(a, o).is_none()) {
-            added.push(builder.assembly(a, a == root, o, o.placement(&bounds)));
+        let mut ways: Vec<Orientation> = Orientation::ALL.into_iter().chain(tilts(up)).collect();
+        // And every way it goes into a view of its parent, the new views too (parents come
+        // first): the station turns it so before it is placed.
+        for parent in geometry.assemblies.iter().chain(&geometry.turned).chain(&added) {
+            for instance in &model.assembly(parent.assembly).instances {
+                if instance.kind == InstanceKind::Subassembly(a) {
+                    let o = Orientation::of_any_placement(&(parent.turn * instance.pose));
+                    if !ways.contains(&o) {
+                        ways.push(o);
+                    }
+                }
+            }
+        }
+        for o in ways {
+            if geometry.view(a, o).is_none() && !added.iter().any(|g| g.assembly == a && g.orientation == o) {
+                added.push(builder.assembly(a, a == root, o, o.placement(&bounds)));
+            }
         }
     }
     let any = !added.is_empty();
