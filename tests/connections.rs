@@ -183,7 +183,7 @@ fn the_verifier_rejects_a_turnover_in_a_cell_without_a_station() {
 /// A random build of stud-joined stacks: per column (3 studs apart, so columns never
 /// meet), its parts from the bottom up, each a kind and a step. A part in an earlier step
 /// than the one under it must be built upside down, or the assembly turned over.
-fn stacks_text(columns: &[Vec<(usize, usize)>], cell: &str) -> String {
+fn stacks_text(columns: &[Vec<(usize, usize)>], cell: &str, grouped: bool) -> String {
     const KINDS: [(&str, i32); 3] = [("brick_2x2", 3), ("plate_4x4", 1), ("brick_1x1", 3)];
     let steps = columns.iter().flatten().map(|&(_, s)| s).max().unwrap_or(0) + 1;
     let mut members = vec![String::new(); steps];
@@ -196,8 +196,9 @@ fn stacks_text(columns: &[Vec<(usize, usize)>], cell: &str) -> String {
         }
     }
     let body: String = members.iter().filter(|m| !m.is_empty()).map(|m| format!("    step {{\n{m}    }}\n")).collect();
+    let hanging = if grouped { "    hanging group\n" } else { "" };
     format!(
-        "use std::lego::{{brick_2x2, plate_4x4, brick_1x1}}\nuse std::cells::workbench\n{NO_STATION}assembly stacks in {cell} at (420 mm, -60 mm, 0) {{\n    grid (1 stud, 1 stud, 1 plate)\n{body}}}\n"
+        "use std::lego::{{brick_2x2, plate_4x4, brick_1x1}}\nuse std::cells::workbench\n{NO_STATION}assembly stacks in {cell} at (420 mm, -60 mm, 0) {{\n    grid (1 stud, 1 stud, 1 plate)\n{hanging}{body}}}\n"
     )
 }
 
@@ -205,14 +206,16 @@ proptest::proptest! {
     #![proptest_config(proptest::prelude::ProptestConfig { cases: 24, ..Default::default() })]
 
     /// Every plan asmc writes for random stacks, some of which must be built upside down
-    /// or turned over, is one the independent verifier accepts; where there is none, the
-    /// compile says why with an error, and never a plan the verifier rejects.
+    /// or turned over, or (`hanging group`) have hanging parts joined first, is one the
+    /// independent verifier accepts; where there is none, the compile says why with an
+    /// error, and never a plan the verifier rejects.
     #[test]
     fn random_stud_stacks_get_a_verified_plan_or_a_diagnostic(
         columns in proptest::collection::vec(proptest::collection::vec((0usize..3, 0usize..3), 1..4), 1..4),
         station in proptest::bool::ANY,
+        grouped in proptest::bool::ANY,
     ) {
-        let text = stacks_text(&columns, if station { "workbench" } else { "bench" });
+        let text = stacks_text(&columns, if station { "workbench" } else { "bench" }, grouped);
         let compiled = compile(&text, Until::Plan);
         match compiled.plan() {
             Some(planned) => {
@@ -224,13 +227,107 @@ proptest::proptest! {
                 let problems = asmc::verify::verify(&compiled.checked.model, &planned.analyzed.geometry, &input);
                 proptest::prop_assert!(problems.is_empty(), "{text}\n{problems:?}");
                 proptest::prop_assert!(station || planned.sequence.turnovers == 0, "turned over without a station:\n{text}");
+                // Every part once, and each subassembly formed of hanging parts once more.
                 let parts: usize = columns.iter().map(Vec::len).sum();
-                proptest::prop_assert_eq!(planned.sequence.assemblies[0].actions.len(), parts);
+                let formed = compiled.checked.model.formed.len();
+                proptest::prop_assert!(grouped || formed == 0, "formed without `hanging group`:\n{text}");
+                let placed: usize = planned.sequence.assemblies.iter().map(|a| a.actions.len()).sum();
+                proptest::prop_assert_eq!(placed, parts + formed, "{}", text);
             }
             None => {
                 let codes = error_codes(&compiled);
                 proptest::prop_assert!(!codes.is_empty(), "no plan and no error:\n{text}");
                 proptest::prop_assert!(codes.iter().all(|c| ["E0801", "E0805", "E0702", "E0701"].contains(c)), "{codes:?}\n{text}");
+            }
+        }
+    }
+}
+
+/// A bridge of random length: two 1x1 pillars, a 1xL deck on them (in the first or second
+/// step), plates hanging under the deck between the pillars, each of length 1 or 2 at a
+/// free place (in the deck's step or a later one), and maybe a tile on top. Returns the
+/// text and whether every hanging plate is in the deck's step.
+fn hanging_bridge(
+    length: usize,
+    deck_step: usize,
+    hanging: &[(usize, usize, usize)],
+    cell: &str,
+    grouped: bool,
+) -> (String, bool) {
+    let length = [4, 6, 8][length % 3];
+    let half = length as f64 / 2.0;
+    let mut steps = vec![String::new(); deck_step + 3];
+    steps[0].push_str(&format!(
+        "        west: brick_1x1 at ({}, 0) level 0\n        east: brick_1x1 at ({}, 0) level 0\n",
+        -half + 0.5,
+        half - 0.5
+    ));
+    steps[deck_step].push_str(&format!("        deck: plate_1x{length} at (0, 0) level 3\n"));
+    // The studs between the pillars, taken from the left.
+    let mut free = vec![true; length - 2];
+    let mut same_step = true;
+    for (k, &(size, at, later)) in hanging.iter().enumerate() {
+        let size = 1 + size % 2;
+        let start = at % (length - 2);
+        if start + size > free.len() || !free[start..start + size].iter().all(|&f| f) {
+            continue;
+        }
+        free[start..start + size].iter_mut().for_each(|f| *f = false);
+        let step = deck_step + later % 2;
+        same_step &= step == deck_step;
+        let x = -half + 1.0 + start as f64 + size as f64 / 2.0;
+        steps[step].push_str(&format!("        h{k}: plate_1x{size} at ({x}, 0) level 2\n"));
+    }
+    if hanging.len() % 2 == 1 {
+        steps[deck_step + 2].push_str("        top: plate_1x2 at (0, 0) level 4\n");
+    }
+    let body: String = steps.iter().filter(|m| !m.is_empty()).map(|m| format!("    step {{\n{m}    }}\n")).collect();
+    let hanging_rule = if grouped { "    hanging group\n" } else { "" };
+    let text = format!(
+        "use std::lego::{{plate_1x1, plate_1x2, plate_1x4, plate_1x6, plate_1x8, brick_1x1}}\nuse std::cells::workbench\n{NO_STATION}assembly bridge in {cell} at (450 mm, 0, 0) {{\n    grid (1 stud, 1 stud, 1 plate)\n{hanging_rule}{body}}}\n"
+    );
+    (text, same_step && free.iter().any(|f| !f))
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig { cases: 64, ..Default::default() })]
+
+    /// Plates hanging under a deck of their own step are built under `hanging group`, with
+    /// a station or without, by joining them to the deck first; every plan verifies,
+    /// places each part once and each formed subassembly once, and without `hanging group`
+    /// nothing is formed.
+    #[test]
+    fn plates_hanging_under_a_deck_are_joined_to_it_first_under_hanging_group(
+        length in 0usize..3,
+        deck_step in 0usize..2,
+        hanging in proptest::collection::vec((0usize..2, 0usize..6, 0usize..4), 1..4),
+        station in proptest::bool::ANY,
+        grouped in proptest::bool::ANY,
+    ) {
+        let cell = if station { "workbench" } else { "bench" };
+        let (text, all_in_the_decks_step) = hanging_bridge(length, deck_step, &hanging, cell, grouped);
+        let compiled = compile(&text, Until::Plan);
+        match compiled.plan() {
+            Some(planned) => {
+                let input = asmc::verify::PlanInput {
+                    assemblies: planned.sequence.assemblies.iter().map(|a| (a.assembly, a.actions.iter().map(Into::into).collect())).collect(),
+                    relax_steps: false,
+                    crossings: Vec::new(),
+                };
+                let problems = asmc::verify::verify(&compiled.checked.model, &planned.analyzed.geometry, &input);
+                proptest::prop_assert!(problems.is_empty(), "{text}\n{problems:?}");
+                let formed = compiled.checked.model.formed.len();
+                proptest::prop_assert!(grouped || formed == 0, "formed without `hanging group`:\n{text}");
+                let parts: usize = compiled.checked.model.assemblies.iter().map(|a| a.instances.len()).sum();
+                let placed: usize = planned.sequence.assemblies.iter().map(|a| a.actions.len()).sum();
+                proptest::prop_assert_eq!(placed, parts, "{}", text);
+                proptest::prop_assert!(station || planned.sequence.turnovers == 0, "turned over without a station:\n{text}");
+            }
+            None => {
+                let codes = error_codes(&compiled);
+                proptest::prop_assert!(!(grouped && all_in_the_decks_step), "not built though grouping builds it: {codes:?}\n{text}");
+                proptest::prop_assert!(!codes.is_empty(), "no plan and no error:\n{text}");
+                proptest::prop_assert!(codes.iter().all(|c| ["E0801", "E0805"].contains(c)), "{codes:?}\n{text}");
             }
         }
     }
