@@ -498,47 +498,20 @@ fn sequence_and_verify(
     let which = how.sequencer.clone().unwrap_or_else(|| checked.model.plan.sequencer.clone());
     let mut failed_turns = crate::sequence::FailedTurns::default();
     let (mut sequence, mut reach) =
-        sequence_every_view(world, &checked.model, &mut analyzed, reach, how, &which, relax, &failed_turns);
-    // Parts that hang, joined in the hand first: kept where that builds more steps.
-    const GROUPING_ROUNDS: usize = 3;
-    for _ in 0..GROUPING_ROUNDS {
-        if sequence.infeasible.is_empty() || cancel.is_cancelled() {
-            break;
-        }
-        let groups = crate::sequence::hanging_groups(&checked.model, &analyzed.geometry, &sequence.infeasible);
-        if groups.is_empty() {
-            break;
-        }
-        let mut trial = checked.model.clone();
-        let mut notes = Vec::new();
-        for group in &groups {
-            let parent = checked.model.assembly(group.assembly);
-            let members: Vec<String> = group.members.iter().map(|&i| parent.instances[i].name.clone()).collect();
-            let name = fresh_assembly_name(&trial, &parent.name);
-            notes.push(group.to_diagnostic(&checked.model, &name));
-            // Its frame on its lowest underside, so that it stands on its own fixture.
-            let upright = analyzed.geometry.get(group.assembly).expect("a failed assembly has geometry");
-            let bottom = group.members.iter().map(|&i| upright.parts[i].bounds.min.z).fold(f64::INFINITY, f64::min);
-            let pose = crate::pose::Pose::translation(0.0, 0.0, bottom);
-            // Forming one group renumbers its assembly's instances: the next finds its
-            // members by name.
-            form_named(&mut trial, group.assembly, &members, name, pose).expect("the members are in the assembly");
-        }
-        let mut ignored = Diagnostics::default();
-        let Some(mut trial_analyzed) = analyze_model(world, &mut trial, &mut ignored) else { break };
-        if ignored.has_errors() {
-            break;
-        }
-        let trial_turns = crate::sequence::FailedTurns::default();
-        let trial_reach = reach_for(how, &trial, &trial_analyzed.geometry);
-        let (trial_sequence, trial_reach) =
-            sequence_every_view(world, &trial, &mut trial_analyzed, trial_reach, how, &which, relax, &trial_turns);
-        if cancel.is_cancelled() || trial_sequence.infeasible.len() >= sequence.infeasible.len() {
-            break;
-        }
-        checked.model = trial;
-        checked.diagnostics.extend(notes);
-        (analyzed, sequence, reach, failed_turns) = (trial_analyzed, trial_sequence, trial_reach, trial_turns);
+        sequence_every_view(world, &checked.model, &mut analyzed, reach, how, &which, relax, &failed_turns, None);
+    if !sequence.infeasible.is_empty() && checked.model.assemblies.iter().any(|a| a.group_hanging) {
+        let original = Grouped {
+            model: std::mem::take(&mut checked.model),
+            analyzed,
+            sequence,
+            reach,
+            failed_turns,
+            notes: Vec::new(),
+        };
+        let kept = group_in_the_hand(world, original, how, &which, relax);
+        checked.model = kept.model;
+        checked.diagnostics.extend(kept.notes);
+        (analyzed, sequence, reach, failed_turns) = (kept.analyzed, kept.sequence, kept.reach, kept.failed_turns);
     }
     let model = &checked.model;
     if cancel.is_cancelled() {
@@ -610,6 +583,116 @@ fn sequence_and_verify(
     }
 }
 
+/// A model with the subassemblies formed so far, sequenced, and the W0806 that say so.
+struct Grouped {
+    model: Model,
+    analyzed: Analyzed,
+    sequence: crate::sequence::Sequence,
+    reach: crate::geometry::Reach,
+    failed_turns: crate::sequence::FailedTurns,
+    notes: Vec<Diagnostic>,
+}
+
+impl Grouped {
+    /// This build with `groups` (of this model) formed, analysed and sequenced again;
+    /// `None` where geometry finds errors in it.
+    fn with_groups(
+        &self,
+        world: &dyn World,
+        groups: &[crate::sequence::HangingGroup],
+        how: &Sequencing,
+        which: &crate::model::Sequencer,
+        relax: bool,
+    ) -> Option<Grouped> {
+        let mut model = self.model.clone();
+        let mut notes = self.notes.clone();
+        for group in groups {
+            let parent = self.model.assembly(group.assembly);
+            let members: Vec<String> = group.members.iter().map(|&i| parent.instances[i].name.clone()).collect();
+            let name = fresh_assembly_name(&model, &parent.name);
+            notes.push(group.to_diagnostic(&self.model, &name));
+            // Its frame on its lowest underside, so that it stands on its own fixture.
+            let upright = self.analyzed.geometry.get(group.assembly)?;
+            let bottom = group.members.iter().map(|&i| upright.parts[i].bounds.min.z).fold(f64::INFINITY, f64::min);
+            let pose = crate::pose::Pose::translation(0.0, 0.0, bottom);
+            // Forming one group renumbers its assembly's instances: the next finds its
+            // members by name.
+            form_named(&mut model, group.assembly, &members, name, pose).ok()?;
+        }
+        let mut ignored = Diagnostics::default();
+        let mut analyzed = analyze_model(world, &mut model, &mut ignored)?;
+        if ignored.has_errors() {
+            return None;
+        }
+        let failed_turns = crate::sequence::FailedTurns::default();
+        let reach = reach_for(how, &model, &analyzed.geometry);
+        // The assemblies the groups change, sequenced alone first: unless fewer of their
+        // steps fail, the trial is over without sequencing the rest.
+        let mut changed: Vec<crate::model::AssemblyId> = groups.iter().map(|g| g.assembly).collect();
+        changed
+            .extend((self.model.assemblies.len()..model.assemblies.len()).map(|a| crate::model::AssemblyId(a as u32)));
+        // On a quarter of the budget: a trial is a guess. (The views the first run adds, if
+        // it turns every way, stay for the second.)
+        let quick = match which {
+            crate::model::Sequencer::Exact { time_budget, node_budget } => {
+                crate::model::Sequencer::Exact { time_budget: time_budget / 4.0, node_budget: node_budget / 4 }
+            }
+            greedy => greedy.clone(),
+        };
+        let (first, reach) =
+            sequence_every_view(world, &model, &mut analyzed, reach, how, &quick, relax, &failed_turns, Some(&changed));
+        let failed_before = self.sequence.infeasible.iter().filter(|i| changed.contains(&i.assembly)).count();
+        if first.infeasible.len() >= failed_before {
+            return None;
+        }
+        let (sequence, reach) =
+            sequence_every_view(world, &model, &mut analyzed, reach, how, which, relax, &failed_turns, None);
+        Some(Grouped { model, analyzed, sequence, reach, failed_turns, notes })
+    }
+}
+
+/// Joins parts in the hand first where steps of `original` fail: the groups of parts that
+/// hang, else of a proved step's conflicting set ([`crate::sequence::hanging_groups`],
+/// [`crate::sequence::conflict_groups`]). A trial is kept where fewer steps fail, and
+/// then grouping goes on from it; at most [`GROUPING_TRIALS`] trials, each a geometry of
+/// the whole model and a sequence of the assemblies it changes (of all of them, where
+/// fewer of those fail).
+fn group_in_the_hand(
+    world: &dyn World,
+    original: Grouped,
+    how: &Sequencing,
+    which: &crate::model::Sequencer,
+    relax: bool,
+) -> Grouped {
+    type Source =
+        fn(&Model, &crate::geometry::Geometry, &[crate::sequence::Infeasible]) -> Vec<crate::sequence::HangingGroup>;
+    const SOURCES: [Source; 2] = [crate::sequence::hanging_groups, crate::sequence::conflict_groups];
+    let mut best = original;
+    let mut trials = 0;
+    'rounds: while !best.sequence.infeasible.is_empty() && !how.cancel.is_cancelled() {
+        for source in SOURCES {
+            let groups = source(&best.model, &best.analyzed.geometry, &best.sequence.infeasible);
+            if groups.is_empty() {
+                continue;
+            }
+            if trials == GROUPING_TRIALS {
+                break 'rounds;
+            }
+            trials += 1;
+            let Some(trial) = best.with_groups(world, &groups, how, which, relax) else { continue };
+            if !how.cancel.is_cancelled() && trial.sequence.infeasible.len() < best.sequence.infeasible.len() {
+                best = trial;
+                continue 'rounds;
+            }
+        }
+        break;
+    }
+    best
+}
+
+/// The most builds [`group_in_the_hand`] tries.
+const GROUPING_TRIALS: usize = 3;
+
 /// The grasps `how`'s arm cannot use where each part goes (none without an arm).
 fn reach_for(how: &Sequencing, model: &Model, geometry: &crate::geometry::Geometry) -> crate::geometry::Reach {
     match how.arm {
@@ -631,6 +714,7 @@ fn sequence_every_view(
     which: &crate::model::Sequencer,
     relax: bool,
     failed_turns: &crate::sequence::FailedTurns,
+    only: Option<&[crate::model::AssemblyId]>,
 ) -> (crate::sequence::Sequence, crate::geometry::Reach) {
     let sequence_on = |analyzed: &Analyzed, reach: &crate::geometry::Reach| {
         failed_turns.borrow_mut().clear();
@@ -638,7 +722,7 @@ fn sequence_every_view(
             sequencer: which,
             relax_steps: relax,
             cancel: &how.cancel,
-            only: None,
+            only,
             failed_turns: Some(failed_turns),
         };
         crate::sequence::sequence(model, &analyzed.geometry, &analyzed.graph, reach, &options)

@@ -1,18 +1,19 @@
-//! Parts that hang: where no order builds a step, the parts of it that nothing below holds
-//! (their studs go up into the parts above them, or they clip on from the side) are what
-//! a person would join in the hand first. Each such group, with the parts of the step it
-//! hangs from, becomes a subassembly placed as one unit (`hanging group`); the driver
-//! forms them in the model ([`crate::model::Model::form_subassembly`]) and keeps them
-//! only if they build more steps.
+//! Parts joined in the hand first: where no order builds a step part by part, a person
+//! would join some of its parts first and set them in together. Two kinds of group:
+//! - parts that *hang*: nothing below holds them (their studs go up into the parts above
+//!   them, or they clip on from the side), with the parts of the step they join;
+//! - the joined parts of a proved step's smallest conflicting set: the tool cannot place
+//!   them one at a time among the parts built (a tile inside a shell it rests in).
+//!
+//! Each group becomes a subassembly placed as one unit (`hanging group`); the driver forms
+//! them in the model ([`crate::model::Model::form_subassembly`]) and keeps them only where
+//! fewer steps fail.
 
 use crate::diag::{Code, Diagnostic};
 use crate::geometry::{AssemblyGeometry, Geometry};
 use crate::model::{AssemblyId, Model};
 
-use super::Infeasible;
-
-/// Members that hang, each with the members it joins.
-type Hanging = Vec<(usize, Vec<usize>)>;
+use super::{Infeasible, Unbuildable};
 
 /// Instances of one step of `assembly` to build as a subassembly first.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -20,18 +21,20 @@ pub struct HangingGroup {
     pub assembly: AssemblyId,
     /// Sorted, at least two, all of one step.
     pub members: Vec<usize>,
-    /// The members that hang, each with the members it joins.
-    pub hanging: Hanging,
+    /// The members that hang, each with the members it joins; empty for a group of a
+    /// conflicting set.
+    pub hanging: Vec<(usize, Vec<usize>)>,
 }
+
+/// How many parts a W0806 names.
+const NAMED: usize = 6;
 
 impl HangingGroup {
     /// W0806: the group is built first, as the subassembly `name`, in `model` as it was
     /// before.
     pub fn to_diagnostic(&self, model: &Model, name: &str) -> Diagnostic {
-        const NAMED: usize = 6;
         let assembly = model.assembly(self.assembly);
         let instance = |i: usize| &assembly.instances[i];
-        let step = instance(self.members[0]).step;
         let names = |list: &[usize]| {
             let mut text: Vec<String> = list.iter().take(NAMED).map(|&i| format!("`{}`", instance(i).name)).collect();
             if list.len() > NAMED {
@@ -40,25 +43,39 @@ impl HangingGroup {
             text.join(", ")
         };
         let hanging: Vec<usize> = self.hanging.iter().map(|(i, _)| *i).collect();
-        let (verb, pronoun) = if hanging.len() == 1 { ("hangs", "it") } else { ("hang", "them") };
+        let why = match hanging.as_slice() {
+            [] => format!("no order places {} one at a time among the parts built", names(&self.members)),
+            [_] => format!("{} hangs from the parts that hold it", names(&hanging)),
+            _ => format!("{} hang from the parts that hold them", names(&hanging)),
+        };
         let message = format!(
-            "step {} of `{}` is built with {} of its parts joined first, as the subassembly `{name}`: {} {verb} from the parts that hold {pronoun}",
-            step + 1,
+            "step {} of `{}` is built with {} of its parts joined first, as the subassembly `{name}`: {why}",
+            instance(self.members[0]).step + 1,
             assembly.name,
             self.members.len(),
-            names(&hanging),
         );
-        let (first, first_partners) = &self.hanging[0];
-        let mut d = Diagnostic::new(Code::PartsGrouped, instance(*first).span, message)
-            .label(format!("nothing below holds it: it joins {}", names(first_partners)));
+        let mut d = match self.hanging.first() {
+            Some((first, partners)) => Diagnostic::new(Code::PartsGrouped, instance(*first).span, message)
+                .label(format!("nothing below holds it: it joins {}", names(partners))),
+            None => Diagnostic::new(Code::PartsGrouped, instance(self.members[0]).span, message)
+                .label("joined with the others first"),
+        };
         for (i, partners) in self.hanging.iter().skip(1).take(NAMED) {
             d = d.with_secondary(instance(*i).span, format!("hangs: it joins {}", names(partners)));
         }
-        for &i in self.members.iter().filter(|i| !hanging.contains(i)).take(NAMED) {
-            d = d.with_secondary(instance(i).span, "joined with what hangs from it, first");
+        let others = self.members.iter().skip(usize::from(hanging.is_empty())).filter(|i| !hanging.contains(i));
+        let label =
+            if hanging.is_empty() { "joined with the others first" } else { "joined with what hangs from it, first" };
+        for &i in others.take(NAMED) {
+            d = d.with_secondary(instance(i).span, label);
         }
+        let fix = if hanging.is_empty() {
+            "change the step so that the tool reaches each part"
+        } else {
+            "give the hanging parts something to rest on"
+        };
         d.help(format!(
-            "no order places these parts one at a time; `{name}` is built on the fixture and placed as one unit. To build them part by part, give the hanging parts something to rest on, or write `hanging error` in `{}`",
+            "`{name}` is built on the fixture and placed as one unit. To build them part by part, {fix}, or write `hanging error` in `{}`",
             assembly.name
         ))
     }
@@ -71,73 +88,151 @@ impl HangingGroup {
 /// out: building it apart is the same problem.
 pub fn hanging_groups(model: &Model, geometry: &Geometry, infeasible: &[Infeasible]) -> Vec<HangingGroup> {
     let mut groups = Vec::new();
-    let mut seen: Vec<(AssemblyId, usize)> = Vec::new();
-    for failure in infeasible {
-        let key = (failure.assembly, failure.step);
+    for (failure, upright) in failures_to_group(model, geometry, infeasible) {
         let assembly = model.assembly(failure.assembly);
-        if !assembly.group_hanging || seen.contains(&key) {
-            continue;
+        let mut step: Vec<usize> = assembly.steps[failure.step].members.clone();
+        step.sort_unstable();
+        let mut groups_of = Unions::new(step.len());
+        let mut hanging = Vec::new();
+        for (k, &i) in step.iter().enumerate() {
+            let part = &upright.parts[i];
+            if part.on_base || !part.supporters.is_empty() {
+                continue;
+            }
+            let mut partners: Vec<usize> =
+                part.joins.iter().map(|j| j.other).filter(|&o| o != i && step.binary_search(&o).is_ok()).collect();
+            partners.dedup();
+            for &other in &partners {
+                groups_of.join(k, step.binary_search(&other).expect("in the step"));
+            }
+            if !partners.is_empty() {
+                hanging.push((i, partners));
+            }
         }
-        seen.push(key);
-        let Some(upright) = geometry.get(failure.assembly) else { continue };
-        let Some(step) = assembly.steps.get(failure.step) else { continue };
-        let mut step_members = step.members.clone();
-        step_members.sort_unstable();
-        for (members, hanging) in step_groups(upright, &step_members) {
+        for members in groups_of.groups(&step) {
             if members.len() < assembly.instances.len() {
-                groups.push(HangingGroup { assembly: failure.assembly, members, hanging });
+                let hangs = hanging.iter().filter(|(i, _)| members.binary_search(i).is_ok()).cloned().collect();
+                groups.push(HangingGroup { assembly: failure.assembly, members, hanging: hangs });
             }
         }
     }
     groups
 }
 
-/// The hanging groups among `step` (instance indices, sorted) of `upright`, each sorted,
-/// in the order of their first member, with the members that hang and what each joins.
-fn step_groups(upright: &AssemblyGeometry, step: &[usize]) -> Vec<(Vec<usize>, Hanging)> {
-    let in_step = |i: usize| step.binary_search(&i).is_ok();
-    // Union-find over the step's parts, by position in `step`.
-    let mut root: Vec<usize> = (0..step.len()).collect();
-    fn find(root: &mut [usize], mut k: usize) -> usize {
-        while root[k] != k {
-            root[k] = root[root[k]];
-            k = root[k];
+/// The groups of joined parts among the smallest conflicting set of each step proved
+/// impossible, in assemblies with `hanging group`: the parts of the set that belong to
+/// the step, grouped by their joints with one another.
+pub fn conflict_groups(model: &Model, geometry: &Geometry, infeasible: &[Infeasible]) -> Vec<HangingGroup> {
+    let mut groups = Vec::new();
+    for (failure, upright) in failures_to_group(model, geometry, infeasible) {
+        if !matches!(failure.why, Unbuildable::Proved { .. }) {
+            continue;
+        }
+        let assembly = model.assembly(failure.assembly);
+        let mut conflict: Vec<usize> =
+            failure.parts.iter().map(|(i, _)| *i).filter(|&i| assembly.instances[i].step == failure.step).collect();
+        conflict.sort_unstable();
+        conflict.dedup();
+        let mut groups_of = Unions::new(conflict.len());
+        for (k, &i) in conflict.iter().enumerate() {
+            for join in &upright.parts[i].joins {
+                if let Ok(other) = conflict.binary_search(&join.other) {
+                    groups_of.join(k, other);
+                }
+            }
+        }
+        for members in groups_of.groups(&conflict) {
+            if members.len() < assembly.instances.len() {
+                groups.push(HangingGroup { assembly: failure.assembly, members, hanging: Vec::new() });
+            }
+        }
+    }
+    groups
+}
+
+/// Each failed step once, of an assembly with `hanging group`, with the assembly upright.
+fn failures_to_group<'a>(
+    model: &Model,
+    geometry: &'a Geometry,
+    infeasible: &'a [Infeasible],
+) -> Vec<(&'a Infeasible, &'a AssemblyGeometry)> {
+    let mut out: Vec<(&Infeasible, &AssemblyGeometry)> = Vec::new();
+    for failure in infeasible {
+        let assembly = model.assembly(failure.assembly);
+        let seen = out.iter().any(|(f, _)| (f.assembly, f.step) == (failure.assembly, failure.step));
+        if !assembly.group_hanging || seen || failure.step >= assembly.steps.len() {
+            continue;
+        }
+        if let Some(upright) = geometry.get(failure.assembly) {
+            out.push((failure, upright));
+        }
+    }
+    out
+}
+
+/// Union-find over `0..n`.
+struct Unions {
+    root: Vec<usize>,
+    joined: Vec<bool>,
+}
+
+impl Unions {
+    fn new(n: usize) -> Unions {
+        Unions { root: (0..n).collect(), joined: vec![false; n] }
+    }
+
+    fn find(&mut self, mut k: usize) -> usize {
+        while self.root[k] != k {
+            self.root[k] = self.root[self.root[k]];
+            k = self.root[k];
         }
         k
     }
-    let mut grouped = vec![false; step.len()];
-    let mut hanging: Hanging = Vec::new();
-    for (k, &i) in step.iter().enumerate() {
-        let part = &upright.parts[i];
-        if part.on_base || !part.supporters.is_empty() {
-            continue;
+
+    fn join(&mut self, a: usize, b: usize) {
+        if a == b {
+            return;
         }
-        let mut partners: Vec<usize> = part.joins.iter().map(|j| j.other).filter(|&o| o != i && in_step(o)).collect();
-        partners.dedup();
-        for &other in &partners {
-            let other = step.binary_search(&other).expect("in the step");
-            grouped[k] = true;
-            grouped[other] = true;
-            let (a, b) = (find(&mut root, k), find(&mut root, other));
-            root[a.max(b)] = a.min(b);
-        }
-        if !partners.is_empty() {
-            hanging.push((i, partners));
-        }
+        self.joined[a] = true;
+        self.joined[b] = true;
+        let (a, b) = (self.find(a), self.find(b));
+        self.root[a.max(b)] = a.min(b);
     }
-    let mut by_root: Vec<(usize, Vec<usize>)> = Vec::new();
-    for k in (0..step.len()).filter(|&k| grouped[k]) {
-        let r = find(&mut root, k);
-        match by_root.iter_mut().find(|(root, _)| *root == r) {
-            Some((_, members)) => members.push(step[k]),
-            None => by_root.push((r, vec![step[k]])),
+
+    /// The groups of two or more, as `items` at their positions (sorted, as `items` is),
+    /// in the order of their first member.
+    fn groups(mut self, items: &[usize]) -> Vec<Vec<usize>> {
+        let mut by_root: Vec<(usize, Vec<usize>)> = Vec::new();
+        for (k, &item) in items.iter().enumerate() {
+            if !self.joined[k] {
+                continue;
+            }
+            let r = self.find(k);
+            match by_root.iter_mut().find(|(root, _)| *root == r) {
+                Some((_, members)) => members.push(item),
+                None => by_root.push((r, vec![item])),
+            }
         }
+        by_root.into_iter().map(|(_, members)| members).collect()
     }
-    by_root
-        .into_iter()
-        .map(|(_, members)| {
-            let hangs = hanging.iter().filter(|(i, _)| members.binary_search(i).is_ok()).cloned().collect();
-            (members, hangs)
-        })
-        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Unions;
+
+    #[test]
+    fn unions_give_each_joined_group_once_in_the_order_of_its_first_member() {
+        let mut unions = Unions::new(6);
+        unions.join(4, 1);
+        unions.join(2, 5);
+        unions.join(5, 4);
+        unions.join(3, 3);
+        // Items at positions 0..6; 0 and 3 joined nothing (3 only itself).
+        assert_eq!(unions.groups(&[10, 11, 12, 13, 14, 15]), vec![vec![11, 12, 14, 15]]);
+        let mut apart = Unions::new(4);
+        apart.join(0, 1);
+        apart.join(2, 3);
+        assert_eq!(apart.groups(&[1, 2, 3, 4]), vec![vec![1, 2], vec![3, 4]]);
+    }
 }
