@@ -180,6 +180,21 @@ fn the_verifier_rejects_a_turnover_in_a_cell_without_a_station() {
     );
 }
 
+/// What the independent verifier says of `planned`, a plan of `model`.
+fn verified(model: &asmc::model::Model, planned: &driver::Planned) -> Vec<asmc::diag::Diagnostic> {
+    let input = asmc::verify::PlanInput {
+        assemblies: planned
+            .sequence
+            .assemblies
+            .iter()
+            .map(|a| (a.assembly, a.actions.iter().map(Into::into).collect()))
+            .collect(),
+        relax_steps: false,
+        crossings: Vec::new(),
+    };
+    asmc::verify::verify(model, &planned.analyzed.geometry, &input)
+}
+
 /// A random build of stud-joined stacks: per column (3 studs apart, so columns never
 /// meet), its parts from the bottom up, each a kind and a step. A part in an earlier step
 /// than the one under it must be built upside down, or the assembly turned over.
@@ -219,12 +234,7 @@ proptest::proptest! {
         let compiled = compile(&text, Until::Plan);
         match compiled.plan() {
             Some(planned) => {
-                let input = asmc::verify::PlanInput {
-                    assemblies: planned.sequence.assemblies.iter().map(|a| (a.assembly, a.actions.iter().map(Into::into).collect())).collect(),
-                    relax_steps: false,
-                    crossings: Vec::new(),
-                };
-                let problems = asmc::verify::verify(&compiled.checked.model, &planned.analyzed.geometry, &input);
+                let problems = verified(&compiled.checked.model, planned);
                 proptest::prop_assert!(problems.is_empty(), "{text}\n{problems:?}");
                 proptest::prop_assert!(station || planned.sequence.turnovers == 0, "turned over without a station:\n{text}");
                 // Every part once, and each subassembly formed of hanging parts once more.
@@ -309,12 +319,7 @@ proptest::proptest! {
         let compiled = compile(&text, Until::Plan);
         match compiled.plan() {
             Some(planned) => {
-                let input = asmc::verify::PlanInput {
-                    assemblies: planned.sequence.assemblies.iter().map(|a| (a.assembly, a.actions.iter().map(Into::into).collect())).collect(),
-                    relax_steps: false,
-                    crossings: Vec::new(),
-                };
-                let problems = asmc::verify::verify(&compiled.checked.model, &planned.analyzed.geometry, &input);
+                let problems = verified(&compiled.checked.model, planned);
                 proptest::prop_assert!(problems.is_empty(), "{text}\n{problems:?}");
                 let formed = compiled.checked.model.formed.len();
                 proptest::prop_assert!(grouped || formed == 0, "formed without `hanging group`:\n{text}");

@@ -249,8 +249,10 @@ codes! {
          assembly that says `hanging group`, as every assembly of an imported LDraw model \
          does. asmc joins each such part to the parts of its step it hangs from, first, on \
          the fixture (turned over where the hanging parts need it), and places that \
-         subassembly as one unit, as a person holding them in the hand would. It does so \
-         only where that builds the step. The plan's `formed` lists each subassembly and its \
+         subassembly as one unit, as a person holding them in the hand would. Where that \
+         does not help, it tries the same with the joined parts of the step's smallest \
+         conflicting set (a tile the tool cannot reach inside the shell it rests in). It \
+         keeps a group only where fewer steps fail. The plan's `formed` lists each subassembly and its \
          parts, and `asmc verify` forms the same ones. To build the step part by part, give \
          the hanging parts something to rest on, or write `hanging error`.";
     SequencerGaveUp = "E0805", Error, "no build order found within the budget",
