@@ -100,7 +100,8 @@ impl Model {
     }
     /// Moves the instances `members` of `parent` (all of one step; sorted, no repeats) into
     /// a new assembly `name` of one step, placed in their step as one instance of that name
-    /// where the first of them was, at `parent_t_group`: each part keeps its place.
+    /// where the first of them was, at `parent_t_group`: each part keeps its place. The
+    /// new instance's span is the parent's, as no line of the file places it.
     /// `before` constraints among them move with them; one between a member and another
     /// instance binds the new instance instead. Recorded in [`Model::formed`].
     pub fn form_subassembly(
@@ -122,12 +123,13 @@ impl Model {
         let group_at = members[0];
         for (i, instance) in old.instances.iter().enumerate() {
             if i == members[0] {
+                // No line of the file places it: it points at the assembly it was formed in.
                 kept.push(Instance {
                     name: name.clone(),
                     kind: InstanceKind::Subassembly(id),
                     pose: parent_t_group,
                     step,
-                    span: instance.span,
+                    span: old.span,
                 });
             }
             if grouped(i) {

@@ -336,7 +336,12 @@ pub fn ldraw_doc(model: &Model, doc: &PlanDoc, sources: &SourceMap) -> Result<Ld
     let mut sections: Vec<Section> = Vec::new();
     for b in built {
         let assembly = model.assembly(b.assembly);
-        let from_file = line_span(model, sources, b.assembly).and_then(|span| documents.file_of(sources, span));
+        // A subassembly asmc formed has no file of its own: its parts' lines are in the
+        // parent's.
+        let formed = model.formed.iter().any(|f| f.subassembly == b.assembly);
+        let from_file = (!formed)
+            .then(|| line_span(model, sources, b.assembly).and_then(|span| documents.file_of(sources, span)))
+            .flatten();
         let title = from_file.and_then(|f| f.title.clone()).unwrap_or_else(|| assembly.name.clone());
         let (name, mirrored) = match placed_as.get(&b.assembly) {
             Some((target, mirrored)) => (target.clone(), *mirrored),
