@@ -343,6 +343,38 @@ fn succeeds(output: std::process::Output) -> String {
 }
 
 #[test]
+fn ldraw_instructions_place_a_subassembly_asmc_formed_by_a_file_of_its_own() {
+    // The androbot's upper torso: a tile the tool cannot reach inside the shell it rests
+    // in is joined to the shell first (W0806), as `torsoup_group_1`.
+    let Some(shared) = shared() else { return };
+    let dir = tempfile::tempdir().expect("temp dir");
+    let model = shared.join("ldraw-dev/moc_horvath_androbot_mech_new.mpd");
+    let out = dir.path().join("androbot.mpd");
+    let stderr = succeeds(
+        asmc_with_libraries(&shared)
+            .args(["compile", "--no-motion", "--emit", "ldraw"])
+            .arg(&model)
+            .arg("-o")
+            .arg(&out)
+            .output()
+            .expect("runs"),
+    );
+    assert!(stderr.contains("W0806") && stderr.contains("torsoup_group_1"), "{stderr}");
+    let text = std::fs::read_to_string(&out).expect("instructions");
+    let sections: Vec<&str> = text.lines().filter_map(|l| l.strip_prefix("0 FILE ")).collect();
+    let mut distinct = sections.clone();
+    distinct.sort_unstable();
+    distinct.dedup();
+    assert_eq!(distinct.len(), sections.len(), "each file once: {sections:?}");
+    assert!(sections.contains(&"torsoup_group_1.ldr"), "{sections:?}");
+    let placing = text.lines().filter(|l| l.starts_with("1 ") && l.ends_with(" torsoup_group_1.ldr")).count();
+    assert_eq!(placing, 1, "one line places the formed subassembly");
+    // Every part where the model has it.
+    let source = String::from_utf8_lossy(&std::fs::read(&model).expect("model")).into_owned();
+    assert_eq!(common::ldraw_parts(&text), common::ldraw_parts(&source));
+}
+
+#[test]
 fn ldraw_instructions_keep_the_models_lines_in_the_plans_order() {
     // The tractor has submodels in submodels, one built twice, and turnovers of its own and
     // of the submodels it places.
