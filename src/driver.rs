@@ -420,7 +420,18 @@ pub fn geometry_of(world: &dyn World, checked: &Checked) -> Option<crate::geomet
 /// plan may build in views that only the second pass of [`plan_with`] sets up (a plan
 /// file read back, say).
 pub fn turn_every_way(world: &dyn World, model: &crate::model::Model, analyzed: &mut Analyzed) -> bool {
-    let added = crate::geometry::turn_every_way(model, world, &mut analyzed.geometry);
+    turn_every_way_of(world, model, analyzed, None)
+}
+
+/// [`turn_every_way`] for the assemblies `only` names and what they place
+/// ([`crate::geometry::turn_every_way_of`]).
+fn turn_every_way_of(
+    world: &dyn World,
+    model: &crate::model::Model,
+    analyzed: &mut Analyzed,
+    only: Option<&[crate::model::AssemblyId]>,
+) -> bool {
+    let added = crate::geometry::turn_every_way_of(model, world, &mut analyzed.geometry, only);
     if added {
         crate::graph::add_views(model, &analyzed.geometry, &mut analyzed.graph);
     }
@@ -728,7 +739,11 @@ fn sequence_every_view(
         crate::sequence::sequence(model, &analyzed.geometry, &analyzed.graph, reach, &options)
     };
     let sequence = sequence_on(analyzed, &reach);
-    if !sequence.infeasible.is_empty() && !how.cancel.is_cancelled() && turn_every_way(world, model, analyzed) {
+    let failed: Vec<crate::model::AssemblyId> = sequence.infeasible.iter().map(|i| i.assembly).collect();
+    if !sequence.infeasible.is_empty()
+        && !how.cancel.is_cancelled()
+        && turn_every_way_of(world, model, analyzed, Some(&failed))
+    {
         let reach = reach_for(how, model, &analyzed.geometry);
         return (sequence_on(analyzed, &reach), reach);
     }

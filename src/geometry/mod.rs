@@ -10,6 +10,7 @@ pub mod connect;
 mod dropped;
 mod index;
 mod orientation;
+mod swept;
 
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use parry3d_f64::query::intersection_test;
@@ -79,8 +80,19 @@ impl Volume {
         if !index::overlaps(&self.aabb, &other.aabb) {
             return false;
         }
-        self.primitives.iter().zip(&self.bounds).any(|(a, (a_box, a_square))| {
-            other.primitives.iter().zip(&other.bounds).any(|(b, (b_box, b_square))| {
+        // Only the primitives of each within the other's bounds can meet: a part of many
+        // boxes usually has few near another part.
+        let near_other: Vec<usize> =
+            (0..self.primitives.len()).filter(|&i| index::overlaps(&self.bounds[i].0, &other.aabb)).collect();
+        if near_other.is_empty() {
+            return false;
+        }
+        let near_self: Vec<usize> =
+            (0..other.primitives.len()).filter(|&j| index::overlaps(&other.bounds[j].0, &self.aabb)).collect();
+        near_other.iter().any(|&i| {
+            let (a, (a_box, a_square)) = (&self.primitives[i], &self.bounds[i]);
+            near_self.iter().any(|&j| {
+                let (b, (b_box, b_square)) = (&other.primitives[j], &other.bounds[j]);
                 if !index::overlaps(a_box, b_box) {
                     return false;
                 }
@@ -344,6 +356,18 @@ pub fn build(model: &Model, root: AssemblyId, world: &dyn World, diagnostics: &m
 /// order, what a part's insertion hits (not only how it joins) may call for any turn, and
 /// a joint at a slant calls for the assembly tilted until it goes straight down.
 pub fn turn_every_way(model: &Model, world: &dyn World, geometry: &mut Geometry) -> bool {
+    turn_every_way_of(model, world, geometry, None)
+}
+
+/// [`turn_every_way`] for the assemblies `only` names (all, without it), and for their
+/// subassemblies each way it goes into one of the new views: an assembly that builds in
+/// the views it has needs no others, and building a view is most of what turning costs.
+pub fn turn_every_way_of(
+    model: &Model,
+    world: &dyn World,
+    geometry: &mut Geometry,
+    only: Option<&[AssemblyId]>,
+) -> bool {
     let Some(root) = geometry.assemblies.first().map(|a| a.assembly) else { return false };
     // What the views would report was reported upright.
     let mut unreported = Diagnostics::default();
@@ -359,10 +383,18 @@ pub fn turn_every_way(model: &Model, world: &dyn World, geometry: &mut Geometry)
     for up in &geometry.assemblies {
         let a = up.assembly;
         let bounds = up.bounds();
-        let mut ways: Vec<Orientation> = Orientation::ALL.into_iter().chain(tilts(up)).collect();
+        let every_way = only.is_none_or(|only| only.contains(&a));
+        let mut ways: Vec<Orientation> =
+            if every_way { Orientation::ALL.into_iter().chain(tilts(up)).collect() } else { Vec::new() };
         // And every way it goes into a view of its parent, the new views too (parents come
-        // first): the station turns it so before it is placed.
-        for parent in geometry.assemblies.iter().chain(&geometry.turned).chain(&added) {
+        // first): the station turns it so before it is placed. (The views [`build`] made
+        // have theirs already.)
+        let parents: Vec<&AssemblyGeometry> = if every_way {
+            geometry.assemblies.iter().chain(&geometry.turned).chain(&added).collect()
+        } else {
+            added.iter().collect()
+        };
+        for parent in parents {
             for instance in &model.assembly(parent.assembly).instances {
                 if instance.kind == InstanceKind::Subassembly(a) {
                     let o = Orientation::of_any_placement(&(parent.turn * instance.pose));
@@ -1162,35 +1194,13 @@ fn sweep_box(bounds: &Aabb, pose: &Pose, direction: &Vector3<f64>, distance: f64
         let box_pose = pose * Isometry3::translation(centre.x, centre.y, centre.z);
         return Volume::new(vec![Primitive { pose: box_pose, shape: SharedShape::cuboid(half.x, half.y, half.z) }]);
     }
-    // Otherwise a hull, made in the box's own frame: there it depends only on the box and
-    // the sweep, which repeat from part to part (a model has many of one part, turned the
-    // same way), so each is made once.
-    let key = [shrunk.min, shrunk.max, local_back].map(|v| v.map(f64::to_bits));
-    let shape = SWEPT_HULLS.with_borrow_mut(|hulls| {
-        if hulls.len() >= MAX_SWEPT_HULLS {
-            hulls.clear();
-        }
-        hulls
-            .entry(key)
-            .or_insert_with(|| {
-                let mut points: Vec<Point3<f64>> = corners(&shrunk).to_vec();
-                points.extend(corners(&shrunk).map(|c| c + local_back));
-                SharedShape::convex_hull(&points)
-            })
-            .clone()
-    });
-    Volume::new(shape.map(|shape| Primitive { pose: *pose, shape }).into_iter().collect())
+    // Otherwise the box swept at a slant to its axes, as it is (no hull is built).
+    let half = (shrunk.max - shrunk.min) / 2.0;
+    let centre = (shrunk.min + shrunk.max) / 2.0;
+    let box_pose = pose * Isometry3::translation(centre.x, centre.y, centre.z);
+    let shape = SharedShape::new(swept::SweptBox { half, travel: local_back });
+    Volume::new(vec![Primitive { pose: box_pose, shape }])
 }
-
-/// The hulls [`sweep_box`] made, by box and sweep in the box's frame (the bits of both).
-type SweptHulls = HashMap<[Vector3<u64>; 3], Option<SharedShape>>;
-
-thread_local! {
-    static SWEPT_HULLS: std::cell::RefCell<SweptHulls> = std::cell::RefCell::new(HashMap::new());
-}
-
-/// At most this many hulls are kept (a few hundred bytes each); then the store starts again.
-const MAX_SWEPT_HULLS: usize = 1 << 16;
 
 fn hull_volume(points: &[Point3<f64>]) -> Volume {
     match SharedShape::convex_hull(points) {
@@ -1334,7 +1344,7 @@ mod tests {
     }
 
     #[test]
-    fn a_box_swept_at_a_slant_to_its_axes_is_its_hull_at_both_ends_made_once_per_orientation() {
+    fn a_box_swept_at_a_slant_to_its_axes_takes_in_both_ends_and_the_way_between() {
         // A 10 × 10 × 10 mm box turned 30° about x, swept 20 mm up (it is lowered along -z).
         let turned = UnitQuaternion::from_euler_angles(30f64.to_radians(), 0.0, 0.0);
         let bounds = Aabb { min: Vector3::repeat(-0.005), max: Vector3::repeat(0.005) };
@@ -1347,10 +1357,9 @@ mod tests {
         assert!(swept.intersects(&probe(0.02)), "where the sweep starts");
         assert!(!swept.intersects(&probe(0.03)), "above the sweep");
         assert!(!swept.intersects(&probe(-0.009)), "below the box");
-        // Another of the same box, turned the same way elsewhere: the same hull, moved.
+        // Another of the same box, turned the same way elsewhere: the same sweep, moved.
         let other = sweep_box(&bounds, &at(0.1), &down, 0.02);
-        let (a, b) = (&swept.primitives[0].shape, &other.primitives[0].shape);
-        assert!(std::sync::Arc::ptr_eq(&a.0, &b.0), "one hull for both");
+        assert_eq!(other.primitives.len(), 1, "one solid, not a piece per end");
         assert!(other.intersects(&block([0.1, 0.0, 0.012], [0.0005; 3])));
         assert!(!other.intersects(&probe(0.012)));
     }
