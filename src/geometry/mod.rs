@@ -15,6 +15,7 @@ mod swept;
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use parry3d_f64::query::intersection_test;
 use parry3d_f64::shape::SharedShape;
+use rayon::prelude::*;
 use std::collections::HashMap;
 
 pub use connect::{DOWN_TOLERANCE, Join, POSITION_TOLERANCE, direction_words};
@@ -308,8 +309,6 @@ fn turn_candidates(assembly: &Assembly, up: &AssemblyGeometry) -> Vec<Orientatio
 /// Builds the geometry of `root` and its subassemblies, reporting overlapping and
 /// floating parts and meshes that cannot be read.
 pub fn build(model: &Model, root: AssemblyId, world: &dyn World, diagnostics: &mut Diagnostics) -> Geometry {
-    let mut builder =
-        Builder { model, world, local: HashMap::new(), sub_local: HashMap::new(), diagnostics, settle: Vec::new() };
     let mut order = vec![root];
     let mut i = 0;
     while i < order.len() {
@@ -322,33 +321,110 @@ pub fn build(model: &Model, root: AssemblyId, world: &dyn World, diagnostics: &m
         }
         i += 1;
     }
-    let mut assemblies: Vec<AssemblyGeometry> = Vec::with_capacity(order.len());
-    let mut turned = Vec::new();
-    for &a in &order {
-        let up = builder.assembly(a, a == root, Orientation::ZUp, Pose::identity());
-        let bounds = up.bounds();
-        // Also every way the subassembly goes into a view of its parent (built before it),
-        // at a slant too: its build may end that way, or the station turn it so, before it
-        // is placed.
-        let mut ways = turn_candidates(model.assembly(a), &up);
-        for parent in assemblies.iter().chain(turned.iter()) {
-            for instance in &model.assembly(parent.assembly).instances {
+    let mut bodies = Bodies::read(model, world, root, &order, diagnostics);
+    let assemblies: Vec<AssemblyGeometry> = bodies
+        .build_all(&order.iter().map(|&a| (a, Orientation::ZUp, Pose::identity())).collect::<Vec<_>>(), diagnostics);
+    // Also every way the subassembly goes into a view of its parent (built before it), at
+    // a slant too: its build may end that way, or the station turn it so, before it is
+    // placed.
+    let mut wanted: Vec<(AssemblyId, Orientation, Pose)> = Vec::new();
+    for up in &assemblies {
+        let a = up.assembly;
+        let mut ways = turn_candidates(model.assembly(a), up);
+        let parents = assemblies.iter().map(|g| (g.assembly, g.turn)).chain(wanted.iter().map(|w| (w.0, w.2)));
+        let mut from_parents = Vec::new();
+        for (parent, turn) in parents {
+            for instance in &model.assembly(parent).instances {
                 if instance.kind == InstanceKind::Subassembly(a)
-                    && let o = Orientation::of_any_placement(&(parent.turn * instance.pose))
+                    && let o = Orientation::of_any_placement(&(turn * instance.pose))
                     && o != Orientation::ZUp
                     && !ways.contains(&o)
+                    && !from_parents.contains(&o)
                 {
-                    ways.push(o);
+                    from_parents.push(o);
                 }
             }
         }
-        for o in ways {
-            turned.push(builder.assembly(a, a == root, o, o.placement(&bounds)));
-        }
-        assemblies.push(up);
+        ways.extend(from_parents);
+        let bounds = up.bounds();
+        wanted.extend(ways.into_iter().map(|o| (a, o, o.placement(&bounds))));
     }
-    let settle = std::mem::take(&mut builder.settle);
-    Geometry { assemblies, turned, settle }
+    let turned = bodies.build_all(&wanted, diagnostics);
+    Geometry { assemblies, turned, settle: bodies.settle }
+}
+
+/// Every body the views of some assemblies need, read once (meshes through the world), so
+/// that the views can then be built each on its own, in parallel.
+struct Bodies<'a> {
+    model: &'a Model,
+    root: AssemblyId,
+    local: HashMap<PartTypeId, Local>,
+    sub_local: HashMap<AssemblyId, Local>,
+    root_obstacles: Vec<(String, Volume)>,
+    /// The floating groups the upright views found, in the views' order.
+    settle: Vec<Settle>,
+}
+
+impl<'a> Bodies<'a> {
+    fn read(
+        model: &'a Model,
+        world: &dyn World,
+        root: AssemblyId,
+        assemblies: &[AssemblyId],
+        diagnostics: &mut Diagnostics,
+    ) -> Bodies<'a> {
+        let mut reader = Builder::new(model, Some(world), diagnostics);
+        for &a in assemblies {
+            for instance in &model.assembly(a).instances {
+                reader.instance_local(&instance.kind);
+            }
+        }
+        let root_obstacles = reader.obstacles(root);
+        Bodies {
+            model,
+            root,
+            local: reader.local.into_owned(),
+            sub_local: reader.sub_local.into_owned(),
+            root_obstacles,
+            settle: Vec::new(),
+        }
+    }
+
+    /// The views `wanted` names, in its order, with what they report (in that order).
+    fn build_all(
+        &mut self,
+        wanted: &[(AssemblyId, Orientation, Pose)],
+        diagnostics: &mut Diagnostics,
+    ) -> Vec<AssemblyGeometry> {
+        let (model, root, local, sub_local, obstacles) =
+            (self.model, self.root, &self.local, &self.sub_local, &self.root_obstacles);
+        let built: Vec<(AssemblyGeometry, Diagnostics, Vec<Settle>)> = wanted
+            .par_iter()
+            .map(|&(a, o, turn)| {
+                let mut reported = Diagnostics::default();
+                let mut builder = Builder {
+                    model,
+                    world: None,
+                    local: std::borrow::Cow::Borrowed(local),
+                    sub_local: std::borrow::Cow::Borrowed(sub_local),
+                    diagnostics: &mut reported,
+                    settle: Vec::new(),
+                    obstacles: Some(obstacles),
+                };
+                let view = builder.assembly(a, a == root, o, turn);
+                let settle = std::mem::take(&mut builder.settle);
+                (view, reported, settle)
+            })
+            .collect();
+        built
+            .into_iter()
+            .map(|(view, reported, settle)| {
+                diagnostics.extend(reported);
+                self.settle.extend(settle);
+                view
+            })
+            .collect()
+    }
 }
 
 /// Adds to `geometry` every view it lacks, of every assembly, and says whether it added
@@ -369,17 +445,9 @@ pub fn turn_every_way_of(
     only: Option<&[AssemblyId]>,
 ) -> bool {
     let Some(root) = geometry.assemblies.first().map(|a| a.assembly) else { return false };
-    // What the views would report was reported upright.
-    let mut unreported = Diagnostics::default();
-    let mut builder = Builder {
-        model,
-        world,
-        local: HashMap::new(),
-        sub_local: HashMap::new(),
-        diagnostics: &mut unreported,
-        settle: Vec::new(),
-    };
-    let mut added: Vec<AssemblyGeometry> = Vec::new();
+    // Which views to add, each with its turn: what a parent's new view calls for in its
+    // subassemblies depends only on the parent's turn, so all are known before any is built.
+    let mut wanted: Vec<(AssemblyId, Orientation, Pose)> = Vec::new();
     for up in &geometry.assemblies {
         let a = up.assembly;
         let bounds = up.bounds();
@@ -389,15 +457,13 @@ pub fn turn_every_way_of(
         // And every way it goes into a view of its parent, the new views too (parents come
         // first): the station turns it so before it is placed. (The views [`build`] made
         // have theirs already.)
-        let parents: Vec<&AssemblyGeometry> = if every_way {
-            geometry.assemblies.iter().chain(&geometry.turned).chain(&added).collect()
-        } else {
-            added.iter().collect()
-        };
-        for parent in parents {
-            for instance in &model.assembly(parent.assembly).instances {
+        let existing = geometry.assemblies.iter().chain(&geometry.turned).map(|g| (g.assembly, g.turn));
+        let new = wanted.iter().map(|(parent, _, turn)| (*parent, *turn));
+        let parents: Vec<(AssemblyId, Pose)> = if every_way { existing.chain(new).collect() } else { new.collect() };
+        for (parent, turn) in parents {
+            for instance in &model.assembly(parent).instances {
                 if instance.kind == InstanceKind::Subassembly(a) {
-                    let o = Orientation::of_any_placement(&(parent.turn * instance.pose));
+                    let o = Orientation::of_any_placement(&(turn * instance.pose));
                     if !ways.contains(&o) {
                         ways.push(o);
                     }
@@ -405,14 +471,21 @@ pub fn turn_every_way_of(
             }
         }
         for o in ways {
-            if geometry.view(a, o).is_none() && !added.iter().any(|g| g.assembly == a && g.orientation == o) {
-                added.push(builder.assembly(a, a == root, o, o.placement(&bounds)));
+            if geometry.view(a, o).is_none() && !wanted.iter().any(|(b, p, _)| *b == a && *p == o) {
+                wanted.push((a, o, o.placement(&bounds)));
             }
         }
     }
-    let any = !added.is_empty();
+    if wanted.is_empty() {
+        return false;
+    }
+    // What the views would report was reported upright.
+    let mut unreported = Diagnostics::default();
+    let wanted_assemblies: Vec<AssemblyId> = wanted.iter().map(|w| w.0).collect();
+    let mut bodies = Bodies::read(model, world, root, &wanted_assemblies, &mut unreported);
+    let added = bodies.build_all(&wanted, &mut unreported);
     geometry.turned.extend(added);
-    any
+    true
 }
 
 /// At most this many tilted views of one assembly.
@@ -449,15 +522,31 @@ struct Local {
 
 struct Builder<'a> {
     model: &'a Model,
-    world: &'a dyn World,
-    local: HashMap<PartTypeId, Local>,
-    sub_local: HashMap<AssemblyId, Local>,
+    /// Where meshes are read; none where every body was read before (views built in
+    /// parallel).
+    world: Option<&'a dyn World>,
+    local: std::borrow::Cow<'a, HashMap<PartTypeId, Local>>,
+    sub_local: std::borrow::Cow<'a, HashMap<AssemblyId, Local>>,
     diagnostics: &'a mut Diagnostics,
     /// The floating groups `floating settle` sets down, found upright.
     settle: Vec<Settle>,
+    /// The root's obstacles, where they were made before.
+    obstacles: Option<&'a [(String, Volume)]>,
 }
 
-impl Builder<'_> {
+impl<'a> Builder<'a> {
+    fn new(model: &'a Model, world: Option<&'a dyn World>, diagnostics: &'a mut Diagnostics) -> Builder<'a> {
+        Builder {
+            model,
+            world,
+            local: std::borrow::Cow::Owned(HashMap::new()),
+            sub_local: std::borrow::Cow::Owned(HashMap::new()),
+            diagnostics,
+            settle: Vec::new(),
+            obstacles: None,
+        }
+    }
+
     fn part_local(&mut self, id: PartTypeId) -> Local {
         if let Some(local) = self.local.get(&id) {
             return local.clone();
@@ -470,7 +559,7 @@ impl Builder<'_> {
             }
         }
         let local = Local { bounds: part.bounds, primitives, connectors: part.connectors.clone() };
-        self.local.insert(id, local.clone());
+        self.local.to_mut().insert(id, local.clone());
         local
     }
 
@@ -492,7 +581,7 @@ impl Builder<'_> {
             );
         }
         let local = Local { bounds, primitives, connectors };
-        self.sub_local.insert(id, local.clone());
+        self.sub_local.to_mut().insert(id, local.clone());
         local
     }
 
@@ -535,7 +624,12 @@ impl Builder<'_> {
                 SharedShape::convex_hull(&shrunk)?
             }
             Shape::Mesh { path, scale } => {
-                let points = match self.world.read_bytes(path).map(|bytes| crate::mesh::mesh_points(path, &bytes)) {
+                let Some(world) = self.world else {
+                    debug_assert!(false, "a mesh read while building views in parallel");
+                    self.mesh_error(span, path, "it was not read before the views were built");
+                    return None;
+                };
+                let points = match world.read_bytes(path).map(|bytes| crate::mesh::mesh_points(path, &bytes)) {
                     Ok(Ok(points)) => points,
                     Ok(Err(error)) => {
                         self.mesh_error(span, path, &error);
@@ -577,7 +671,11 @@ impl Builder<'_> {
             Some((cell, _)) => model.cell(cell).grasps.clone(),
             None => Vec::new(),
         };
-        let obstacles = if is_root { self.obstacles(id) } else { Vec::new() };
+        let obstacles = match (is_root, self.obstacles) {
+            (false, _) => Vec::new(),
+            (true, Some(made)) => made.to_vec(),
+            (true, None) => self.obstacles(id),
+        };
         let mut parts: Vec<Placed> = Vec::with_capacity(assembly.instances.len());
         let mut connectors = Vec::new();
         for (i, instance) in assembly.instances.iter().enumerate() {

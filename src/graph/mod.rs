@@ -5,6 +5,7 @@
 
 use crate::geometry::{AssemblyGeometry, Geometry, Orientation};
 use crate::model::{AssemblyId, GraspId, Model};
+use rayon::prelude::*;
 
 #[derive(Copy, Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub enum EdgeKind {
@@ -82,21 +83,23 @@ impl Graph {
     }
 }
 
+/// Each view's graph stands alone: they are built in parallel, in the views' order.
 pub fn build(model: &Model, geometry: &Geometry) -> Graph {
     Graph {
-        assemblies: geometry.assemblies.iter().map(|g| assembly_graph(model, g)).collect(),
-        turned: geometry.turned.iter().map(|g| assembly_graph(model, g)).collect(),
+        assemblies: geometry.assemblies.par_iter().map(|g| assembly_graph(model, g)).collect(),
+        turned: geometry.turned.par_iter().map(|g| assembly_graph(model, g)).collect(),
     }
 }
 
 /// Adds the graphs of the geometry's views that `graph` lacks (after
 /// [`crate::geometry::turn_every_way`]).
 pub fn add_views(model: &Model, geometry: &Geometry, graph: &mut Graph) {
-    for g in &geometry.turned {
-        if graph.view(g.assembly, g.orientation).is_none() {
-            graph.turned.push(assembly_graph(model, g));
-        }
-    }
+    let have: std::collections::HashSet<(AssemblyId, Orientation)> =
+        graph.assemblies.iter().chain(&graph.turned).map(|g| (g.assembly, g.orientation)).collect();
+    let lacking: Vec<&AssemblyGeometry> =
+        geometry.turned.iter().filter(|g| !have.contains(&(g.assembly, g.orientation))).collect();
+    let added: Vec<AssemblyGraph> = lacking.par_iter().map(|g| assembly_graph(model, g)).collect();
+    graph.turned.extend(added);
 }
 
 fn assembly_graph(model: &Model, geometry: &AssemblyGeometry) -> AssemblyGraph {
