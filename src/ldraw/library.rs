@@ -361,6 +361,26 @@ impl Library {
     /// than its bounding box or hull where it has notches, arms or arches. `None` if the
     /// part is missing or has no body. Needs [`LdrawBody::Solid`] (else the part has no
     /// faces and this is its extent).
+    /// Makes the solids of every part `keys` names that the library has and has not made,
+    /// in parallel (each is a voxel grid of its own): [`Library::solid`] then finds them.
+    pub fn make_solids(&mut self, keys: &[&str]) {
+        use rayon::prelude::*;
+        let mut shapes: Vec<(String, Rc<PartShape>)> = Vec::new();
+        for &key in keys {
+            if self.solids.contains_key(key) || shapes.iter().any(|(k, _)| k == key) {
+                continue;
+            }
+            if let Some(shape) = self.shape(key).filter(|shape| !shape.body.is_empty()) {
+                shapes.push((key.to_string(), shape));
+            }
+        }
+        let work: Vec<(&[Triangle], &Extent)> = shapes.iter().map(|(_, s)| (&s.faces[..], &s.body)).collect();
+        let made: Vec<Vec<Extent>> = work.par_iter().map(|(faces, body)| super::solid::boxes(faces, body)).collect();
+        for ((key, _), boxes) in shapes.into_iter().zip(made) {
+            self.solids.insert(key, Some(Rc::from(boxes)));
+        }
+    }
+
     pub fn solid(&mut self, key: &str) -> Option<Rc<[Extent]>> {
         if let Some(known) = self.solids.get(key) {
             return known.clone();

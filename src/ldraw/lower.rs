@@ -436,6 +436,24 @@ pub fn lower(files: &[LdrawFile], library: &mut Library, diagnostics: &mut Vec<D
             lowering.models.entry(file.key.clone()).or_insert(i);
         }
     }
+    if lowering.library.body() == crate::source::LdrawBody::Solid {
+        // Every library part placed, but the standard bricks and plates (their bodies are
+        // known): their solids made at once, in parallel, before lowering looks for them.
+        let mut keys: Vec<&str> = Vec::new();
+        for (_, file) in files.iter().enumerate().filter(|(i, f)| !f.is_part || *i == 0) {
+            for line in &file.lines {
+                if let super::read::Line::Ref(r) = line
+                    && !lowering.models.contains_key(&r.key)
+                    && !lowering.std.contains_key(r.key.strip_suffix(".dat").unwrap_or(&r.key))
+                {
+                    keys.push(&r.key);
+                }
+            }
+        }
+        keys.sort_unstable();
+        keys.dedup();
+        lowering.library.make_solids(&keys);
+    }
     let mut stack = Vec::new();
     let main = lowering.model(0, false, &mut stack);
     lowering.report_missing();
