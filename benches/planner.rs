@@ -39,16 +39,7 @@ fn planner(c: &mut Criterion) {
             driver::plan(&FsWorld, &mut again, Some(which.clone())).map(|p| (again, p))
         };
         let (again, planned) = planned.expect("plans");
-        let input = asmc::verify::PlanInput {
-            assemblies: planned
-                .sequence
-                .assemblies
-                .iter()
-                .map(|a| (a.assembly, a.actions.iter().map(Into::into).collect()))
-                .collect(),
-            relax_steps: false,
-            crossings: Vec::new(),
-        };
+        let input = asmc::verify::PlanInput::of_sequence(&again.model, &planned.sequence, false);
         group.bench_with_input(BenchmarkId::new("verify", parts), &parts, |b, _| {
             b.iter(|| asmc::verify::verify(&again.model, &planned.analyzed.geometry, &input));
         });

@@ -564,23 +564,7 @@ fn sequence_and_verify(
     }
     let mut diagnostics: Vec<Diagnostic> = sequence.infeasible.iter().map(|inf| inf.to_diagnostic(model)).collect();
     if diagnostics.is_empty() {
-        let input = crate::verify::PlanInput {
-            assemblies: sequence
-                .assemblies
-                .iter()
-                .map(|a| (a.assembly, a.actions.iter().map(Into::into).collect()))
-                .collect(),
-            relax_steps: relax,
-            crossings: sequence
-                .assemblies
-                .iter()
-                .flat_map(|a| {
-                    let order: Vec<usize> = a.actions.iter().map(|x| x.instance).collect();
-                    crate::sequence::crossings(model, a.assembly, &order)
-                })
-                .map(|c| (c.assembly, c.instance))
-                .collect(),
-        };
+        let input = crate::verify::PlanInput::of_sequence(model, &sequence, relax);
         diagnostics.extend(crate::verify::verify(model, &analyzed.geometry, &input));
     }
     let failed = !diagnostics.is_empty();
@@ -610,7 +594,7 @@ impl Grouped {
     fn with_groups(
         &self,
         world: &dyn World,
-        groups: &[crate::sequence::HangingGroup],
+        groups: &[crate::sequence::HandGroup],
         how: &Sequencing,
         which: &crate::model::Sequencer,
         relax: bool,
@@ -676,7 +660,7 @@ fn group_in_the_hand(
     relax: bool,
 ) -> Grouped {
     type Source =
-        fn(&Model, &crate::geometry::Geometry, &[crate::sequence::Infeasible]) -> Vec<crate::sequence::HangingGroup>;
+        fn(&Model, &crate::geometry::Geometry, &[crate::sequence::Infeasible]) -> Vec<crate::sequence::HandGroup>;
     const SOURCES: [Source; 2] = [crate::sequence::hanging_groups, crate::sequence::conflict_groups];
     let mut best = original;
     let mut trials = 0;

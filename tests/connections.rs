@@ -182,16 +182,7 @@ fn the_verifier_rejects_a_turnover_in_a_cell_without_a_station() {
 
 /// What the independent verifier says of `planned`, a plan of `model`.
 fn verified(model: &asmc::model::Model, planned: &driver::Planned) -> Vec<asmc::diag::Diagnostic> {
-    let input = asmc::verify::PlanInput {
-        assemblies: planned
-            .sequence
-            .assemblies
-            .iter()
-            .map(|a| (a.assembly, a.actions.iter().map(Into::into).collect()))
-            .collect(),
-        relax_steps: false,
-        crossings: Vec::new(),
-    };
+    let input = asmc::verify::PlanInput::of_sequence(model, &planned.sequence, false);
     asmc::verify::verify(model, &planned.analyzed.geometry, &input)
 }
 

@@ -15,9 +15,10 @@ use crate::model::{AssemblyId, Model};
 
 use super::{Infeasible, Unbuildable};
 
-/// Instances of one step of `assembly` to build as a subassembly first.
+/// Instances of one step of `assembly` to join in the hand first, as a subassembly: parts
+/// that hang under what they join, or the joined parts of a conflicting set.
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub struct HangingGroup {
+pub struct HandGroup {
     pub assembly: AssemblyId,
     /// Sorted, at least two, all of one step.
     pub members: Vec<usize>,
@@ -29,7 +30,7 @@ pub struct HangingGroup {
 /// How many parts a W0806 names.
 const NAMED: usize = 6;
 
-impl HangingGroup {
+impl HandGroup {
     /// W0806: the group is built first, as the subassembly `name`, in `model` as it was
     /// before.
     pub fn to_diagnostic(&self, model: &Model, name: &str) -> Diagnostic {
@@ -86,7 +87,7 @@ impl HangingGroup {
 /// fixture nor rests on a part, yet joins some part of its step, joined with those parts;
 /// groups that share a part are one. A group that would be its whole assembly is left
 /// out: building it apart is the same problem.
-pub fn hanging_groups(model: &Model, geometry: &Geometry, infeasible: &[Infeasible]) -> Vec<HangingGroup> {
+pub fn hanging_groups(model: &Model, geometry: &Geometry, infeasible: &[Infeasible]) -> Vec<HandGroup> {
     let mut groups = Vec::new();
     for (failure, upright) in failures_to_group(model, geometry, infeasible) {
         let assembly = model.assembly(failure.assembly);
@@ -112,7 +113,7 @@ pub fn hanging_groups(model: &Model, geometry: &Geometry, infeasible: &[Infeasib
         for members in groups_of.groups(&step) {
             if members.len() < assembly.instances.len() {
                 let hangs = hanging.iter().filter(|(i, _)| members.binary_search(i).is_ok()).cloned().collect();
-                groups.push(HangingGroup { assembly: failure.assembly, members, hanging: hangs });
+                groups.push(HandGroup { assembly: failure.assembly, members, hanging: hangs });
             }
         }
     }
@@ -122,7 +123,7 @@ pub fn hanging_groups(model: &Model, geometry: &Geometry, infeasible: &[Infeasib
 /// The groups of joined parts among the smallest conflicting set of each step proved
 /// impossible, in assemblies with `hanging group`: the parts of the set that belong to
 /// the step, grouped by their joints with one another.
-pub fn conflict_groups(model: &Model, geometry: &Geometry, infeasible: &[Infeasible]) -> Vec<HangingGroup> {
+pub fn conflict_groups(model: &Model, geometry: &Geometry, infeasible: &[Infeasible]) -> Vec<HandGroup> {
     let mut groups = Vec::new();
     for (failure, upright) in failures_to_group(model, geometry, infeasible) {
         if !matches!(failure.why, Unbuildable::Proved { .. }) {
@@ -143,7 +144,7 @@ pub fn conflict_groups(model: &Model, geometry: &Geometry, infeasible: &[Infeasi
         }
         for members in groups_of.groups(&conflict) {
             if members.len() < assembly.instances.len() {
-                groups.push(HangingGroup { assembly: failure.assembly, members, hanging: Vec::new() });
+                groups.push(HandGroup { assembly: failure.assembly, members, hanging: Vec::new() });
             }
         }
     }

@@ -49,7 +49,7 @@ impl AssemblyPlan {
     }
 }
 
-pub use hanging::{HangingGroup, conflict_groups, hanging_groups};
+pub use hanging::{HandGroup, conflict_groups, hanging_groups};
 pub use reason::{Obstruction, Order, OtherStep};
 pub use search::{NODES_PER_SECOND, Unbuildable};
 

@@ -51,6 +51,25 @@ pub struct PlanInput {
     pub crossings: Vec<(AssemblyId, usize)>,
 }
 
+impl PlanInput {
+    /// The plan `sequence` is, as the verifier sees it: under `relax_steps`, with each part
+    /// its order places before a part of an earlier step listed as a crossing.
+    pub fn of_sequence(model: &Model, sequence: &crate::sequence::Sequence, relax_steps: bool) -> PlanInput {
+        let assemblies =
+            sequence.assemblies.iter().map(|a| (a.assembly, a.actions.iter().map(Into::into).collect())).collect();
+        let crossings = sequence
+            .assemblies
+            .iter()
+            .flat_map(|a| {
+                let order: Vec<usize> = a.actions.iter().map(|x| x.instance).collect();
+                crate::sequence::crossings(model, a.assembly, &order)
+            })
+            .map(|c| (c.assembly, c.instance))
+            .collect();
+        PlanInput { assemblies, relax_steps, crossings }
+    }
+}
+
 pub fn verify(model: &Model, geometry: &Geometry, plan: &PlanInput) -> Vec<Diagnostic> {
     let mut out = Vec::new();
     // How each built copy of an assembly is left on its fixture: the orientation of its
