@@ -81,23 +81,14 @@ impl Volume {
         if !index::overlaps(&self.aabb, &other.aabb) {
             return false;
         }
-        // Only the primitives of each within the other's bounds can meet: a part of many
-        // boxes usually has few near another part.
-        let near_other: Vec<usize> =
-            (0..self.primitives.len()).filter(|&i| index::overlaps(&self.bounds[i].0, &other.aabb)).collect();
-        if near_other.is_empty() {
-            return false;
-        }
-        let near_self: Vec<usize> =
-            (0..other.primitives.len()).filter(|&j| index::overlaps(&other.bounds[j].0, &self.aabb)).collect();
-        near_other.iter().any(|&i| {
-            let (a, (a_box, a_square)) = (&self.primitives[i], &self.bounds[i]);
-            near_self.iter().any(|&j| {
-                let (b, (b_box, b_square)) = (&other.primitives[j], &other.bounds[j]);
-                if !index::overlaps(a_box, b_box) {
-                    return false;
-                }
-                (*a_square && *b_square) || intersection_test(&a.pose, &*a.shape, &b.pose, &*b.shape).unwrap_or(true)
+        // Only the primitives within the other's bounds can meet it: a part of many boxes
+        // usually has few near another part.
+        let mine = self.primitives.iter().zip(&self.bounds);
+        mine.filter(|(_, (a_box, _))| index::overlaps(a_box, &other.aabb)).any(|(a, (a_box, a_square))| {
+            other.primitives.iter().zip(&other.bounds).any(|(b, (b_box, b_square))| {
+                index::overlaps(a_box, b_box)
+                    && ((*a_square && *b_square)
+                        || intersection_test(&a.pose, &*a.shape, &b.pose, &*b.shape).unwrap_or(true))
             })
         })
     }
@@ -328,24 +319,15 @@ pub fn build(model: &Model, root: AssemblyId, world: &dyn World, diagnostics: &m
     // a slant too: its build may end that way, or the station turn it so, before it is
     // placed.
     let mut wanted: Vec<(AssemblyId, Orientation, Pose)> = Vec::new();
-    for up in &assemblies {
+    for (k, up) in assemblies.iter().enumerate() {
         let a = up.assembly;
         let mut ways = turn_candidates(model.assembly(a), up);
-        let parents = assemblies.iter().map(|g| (g.assembly, g.turn)).chain(wanted.iter().map(|w| (w.0, w.2)));
-        let mut from_parents = Vec::new();
-        for (parent, turn) in parents {
-            for instance in &model.assembly(parent).instances {
-                if instance.kind == InstanceKind::Subassembly(a)
-                    && let o = Orientation::of_any_placement(&(turn * instance.pose))
-                    && o != Orientation::ZUp
-                    && !ways.contains(&o)
-                    && !from_parents.contains(&o)
-                {
-                    from_parents.push(o);
-                }
+        let parents = assemblies[..k].iter().map(|g| (g.assembly, g.turn)).chain(wanted.iter().map(|w| (w.0, w.2)));
+        for o in ways_into(model, a, parents) {
+            if o != Orientation::ZUp && !ways.contains(&o) {
+                ways.push(o);
             }
         }
-        ways.extend(from_parents);
         let bounds = up.bounds();
         wanted.extend(ways.into_iter().map(|o| (a, o, o.placement(&bounds))));
     }
@@ -409,7 +391,7 @@ impl<'a> Bodies<'a> {
                     sub_local: std::borrow::Cow::Borrowed(sub_local),
                     diagnostics: &mut reported,
                     settle: Vec::new(),
-                    obstacles: Some(obstacles),
+                    obstacles,
                 };
                 let view = builder.assembly(a, a == root, o, turn);
                 let settle = std::mem::take(&mut builder.settle);
@@ -448,6 +430,7 @@ pub fn turn_every_way_of(
     // Which views to add, each with its turn: what a parent's new view calls for in its
     // subassemblies depends only on the parent's turn, so all are known before any is built.
     let mut wanted: Vec<(AssemblyId, Orientation, Pose)> = Vec::new();
+    let mut taken: std::collections::HashSet<(AssemblyId, Orientation)> = Default::default();
     for up in &geometry.assemblies {
         let a = up.assembly;
         let bounds = up.bounds();
@@ -460,18 +443,13 @@ pub fn turn_every_way_of(
         let existing = geometry.assemblies.iter().chain(&geometry.turned).map(|g| (g.assembly, g.turn));
         let new = wanted.iter().map(|(parent, _, turn)| (*parent, *turn));
         let parents: Vec<(AssemblyId, Pose)> = if every_way { existing.chain(new).collect() } else { new.collect() };
-        for (parent, turn) in parents {
-            for instance in &model.assembly(parent).instances {
-                if instance.kind == InstanceKind::Subassembly(a) {
-                    let o = Orientation::of_any_placement(&(turn * instance.pose));
-                    if !ways.contains(&o) {
-                        ways.push(o);
-                    }
-                }
+        for o in ways_into(model, a, parents) {
+            if !ways.contains(&o) {
+                ways.push(o);
             }
         }
         for o in ways {
-            if geometry.view(a, o).is_none() && !wanted.iter().any(|(b, p, _)| *b == a && *p == o) {
+            if geometry.view(a, o).is_none() && taken.insert((a, o)) {
                 wanted.push((a, o, o.placement(&bounds)));
             }
         }
@@ -486,6 +464,23 @@ pub fn turn_every_way_of(
     let added = bodies.build_all(&wanted, &mut unreported);
     geometry.turned.extend(added);
     true
+}
+
+/// How subassembly `a` sits in each view of a parent (`(parent, turn)`) that places it, in
+/// the parents' order.
+fn ways_into(model: &Model, a: AssemblyId, parents: impl IntoIterator<Item = (AssemblyId, Pose)>) -> Vec<Orientation> {
+    let mut out = Vec::new();
+    for (parent, turn) in parents {
+        for instance in &model.assembly(parent).instances {
+            if instance.kind == InstanceKind::Subassembly(a) {
+                let o = Orientation::of_any_placement(&(turn * instance.pose));
+                if !out.contains(&o) {
+                    out.push(o);
+                }
+            }
+        }
+    }
+    out
 }
 
 /// At most this many tilted views of one assembly.
@@ -530,8 +525,8 @@ struct Builder<'a> {
     diagnostics: &'a mut Diagnostics,
     /// The floating groups `floating settle` sets down, found upright.
     settle: Vec<Settle>,
-    /// The root's obstacles, where they were made before.
-    obstacles: Option<&'a [(String, Volume)]>,
+    /// The root's obstacles, made before the views ([`Bodies::read`]).
+    obstacles: &'a [(String, Volume)],
 }
 
 impl<'a> Builder<'a> {
@@ -543,7 +538,7 @@ impl<'a> Builder<'a> {
             sub_local: std::borrow::Cow::Owned(HashMap::new()),
             diagnostics,
             settle: Vec::new(),
-            obstacles: None,
+            obstacles: &[],
         }
     }
 
@@ -671,11 +666,7 @@ impl<'a> Builder<'a> {
             Some((cell, _)) => model.cell(cell).grasps.clone(),
             None => Vec::new(),
         };
-        let obstacles = match (is_root, self.obstacles) {
-            (false, _) => Vec::new(),
-            (true, Some(made)) => made.to_vec(),
-            (true, None) => self.obstacles(id),
-        };
+        let obstacles = if is_root { self.obstacles.to_vec() } else { Vec::new() };
         let mut parts: Vec<Placed> = Vec::with_capacity(assembly.instances.len());
         let mut connectors = Vec::new();
         for (i, instance) in assembly.instances.iter().enumerate() {

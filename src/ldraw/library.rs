@@ -363,11 +363,13 @@ impl Library {
     /// faces and this is its extent).
     /// Makes the solids of every part `keys` names that the library has and has not made,
     /// in parallel (each is a voxel grid of its own): [`Library::solid`] then finds them.
-    pub fn make_solids(&mut self, keys: &[&str]) {
+    pub fn make_solids(&mut self, mut keys: Vec<&str>) {
         use rayon::prelude::*;
+        keys.sort_unstable();
+        keys.dedup();
         let mut shapes: Vec<(String, Rc<PartShape>)> = Vec::new();
-        for &key in keys {
-            if self.solids.contains_key(key) || shapes.iter().any(|(k, _)| k == key) {
+        for key in keys {
+            if self.solids.contains_key(key) {
                 continue;
             }
             if let Some(shape) = self.shape(key).filter(|shape| !shape.body.is_empty()) {

@@ -440,8 +440,8 @@ pub fn lower(files: &[LdrawFile], library: &mut Library, diagnostics: &mut Vec<D
         // Every library part placed, but the standard bricks and plates (their bodies are
         // known): their solids made at once, in parallel, before lowering looks for them.
         let mut keys: Vec<&str> = Vec::new();
-        for (_, file) in files.iter().enumerate().filter(|(i, f)| !f.is_part || *i == 0) {
-            for line in &file.lines {
+        for &model in lowering.models.values() {
+            for line in &files[model].lines {
                 if let super::read::Line::Ref(r) = line
                     && !lowering.models.contains_key(&r.key)
                     && !lowering.std.contains_key(r.key.strip_suffix(".dat").unwrap_or(&r.key))
@@ -450,9 +450,7 @@ pub fn lower(files: &[LdrawFile], library: &mut Library, diagnostics: &mut Vec<D
                 }
             }
         }
-        keys.sort_unstable();
-        keys.dedup();
-        lowering.library.make_solids(&keys);
+        lowering.library.make_solids(keys);
     }
     let mut stack = Vec::new();
     let main = lowering.model(0, false, &mut stack);

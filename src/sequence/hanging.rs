@@ -10,7 +10,7 @@
 //! fewer steps fail.
 
 use crate::diag::{Code, Diagnostic};
-use crate::geometry::{AssemblyGeometry, Geometry};
+use crate::geometry::{AssemblyGeometry, Geometry, UnionFind};
 use crate::model::{AssemblyId, Model};
 
 use super::{Infeasible, Unbuildable};
@@ -93,7 +93,7 @@ pub fn hanging_groups(model: &Model, geometry: &Geometry, infeasible: &[Infeasib
         let assembly = model.assembly(failure.assembly);
         let mut step: Vec<usize> = assembly.steps[failure.step].members.clone();
         step.sort_unstable();
-        let mut groups_of = Unions::new(step.len());
+        let mut groups_of = UnionFind::new(step.len());
         let mut hanging = Vec::new();
         for (k, &i) in step.iter().enumerate() {
             let part = &upright.parts[i];
@@ -104,13 +104,13 @@ pub fn hanging_groups(model: &Model, geometry: &Geometry, infeasible: &[Infeasib
                 part.joins.iter().map(|j| j.other).filter(|&o| o != i && step.binary_search(&o).is_ok()).collect();
             partners.dedup();
             for &other in &partners {
-                groups_of.join(k, step.binary_search(&other).expect("in the step"));
+                groups_of.union(k, step.binary_search(&other).expect("in the step"));
             }
             if !partners.is_empty() {
                 hanging.push((i, partners));
             }
         }
-        for members in groups_of.groups(&step) {
+        for members in joined_groups(groups_of, &step) {
             if members.len() < assembly.instances.len() {
                 let hangs = hanging.iter().filter(|(i, _)| members.binary_search(i).is_ok()).cloned().collect();
                 groups.push(HandGroup { assembly: failure.assembly, members, hanging: hangs });
@@ -134,15 +134,15 @@ pub fn conflict_groups(model: &Model, geometry: &Geometry, infeasible: &[Infeasi
             failure.parts.iter().map(|(i, _)| *i).filter(|&i| assembly.instances[i].step == failure.step).collect();
         conflict.sort_unstable();
         conflict.dedup();
-        let mut groups_of = Unions::new(conflict.len());
+        let mut groups_of = UnionFind::new(conflict.len());
         for (k, &i) in conflict.iter().enumerate() {
             for join in &upright.parts[i].joins {
                 if let Ok(other) = conflict.binary_search(&join.other) {
-                    groups_of.join(k, other);
+                    groups_of.union(k, other);
                 }
             }
         }
-        for members in groups_of.groups(&conflict) {
+        for members in joined_groups(groups_of, &conflict) {
             if members.len() < assembly.instances.len() {
                 groups.push(HandGroup { assembly: failure.assembly, members, hanging: Vec::new() });
             }
@@ -171,69 +171,29 @@ fn failures_to_group<'a>(
     out
 }
 
-/// Union-find over `0..n`.
-struct Unions {
-    root: Vec<usize>,
-    joined: Vec<bool>,
-}
-
-impl Unions {
-    fn new(n: usize) -> Unions {
-        Unions { root: (0..n).collect(), joined: vec![false; n] }
-    }
-
-    fn find(&mut self, mut k: usize) -> usize {
-        while self.root[k] != k {
-            self.root[k] = self.root[self.root[k]];
-            k = self.root[k];
-        }
-        k
-    }
-
-    fn join(&mut self, a: usize, b: usize) {
-        if a == b {
-            return;
-        }
-        self.joined[a] = true;
-        self.joined[b] = true;
-        let (a, b) = (self.find(a), self.find(b));
-        self.root[a.max(b)] = a.min(b);
-    }
-
-    /// The groups of two or more, as `items` at their positions (sorted, as `items` is),
-    /// in the order of their first member.
-    fn groups(mut self, items: &[usize]) -> Vec<Vec<usize>> {
-        let mut by_root: Vec<(usize, Vec<usize>)> = Vec::new();
-        for (k, &item) in items.iter().enumerate() {
-            if !self.joined[k] {
-                continue;
-            }
-            let r = self.find(k);
-            match by_root.iter_mut().find(|(root, _)| *root == r) {
-                Some((_, members)) => members.push(item),
-                None => by_root.push((r, vec![item])),
-            }
-        }
-        by_root.into_iter().map(|(_, members)| members).collect()
-    }
+/// The sets of two or more that `sets` (over positions in `items`) joined, as the items
+/// at those positions (sorted, as `items` is), in the order of their first member.
+fn joined_groups(sets: UnionFind, items: &[usize]) -> Vec<Vec<usize>> {
+    sets.groups().into_iter().filter(|set| set.len() >= 2).map(|set| set.iter().map(|&k| items[k]).collect()).collect()
 }
 
 #[cfg(test)]
 mod tests {
-    use super::Unions;
+    use super::joined_groups;
+    use crate::geometry::UnionFind;
 
     #[test]
-    fn unions_give_each_joined_group_once_in_the_order_of_its_first_member() {
-        let mut unions = Unions::new(6);
-        unions.join(4, 1);
-        unions.join(2, 5);
-        unions.join(5, 4);
-        unions.join(3, 3);
+    fn joined_groups_give_each_group_once_in_the_order_of_its_first_member() {
+        let mut unions = UnionFind::new(6);
+        unions.union(4, 1);
+        unions.union(2, 5);
+        unions.union(5, 4);
+        unions.union(3, 3);
         // Items at positions 0..6; 0 and 3 joined nothing (3 only itself).
-        assert_eq!(unions.groups(&[10, 11, 12, 13, 14, 15]), vec![vec![11, 12, 14, 15]]);
-        let mut apart = Unions::new(4);
-        apart.join(0, 1);
-        apart.join(2, 3);
-        assert_eq!(apart.groups(&[1, 2, 3, 4]), vec![vec![1, 2], vec![3, 4]]);
+        assert_eq!(joined_groups(unions, &[10, 11, 12, 13, 14, 15]), vec![vec![11, 12, 14, 15]]);
+        let mut apart = UnionFind::new(4);
+        apart.union(0, 1);
+        apart.union(2, 3);
+        assert_eq!(joined_groups(apart, &[1, 2, 3, 4]), vec![vec![1, 2], vec![3, 4]]);
     }
 }
